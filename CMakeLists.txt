@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.16)
+project(meso_luciani LANGUAGES CXX VERSION 0.1)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# The plugin must be compiled against the headers of the LAMMPS it is loaded into:
+# a LAMMPS source tree (its src/ holds every header, fmt/ and lammpsplugin.h among them).
+set(LAMMPS_SOURCE_DIR "" CACHE PATH "src/ folder of the LAMMPS source tree to build against")
+set(LAMMPS_DEFINES "LAMMPS_SMALLBIG" CACHE STRING "size and feature defines LAMMPS was built with")
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/lammpsplugin.h")
+  message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' has no lammpsplugin.h; "
+                      "point it at the src/ folder of the LAMMPS tree (make does this for you)")
+endif()
+find_library(LAMMPS_LIBRARY NAMES lammps REQUIRED
+             DOC "liblammps shared library the launcher and tests link to")
+message(STATUS "MESO-LUCIANI: LAMMPS headers ${LAMMPS_SOURCE_DIR}, library ${LAMMPS_LIBRARY}")
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+
+set(PKG ${CMAKE_SOURCE_DIR}/src/MESO-LUCIANI)
+file(GLOB PKG_SOURCES CONFIGURE_DEPENDS ${PKG}/*.cpp)
+
+# Compiled once, used by the plugin and the launcher alike.
+add_library(meso_luciani_objects OBJECT ${PKG_SOURCES})
+set_target_properties(meso_luciani_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(meso_luciani_objects PUBLIC ${PKG} ${LAMMPS_SOURCE_DIR})
+# Open MPI's C++ bindings leave MPI::Datatype::Free undefined in a plugin.
+target_compile_definitions(meso_luciani_objects PUBLIC ${LAMMPS_DEFINES} OMPI_SKIP_MPICXX
+                                                       MPICH_SKIP_MPICXX)
+target_compile_options(meso_luciani_objects PRIVATE -Wall -Wextra)
+target_link_libraries(meso_luciani_objects PUBLIC MPI::MPI_CXX)
+
+add_library(mesolucianiplugin MODULE $<TARGET_OBJECTS:meso_luciani_objects>)
+set_target_properties(mesolucianiplugin PROPERTIES PREFIX "" SUFFIX ".so")
+target_link_libraries(mesolucianiplugin PRIVATE meso_luciani_objects ${LAMMPS_LIBRARY})
+target_link_options(mesolucianiplugin PRIVATE -Wl,--no-undefined)
+
+add_executable(lmp-meso tools/lmp_meso.cpp $<TARGET_OBJECTS:meso_luciani_objects>)
+target_link_libraries(lmp-meso PRIVATE meso_luciani_objects ${LAMMPS_LIBRARY})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(unittest)
+endif()

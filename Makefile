@@ -1,0 +1,39 @@
+# MESO-LUCIANI: `make demo` and `make test` set up a fresh Debian bookworm machine (as root),
+# build, and run.  Both are idempotent: a second run rebuilds only what changed.
+
+BUILD ?= build
+JOBS ?= 2
+SETUP := cmake/setup-debian.sh
+# Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
+LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
+
+.PHONY: all setup configure build demo test clean format
+
+all: build
+
+setup:
+	@mkdir -p $(BUILD)
+	@bash $(SETUP) | tail -n 1 > $(LAMMPS_SRC_FILE).new
+	@cmp -s $(LAMMPS_SRC_FILE).new $(LAMMPS_SRC_FILE) || mv $(LAMMPS_SRC_FILE).new $(LAMMPS_SRC_FILE)
+	@rm -f $(LAMMPS_SRC_FILE).new
+
+configure: setup
+	@test -f $(BUILD)/CMakeCache.txt && grep -q "LAMMPS_SOURCE_DIR:PATH=$$(cat $(LAMMPS_SRC_FILE))$$" $(BUILD)/CMakeCache.txt \
+	  || cmake -S . -B $(BUILD) -DLAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE))
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@mkdir -p $(BUILD)/demo
+	cd $(BUILD)/demo && ../lmp-meso -in ../../examples/demo/in.demo -log log.lammps -screen none
+	@echo "demo: wrote $(BUILD)/demo/pile.png and $(BUILD)/demo/log.lammps"
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure
+
+format:
+	clang-format -i src/MESO-LUCIANI/*.cpp src/MESO-LUCIANI/*.h tools/*.cpp unittest/cpp/*.cpp
+
+clean:
+	rm -rf $(BUILD)

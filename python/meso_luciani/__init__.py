@@ -1,0 +1,60 @@
+"""MESO-LUCIANI from the LAMMPS Python module.
+
+    from lammps import lammps
+    import meso_luciani
+    lmp = lammps()
+    meso_luciani.load(lmp)          # registers pair_style meso/visco-elastic, ...
+
+LAMMPS 29Sep2021 rebuilds its style tables on ``clear``; call ``load(lmp)`` again after a
+``clear``.  Calling it twice is harmless.
+"""
+
+import ctypes
+import os
+
+__all__ = ["load", "plugin_path", "styles"]
+
+_library = None
+
+
+def plugin_path():
+    """The mesolucianiplugin.so to use: $MESO_LUCIANI_PLUGIN, else the build/ folder of this
+    checkout (or $MESO_LUCIANI_BUILD)."""
+    explicit = os.environ.get("MESO_LUCIANI_PLUGIN")
+    if explicit:
+        return explicit
+    build = os.environ.get("MESO_LUCIANI_BUILD")
+    if not build:
+        build = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build")
+    return os.path.normpath(os.path.join(build, "mesolucianiplugin.so"))
+
+
+def _open():
+    global _library
+    if _library is None:
+        path = plugin_path()
+        if not os.path.exists(path):
+            raise FileNotFoundError(
+                f"meso_luciani: no plugin at {path}; build it with 'make' or set MESO_LUCIANI_PLUGIN")
+        library = ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+        library.meso_luciani_register_styles.argtypes = [ctypes.c_void_p]
+        library.meso_luciani_register_styles.restype = None
+        library.meso_luciani_style_list.argtypes = []
+        library.meso_luciani_style_list.restype = ctypes.c_char_p
+        _library = library
+    return _library
+
+
+def styles():
+    """(kind, name) of every style the package registers."""
+    lines = _open().meso_luciani_style_list().decode().splitlines()
+    return [tuple(line.split(":")[0].split(" ", 1)) for line in lines if line]
+
+
+def load(lmp):
+    """Register every MESO-LUCIANI style into the lammps.lammps instance `lmp`."""
+    handle = getattr(lmp, "lmp", None)
+    if not handle:
+        raise TypeError("meso_luciani.load() needs an open lammps.lammps instance")
+    _open().meso_luciani_register_styles(handle)
+    return lmp

@@ -1,0 +1,383 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   MESO-LUCIANI: Luciani's mesoscopic visco-elastic particle model for LAMMPS.
+
+   The force law, and nothing else: no LAMMPS header is included here, so the
+   law can be unit-tested on its own and shared by every style of the package
+   (pair, ground fix, bond, time-step advice).
+
+   For a pair at distance D approaching at rate Ddot = (v_i - v_j).n:
+     elastic piece (K, D0, Dlo, Dhi): F = K (D - D0)  while Dlo <= D < Dhi
+     viscous piece (Z, Dlo, Dhi):     F = Z Ddot      while Dlo <= D < Dhi
+   F is the sum of all pieces; the force on i is -F n, on j +F n, with
+   n = (x_i - x_j)/D.  The energy is U(D) = -int_D^Dcut F_elastic(s) ds.
+------------------------------------------------------------------------- */
+
+#ifndef MESO_LUCIANI_LAW_H
+#define MESO_LUCIANI_LAW_H
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace MesoLuciani {
+
+enum class PieceKind : int { Elastic = 0, Viscous = 1 };
+
+// One linear piece acting while lo <= D < hi.  For a viscous piece d0 is unused.
+struct Piece {
+  PieceKind kind;
+  double k;    // K (force per length) or Z (force per velocity)
+  double d0;   // rest length of an elastic piece
+  double lo, hi;
+};
+
+// Everything one pair_coeff line says about one type pair.
+struct PairLaw {
+  // Only four-parameter laws can be mixed and ramped by fix adapt: their
+  // thresholds are apparent particle sizes, which is what mixing assumes.
+  bool four_parameter = false;
+  double K = 0.0, De = 0.0, Z = 0.0, Dv = 0.0;
+  std::vector<Piece> pieces;
+
+  double cutoff() const
+  {
+    double cut = 0.0;
+    for (const Piece &p : pieces) cut = std::max(cut, p.hi);
+    return cut;
+  }
+  bool has_viscous() const
+  {
+    for (const Piece &p : pieces)
+      if (p.kind == PieceKind::Viscous && p.k != 0.0) return true;
+    return false;
+  }
+};
+
+// "K De Z Dv" means "elastic K De 0 De viscous Z 0 Dv": a collision spring whose
+// rest length is its threshold, plus a dashpot acting within Dv.
+inline PairLaw four_parameter_law(double K, double De, double Z, double Dv)
+{
+  PairLaw law;
+  law.four_parameter = true;
+  law.K = K;
+  law.De = De;
+  law.Z = Z;
+  law.Dv = Dv;
+  if (De > 0.0) law.pieces.push_back({PieceKind::Elastic, K, De, 0.0, De});
+  if (Dv > 0.0) law.pieces.push_back({PieceKind::Viscous, Z, 0.0, 0.0, Dv});
+  return law;
+}
+
+// The paper's profiles (Figure 3), as four-parameter laws.
+inline PairLaw ip1(double K, double De) { return four_parameter_law(K, De, 0.0, 0.0); }
+inline PairLaw ip2(double Z, double Dv) { return four_parameter_law(0.0, Dv, Z, Dv); }
+inline PairLaw ip3(double K, double Z, double D) { return four_parameter_law(K, D, Z, D); }
+
+// Stiffnesses mix geometrically, thresholds (apparent sizes) arithmetically.
+// Returns false when either side is not a four-parameter law.
+inline bool mix(const PairLaw &a, const PairLaw &b, PairLaw &mixed)
+{
+  if (!a.four_parameter || !b.four_parameter) return false;
+  mixed = four_parameter_law(std::sqrt(a.K * b.K), 0.5 * (a.De + b.De), std::sqrt(a.Z * b.Z),
+                             0.5 * (a.Dv + b.Dv));
+  return true;
+}
+
+/* ---------------------------------------------------------------------------
+   Parsing.  The error callback receives a message that names the bad argument;
+   inside LAMMPS it calls error->all() and never returns.  If it does return,
+   the parser returns false.
+--------------------------------------------------------------------------- */
+
+using ErrorSink = std::function<void(const std::string &)>;
+
+inline bool parse_number(const std::string &text, double &value)
+{
+  if (text.empty()) return false;
+  char *end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(value);
+}
+
+inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const ErrorSink &error)
+{
+  auto fail = [&](const std::string &msg) {
+    error(msg);
+    return false;
+  };
+  auto number = [&](size_t i, const char *name, double &value) {
+    if (i >= args.size()) return fail(std::string("missing value for ") + name);
+    if (!parse_number(args[i], value))
+      return fail(std::string("expected a number for ") + name + ", got '" + args[i] + "'");
+    return true;
+  };
+  if (args.empty()) return fail("expected 'K De Z Dv' or 'elastic ...'/'viscous ...' pieces");
+
+  law = PairLaw();
+  double dummy;
+  if (parse_number(args[0], dummy)) {
+    if (args.size() != 4)
+      return fail("the four-parameter form takes exactly 4 values 'K De Z Dv', got " +
+                  std::to_string(args.size()));
+    double K, De, Z, Dv;
+    if (!number(0, "K", K) || !number(1, "De", De) || !number(2, "Z", Z) || !number(3, "Dv", Dv))
+      return false;
+    if (K < 0.0) return fail("K must be >= 0 in the four-parameter form, got " + args[0]);
+    if (De < 0.0) return fail("threshold De must be >= 0, got " + args[1]);
+    if (Z < 0.0) return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
+    if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + args[3]);
+    if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
+    law = four_parameter_law(K, De, Z, Dv);
+    return true;
+  }
+
+  size_t i = 0;
+  while (i < args.size()) {
+    const std::string &word = args[i];
+    Piece p{PieceKind::Elastic, 0.0, 0.0, 0.0, 0.0};
+    if (word == "elastic") {
+      if (!number(i + 1, "elastic K", p.k) || !number(i + 2, "elastic D0", p.d0) ||
+          !number(i + 3, "elastic Dlo", p.lo) || !number(i + 4, "elastic Dhi", p.hi))
+        return false;
+      i += 5;
+    } else if (word == "viscous") {
+      p.kind = PieceKind::Viscous;
+      if (!number(i + 1, "viscous Z", p.k) || !number(i + 2, "viscous Dlo", p.lo) ||
+          !number(i + 3, "viscous Dhi", p.hi))
+        return false;
+      if (p.k < 0.0)
+        return fail("viscous Z must be >= 0 (a negative viscosity pumps energy in), got " +
+                    args[i + 1]);
+      i += 4;
+    } else {
+      return fail("unknown keyword '" + word + "', expected 'elastic' or 'viscous'");
+    }
+    if (p.lo < 0.0) return fail("threshold Dlo must be >= 0, got " + std::to_string(p.lo));
+    if (p.lo >= p.hi)
+      return fail("a piece needs Dlo < Dhi, got Dlo=" + std::to_string(p.lo) +
+                  " Dhi=" + std::to_string(p.hi));
+    law.pieces.push_back(p);
+  }
+  return true;
+}
+
+// The arguments that make parse_law() rebuild `law` exactly (for write_data).
+inline std::string format_law(const PairLaw &law)
+{
+  char buf[128];
+  std::string out;
+  auto add = [&](double v) {
+    std::snprintf(buf, sizeof(buf), " %.17g", v);
+    out += buf;
+  };
+  if (law.four_parameter) {
+    add(law.K);
+    add(law.De);
+    add(law.Z);
+    add(law.Dv);
+  } else {
+    for (const Piece &p : law.pieces) {
+      if (p.kind == PieceKind::Elastic) {
+        out += " elastic";
+        add(p.k);
+        add(p.d0);
+      } else {
+        out += " viscous";
+        add(p.k);
+      }
+      add(p.lo);
+      add(p.hi);
+    }
+  }
+  return out.empty() ? out : out.substr(1);
+}
+
+// A flat record of doubles for binary restart files, and its inverse.
+inline std::vector<double> serialize_law(const PairLaw &law)
+{
+  std::vector<double> out = {law.four_parameter ? 1.0 : 0.0, law.K, law.De, law.Z, law.Dv,
+                             double(law.pieces.size())};
+  for (const Piece &p : law.pieces) {
+    out.push_back(double(int(p.kind)));
+    out.push_back(p.k);
+    out.push_back(p.d0);
+    out.push_back(p.lo);
+    out.push_back(p.hi);
+  }
+  return out;
+}
+
+inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
+{
+  if (in.size() < 6) return false;
+  const size_t n = size_t(in[5]);
+  if (in.size() != 6 + 5 * n) return false;
+  law = PairLaw();
+  law.four_parameter = in[0] != 0.0;
+  law.K = in[1];
+  law.De = in[2];
+  law.Z = in[3];
+  law.Dv = in[4];
+  for (size_t m = 0; m < n; ++m) {
+    const double *q = &in[6 + 5 * m];
+    law.pieces.push_back({q[0] == 0.0 ? PieceKind::Elastic : PieceKind::Viscous, q[1], q[2], q[3], q[4]});
+  }
+  return true;
+}
+
+/* ---------------------------------------------------------------------------
+   The packed table the inner loops read: one small record per type pair, and
+   one flat array of pieces (elastic first, then viscous, per pair).
+   Four-parameter pairs keep their values in the record too, so a kernel that
+   knows every pair is four-parameter needs no loop over pieces.
+--------------------------------------------------------------------------- */
+
+struct PackedPiece {
+  double k, d0, lo, hi;
+};
+
+struct PackedPair {
+  double cutsq;
+  double coincident_sq;    // below this squared distance the direction comes from the IDs
+  double k, de, z, dv;     // four-parameter values (zero for piecewise pairs)
+  int first_elastic, n_elastic;
+  int first_viscous, n_viscous;
+};
+
+// Below this fraction of the cutoff, (x_i - x_j)/D is round-off; use the ID-based direction.
+constexpr double coincident_fraction = 1.0e-10;
+
+class PackedTable {
+ public:
+  int stride = 0;    // ntypes + 1, so types index from 1 as in LAMMPS
+  bool any_viscous = false;
+  bool all_four_parameter = true;
+  std::vector<PackedPair> pairs;
+  std::vector<PackedPiece> pieces;
+
+  // laws[i * (ntypes+1) + j] for 1 <= i, j <= ntypes.
+  void build(int ntypes, const std::vector<PairLaw> &laws)
+  {
+    stride = ntypes + 1;
+    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+    pieces.clear();
+    any_viscous = false;
+    all_four_parameter = true;
+    for (int i = 1; i <= ntypes; ++i)
+      for (int j = 1; j <= ntypes; ++j) {
+        const PairLaw &law = laws[size_t(i) * stride + j];
+        PackedPair &p = pairs[size_t(i) * stride + j];
+        const double cut = law.cutoff();
+        p.cutsq = cut * cut;
+        p.coincident_sq = p.cutsq * coincident_fraction * coincident_fraction;
+        if (law.four_parameter) {
+          p.k = law.De > 0.0 ? law.K : 0.0;
+          p.de = law.De;
+          p.z = law.Dv > 0.0 ? law.Z : 0.0;
+          p.dv = law.Dv;
+        } else {
+          all_four_parameter = false;
+        }
+        any_viscous = any_viscous || law.has_viscous();
+        for (int pass = 0; pass < 2; ++pass) {
+          const PieceKind kind = pass == 0 ? PieceKind::Elastic : PieceKind::Viscous;
+          int &first = pass == 0 ? p.first_elastic : p.first_viscous;
+          int &count = pass == 0 ? p.n_elastic : p.n_viscous;
+          first = int(pieces.size());
+          count = 0;
+          for (const Piece &q : law.pieces)
+            if (q.kind == kind) {
+              pieces.push_back({q.k, q.d0, q.lo, q.hi});
+              ++count;
+            }
+        }
+      }
+  }
+
+  const PackedPair &pair(int itype, int jtype) const { return pairs[size_t(itype) * stride + jtype]; }
+};
+
+// Evaluation.  PIECEWISE=false reads only the four-parameter record, which is
+// exact for four-parameter pairs; PIECEWISE=true walks the pieces and is exact
+// for every pair.
+
+template <bool PIECEWISE>
+inline double elastic_force(const PackedTable &t, const PackedPair &p, double r)
+{
+  if (!PIECEWISE) return r < p.de ? p.k * (r - p.de) : 0.0;
+  double f = 0.0;
+  const PackedPiece *q = t.pieces.data() + p.first_elastic;
+  for (int m = 0; m < p.n_elastic; ++m)
+    if (r >= q[m].lo && r < q[m].hi) f += q[m].k * (r - q[m].d0);
+  return f;
+}
+
+template <bool PIECEWISE>
+inline double viscous_force(const PackedTable &t, const PackedPair &p, double r, double rdot)
+{
+  if (!PIECEWISE) return r < p.dv ? p.z * rdot : 0.0;
+  double zsum = 0.0;
+  const PackedPiece *q = t.pieces.data() + p.first_viscous;
+  for (int m = 0; m < p.n_viscous; ++m)
+    if (r >= q[m].lo && r < q[m].hi) zsum += q[m].k;
+  return zsum * rdot;
+}
+
+// U(D) = -int_D^cut F_elastic: each piece contributes -K/2 [(hi-D0)^2 - (max(D,lo)-D0)^2] below hi.
+template <bool PIECEWISE>
+inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r)
+{
+  if (!PIECEWISE) return r < p.de ? 0.5 * p.k * (p.de - r) * (p.de - r) : 0.0;
+  double u = 0.0;
+  const PackedPiece *q = t.pieces.data() + p.first_elastic;
+  for (int m = 0; m < p.n_elastic; ++m) {
+    if (r >= q[m].hi) continue;
+    const double a = std::max(r, q[m].lo) - q[m].d0;
+    const double b = q[m].hi - q[m].d0;
+    u -= 0.5 * q[m].k * (b * b - a * a);
+  }
+  return u;
+}
+
+/* ---------------------------------------------------------------------------
+   Coincident particles.  When D is zero (or round-off), the pair direction is
+   taken from the two atom IDs alone: a unit vector e whose angles come from a
+   hash of (lower ID, higher ID), and n = +e for the atom with the higher ID,
+   -e for the other.  It depends on nothing but the IDs, so both atoms of the
+   pair, every rank, and any processor count agree on it, and n_ij = -n_ji keeps
+   the forces equal and opposite.  In 2d, e lies in the xy plane.
+--------------------------------------------------------------------------- */
+
+inline uint64_t mix_bits(uint64_t z)
+{
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+inline void coincident_direction(int64_t tag_i, int64_t tag_j, int dimension, double n[3])
+{
+  const uint64_t lo = uint64_t(std::min(tag_i, tag_j));
+  const uint64_t hi = uint64_t(std::max(tag_i, tag_j));
+  const uint64_t h1 = mix_bits(lo * 0x100000001b3ULL ^ mix_bits(hi));
+  const uint64_t h2 = mix_bits(h1);
+  const double two_pi = 6.283185307179586;
+  const double phi = two_pi * double(h1 >> 11) * (1.0 / 9007199254740992.0);
+  double cos_theta = 0.0;
+  if (dimension == 3) cos_theta = 2.0 * double(h2 >> 11) * (1.0 / 9007199254740992.0) - 1.0;
+  const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+  const double sign = tag_i > tag_j ? 1.0 : -1.0;
+  n[0] = sign * sin_theta * std::cos(phi);
+  n[1] = sign * sin_theta * std::sin(phi);
+  n[2] = sign * cos_theta;
+}
+
+}    // namespace MesoLuciani
+
+#endif

@@ -1,0 +1,83 @@
+/* ----------------------------------------------------------------------
+   MESO-LUCIANI: lammpsplugin_init and the one register-all function.
+------------------------------------------------------------------------- */
+
+#include "meso_luciani_plugin.h"
+
+#include "force.h"
+#include "lammps.h"
+#include "modify.h"
+#include "version.h"
+
+#include "pair_meso_visco_elastic.h"
+
+#include <string>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+Pair *create_pair_meso_visco_elastic(LAMMPS *lmp)
+{
+  return new PairMesoViscoElastic(lmp);
+}
+
+const char *const AUTHOR = "MESO-LUCIANI developers";
+
+// Mirrors the PLUGIN package's loader for the style kinds this package provides.
+void register_direct(lammpsplugin_t *plugin, void *ptr)
+{
+  auto lmp = static_cast<LAMMPS *>(ptr);
+  const std::string kind = plugin->style;
+  if (kind == "pair")
+    (*lmp->force->pair_map)[plugin->name] = (Force::PairCreator) plugin->creator.v1;
+  else if (kind == "bond")
+    (*lmp->force->bond_map)[plugin->name] = (Force::BondCreator) plugin->creator.v1;
+  else if (kind == "fix")
+    (*lmp->modify->fix_map)[plugin->name] = (Modify::FixCreator) plugin->creator.v2;
+  else if (kind == "compute")
+    (*lmp->modify->compute_map)[plugin->name] = (Modify::ComputeCreator) plugin->creator.v2;
+}
+
+std::string style_lines;
+
+void collect_line(lammpsplugin_t *plugin, void *)
+{
+  style_lines += std::string(plugin->style) + " " + plugin->name + ": " + plugin->info + "\n";
+}
+
+}    // namespace
+
+extern "C" {
+
+void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, void *handle)
+{
+  lammpsplugin_t plugin;
+  plugin.version = LAMMPS_VERSION;
+  plugin.author = AUTHOR;
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "meso/visco-elastic";
+  plugin.info = "Luciani thresholded visco-elastic pair style";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_meso_visco_elastic;
+  (*regfunc)(&plugin, regfunc_arg);
+}
+
+void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  meso_luciani_register_all((lammpsplugin_regfunc) regfunc, lmp, handle);
+}
+
+void meso_luciani_register_styles(void *lmp)
+{
+  meso_luciani_register_all(&register_direct, lmp, nullptr);
+}
+
+const char *meso_luciani_style_list()
+{
+  style_lines.clear();
+  meso_luciani_register_all(&collect_line, nullptr, nullptr);
+  return style_lines.c_str();
+}
+}

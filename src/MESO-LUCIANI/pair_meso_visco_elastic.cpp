@@ -1,0 +1,413 @@
+/* ----------------------------------------------------------------------
+   MESO-LUCIANI: pair_style meso/visco-elastic.
+   The force law itself lives in meso_law.h; this file applies it to the
+   pairs of a LAMMPS half neighbour list.
+------------------------------------------------------------------------- */
+
+#include "pair_meso_visco_elastic.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+using namespace LAMMPS_NS;
+using MesoLuciani::PackedPair;
+using MesoLuciani::PairLaw;
+
+static const char *const STYLE = "pair_style meso/visco-elastic";
+
+PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
+    Pair(lmp), table_stale(true), K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr)
+{
+  writedata = 1;
+  reinitflag = 1;
+  single_enable = 1;
+  restartinfo = 1;
+}
+
+PairMesoViscoElastic::~PairMesoViscoElastic()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(K);
+    memory->destroy(Z);
+    memory->destroy(De);
+    memory->destroy(Dv);
+  }
+}
+
+void PairMesoViscoElastic::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(K, n + 1, n + 1, "pair:K");
+  memory->create(Z, n + 1, n + 1, "pair:Z");
+  memory->create(De, n + 1, n + 1, "pair:De");
+  memory->create(Dv, n + 1, n + 1, "pair:Dv");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) {
+      setflag[i][j] = 0;
+      cutsq[i][j] = 0.0;
+      K[i][j] = Z[i][j] = De[i][j] = Dv[i][j] = 0.0;
+    }
+  coeff_law.assign(size_t(n + 1) * (n + 1), PairLaw());
+  active_law.assign(size_t(n + 1) * (n + 1), PairLaw());
+  table_stale = true;
+}
+
+size_t PairMesoViscoElastic::index(int i, int j) const
+{
+  return size_t(i) * (atom->ntypes + 1) + j;
+}
+
+void PairMesoViscoElastic::settings(int narg, char **arg)
+{
+  if (narg != 0)
+    error->all(FLERR, "{} takes no arguments, got '{}'; coefficients go in pair_coeff", STYLE,
+               arg[0]);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J K De Z Dv
+   pair_coeff I J elastic K D0 Dlo Dhi [elastic ...] [viscous Z Dlo Dhi ...]
+------------------------------------------------------------------------- */
+
+void PairMesoViscoElastic::coeff(int narg, char **arg)
+{
+  if (narg < 3)
+    error->all(FLERR, "pair_coeff for meso/visco-elastic: expected 'I J K De Z Dv' or "
+                      "'I J elastic ...', got {} arguments", narg);
+  if (!allocated) allocate();
+
+  const int ntypes = atom->ntypes;
+  for (int a = 0; a < 2; a++) {
+    const std::string word = arg[a];
+    if (word.find('*') == std::string::npos) {
+      char *end = nullptr;
+      const long t = std::strtol(arg[a], &end, 10);
+      if (*end != '\0' || t < 1 || t > ntypes)
+        error->all(FLERR, "pair_coeff for meso/visco-elastic: atom type '{}' is not in 1-{}",
+                   word, ntypes);
+    }
+  }
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
+
+  std::vector<std::string> words(arg + 2, arg + narg);
+  PairLaw law;
+  MesoLuciani::parse_law(words, law, [&](const std::string &msg) {
+    error->all(FLERR, "pair_coeff {} {} meso/visco-elastic: {}", arg[0], arg[1], msg);
+  });
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      store_coeff(i, j, law);
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "pair_coeff for meso/visco-elastic: no type pair in range");
+}
+
+void PairMesoViscoElastic::store_coeff(int i, int j, const PairLaw &law)
+{
+  coeff_law[index(i, j)] = law;
+  coeff_law[index(j, i)] = law;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  K[i][j] = law.four_parameter ? law.K : nan;
+  De[i][j] = law.four_parameter ? law.De : nan;
+  Z[i][j] = law.four_parameter ? law.Z : nan;
+  Dv[i][j] = law.four_parameter ? law.Dv : nan;
+  setflag[i][j] = 1;
+  table_stale = true;
+}
+
+// The law in force for I <= J, from the four-parameter arrays that fix adapt may have
+// changed, from the stored pieces, or by mixing the I,I and J,J laws in force.
+PairLaw PairMesoViscoElastic::current_law(int i, int j)
+{
+  if (i > j) std::swap(i, j);
+  if (setflag[i][j]) {
+    const PairLaw &said = coeff_law[index(i, j)];
+    if (!said.four_parameter) {
+      if (!std::isnan(K[i][j]) || !std::isnan(Z[i][j]) || !std::isnan(De[i][j]) ||
+          !std::isnan(Dv[i][j]))
+        error->all(FLERR, "{}: fix adapt can ramp K, Z, De, Dv only of four-parameter pairs; "
+                          "pair {} {} uses the piecewise form", STYLE, i, j);
+      return said;
+    }
+    if (K[i][j] < 0.0 || Z[i][j] < 0.0 || De[i][j] < 0.0 || Dv[i][j] < 0.0 ||
+        (De[i][j] == 0.0 && Dv[i][j] == 0.0) || !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
+      error->all(FLERR, "{}: pair {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
+                        "with De or Dv > 0", STYLE, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+    return MesoLuciani::four_parameter_law(K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+  }
+  PairLaw mixed;
+  if (!MesoLuciani::mix(current_law(i, i), current_law(j, j), mixed))
+    error->all(FLERR, "{}: pair_coeff {} {} is not set and cannot be mixed, because {} uses the "
+                      "piecewise form; set it with pair_coeff {} {}", STYLE, i, j,
+               coeff_law[index(i, i)].four_parameter ? fmt::format("{} {}", j, j)
+                                                      : fmt::format("{} {}", i, i), i, j);
+  K[i][j] = mixed.K;
+  De[i][j] = mixed.De;
+  Z[i][j] = mixed.Z;
+  Dv[i][j] = mixed.Dv;
+  return mixed;
+}
+
+void PairMesoViscoElastic::init_style()
+{
+  if (!atom->tag_enable)
+    error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
+  neighbor->request(this, instance_me);
+  // init_one() runs after this, so ghost velocities are checked once the table is built.
+  table_stale = true;
+}
+
+double PairMesoViscoElastic::init_one(int i, int j)
+{
+  const PairLaw law = current_law(i, j);
+  active_law[index(i, j)] = law;
+  active_law[index(j, i)] = law;
+  K[j][i] = K[i][j];
+  Z[j][i] = Z[i][j];
+  De[j][i] = De[i][j];
+  Dv[j][i] = Dv[i][j];
+  table_stale = true;
+  return law.cutoff();
+}
+
+// fix adapt calls this each time it changes K, Z, De or Dv.  The cutoffs follow the new
+// thresholds, but the neighbour lists were sized for the cutoffs at the start of the run.
+void PairMesoViscoElastic::reinit()
+{
+  Pair::reinit();
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      const double cut = active_law[index(i, j)].cutoff();
+      if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
+        error->all(FLERR, "{}: fix adapt raised the cutoff of pair {} {} to {} beyond the {} the "
+                          "neighbour lists were built for; start the run with the largest "
+                          "thresholds", STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
+    }
+  refresh_table();
+}
+
+void PairMesoViscoElastic::refresh_table()
+{
+  table.build(atom->ntypes, active_law);
+  table_stale = false;
+  require_ghost_velocities();
+}
+
+void PairMesoViscoElastic::require_ghost_velocities()
+{
+  if (table.any_viscous && !comm->ghost_velocity)
+    error->all(FLERR, "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
+                      "'comm_modify vel yes' to the input", STYLE);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairMesoViscoElastic::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (table_stale) refresh_table();
+
+  // Each kernel carries only the terms this scene uses: no velocity reads without
+  // viscous pieces, no piece loop when every pair is four-parameter.
+  if (evflag) {
+    if (force->newton_pair) eval_dispatch<1, 1>();
+    else eval_dispatch<1, 0>();
+  } else {
+    if (force->newton_pair) eval_dispatch<0, 1>();
+    else eval_dispatch<0, 0>();
+  }
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <int EVFLAG, int NEWTON_PAIR> void PairMesoViscoElastic::eval_dispatch()
+{
+  if (table.any_viscous) {
+    if (table.all_four_parameter) eval<EVFLAG, NEWTON_PAIR, 1, 0>();
+    else eval<EVFLAG, NEWTON_PAIR, 1, 1>();
+  } else {
+    if (table.all_four_parameter) eval<EVFLAG, NEWTON_PAIR, 0, 0>();
+    else eval<EVFLAG, NEWTON_PAIR, 0, 1>();
+  }
+}
+
+template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE>
+void PairMesoViscoElastic::eval()
+{
+  const double *const *const x = atom->x;
+  const double *const *const v = atom->v;
+  double *const *const f = atom->f;
+  const int *const type = atom->type;
+  const tagint *const tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double *const special_lj = force->special_lj;
+  const int dimension = domain->dimension;
+  const int inum = list->inum;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int **const firstneigh = list->firstneigh;
+  const MesoLuciani::PackedTable &t = table;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const int itype = type[i];
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      int j = jlist[jj];
+      const double factor_lj = special_lj[sbmask(j)];
+      j &= NEIGHMASK;
+
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const PackedPair &p = t.pair(itype, type[j]);
+      if (rsq >= p.cutsq) continue;
+
+      const double r = std::sqrt(rsq);
+      double n[3];
+      if (rsq > p.coincident_sq) {
+        const double rinv = 1.0 / r;
+        n[0] = delx * rinv;
+        n[1] = dely * rinv;
+        n[2] = delz * rinv;
+      } else {
+        MesoLuciani::coincident_direction(tag[i], tag[j], dimension, n);
+      }
+
+      double fmag = MesoLuciani::elastic_force<PIECEWISE>(t, p, r);
+      if (VISCOUS) {
+        const double rdot =
+            (v[i][0] - v[j][0]) * n[0] + (v[i][1] - v[j][1]) * n[1] + (v[i][2] - v[j][2]) * n[2];
+        fmag += MesoLuciani::viscous_force<PIECEWISE>(t, p, r, rdot);
+      }
+      fmag *= factor_lj;
+
+      const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
+      fxi += fx;
+      fyi += fy;
+      fzi += fz;
+      if (NEWTON_PAIR || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+      }
+      if (EVFLAG) {
+        const double evdwl = eflag_either ? factor_lj * MesoLuciani::elastic_energy<PIECEWISE>(t, p, r) : 0.0;
+        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   The conservative part only, as pair dpd does: fforce is such that the force
+   on i is del * fforce.
+------------------------------------------------------------------------- */
+
+double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, double,
+                                    double factor_lj, double &fforce)
+{
+  if (table_stale) refresh_table();
+  const PackedPair &p = table.pair(itype, jtype);
+  fforce = 0.0;
+  if (rsq >= p.cutsq) return 0.0;
+  const double r = std::sqrt(rsq);
+  // At D = 0 the direction is undefined and del is zero, so no fforce can express the force.
+  if (rsq > p.coincident_sq) fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r) / r;
+  return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r);
+}
+
+void *PairMesoViscoElastic::extract(const char *name, int &dim)
+{
+  dim = 2;
+  if (strcmp(name, "K") == 0) return (void *) K;
+  if (strcmp(name, "Z") == 0) return (void *) Z;
+  if (strcmp(name, "De") == 0) return (void *) De;
+  if (strcmp(name, "Dv") == 0) return (void *) Dv;
+  return nullptr;
+}
+
+/* ----------------------------------------------------------------------
+   Restart files: rank 0 reads, everyone receives.
+------------------------------------------------------------------------- */
+
+void PairMesoViscoElastic::write_restart(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const std::vector<double> record = MesoLuciani::serialize_law(coeff_law[index(i, j)]);
+      const int size = int(record.size());
+      fwrite(&size, sizeof(int), 1, fp);
+      fwrite(record.data(), sizeof(double), record.size(), fp);
+    }
+}
+
+void PairMesoViscoElastic::read_restart(FILE *fp)
+{
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      int flag = 0;
+      if (me == 0) utils::sfread(FLERR, &flag, sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&flag, 1, MPI_INT, 0, world);
+      if (!flag) continue;
+      int size = 0;
+      if (me == 0) utils::sfread(FLERR, &size, sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&size, 1, MPI_INT, 0, world);
+      if (size < 6 || size > 1000000)
+        error->all(FLERR, "{}: restart file has a corrupt record for pair {} {}", STYLE, i, j);
+      std::vector<double> record(size);
+      if (me == 0) utils::sfread(FLERR, record.data(), sizeof(double), size, fp, nullptr, error);
+      MPI_Bcast(record.data(), size, MPI_DOUBLE, 0, world);
+      PairLaw law;
+      if (!MesoLuciani::deserialize_law(record, law))
+        error->all(FLERR, "{}: restart file has a corrupt record for pair {} {}", STYLE, i, j);
+      store_coeff(i, j, law);
+    }
+}
+
+// "Pair Coeffs" sections hold I,I only; the piecewise form fits there as well.
+void PairMesoViscoElastic::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(coeff_law[index(i, i)]));
+}
+
+void PairMesoViscoElastic::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      fmt::print(fp, "{} {} {}\n", i, j, MesoLuciani::format_law(active_law[index(i, j)]));
+}

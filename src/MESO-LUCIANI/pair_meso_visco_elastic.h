@@ -1,0 +1,66 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   MESO-LUCIANI: pair_style meso/visco-elastic, Luciani's thresholded
+   visco-elastic interaction (Graphicon 2000, sections 3.2 and 5).
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(meso/visco-elastic,PairMesoViscoElastic);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_MESO_VISCO_ELASTIC_H
+#define LMP_PAIR_MESO_VISCO_ELASTIC_H
+
+#include "meso_law.h"
+#include "pair.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairMesoViscoElastic : public Pair {
+ public:
+  PairMesoViscoElastic(class LAMMPS *);
+  ~PairMesoViscoElastic() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void reinit() override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void *extract(const char *, int &) override;
+
+ protected:
+  // What pair_coeff said, per type pair (i <= j; mirrored).
+  std::vector<MesoLuciani::PairLaw> coeff_law;
+  // What is in force after mixing and fix adapt; the packed table is built from it.
+  std::vector<MesoLuciani::PairLaw> active_law;
+  MesoLuciani::PackedTable table;
+  bool table_stale;
+
+  // Four-parameter values per type pair, exposed through extract() so that
+  // fix adapt can ramp them.  NaN marks a piecewise pair, which adapt cannot ramp.
+  double **K, **Z, **De, **Dv;
+
+  void allocate();
+  size_t index(int i, int j) const;
+  MesoLuciani::PairLaw current_law(int i, int j);
+  void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
+  void refresh_table();
+  void require_ghost_velocities();
+
+  template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE> void eval();
+  template <int EVFLAG, int NEWTON_PAIR> void eval_dispatch();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

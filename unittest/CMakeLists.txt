@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+
+add_executable(test_meso_law cpp/test_meso_law.cpp)
+target_include_directories(test_meso_law PRIVATE ${PKG})
+target_link_libraries(test_meso_law PRIVATE GTest::gtest_main)
+target_compile_definitions(test_meso_law PRIVATE
+                           LJ_EXAMPLE="${CMAKE_SOURCE_DIR}/examples/lj-linearised/in.lj-linearised")
+gtest_discover_tests(test_meso_law)
+
+add_executable(test_plugin_init cpp/test_plugin_init.cpp)
+target_include_directories(test_plugin_init PRIVATE ${LAMMPS_SOURCE_DIR})
+target_compile_definitions(test_plugin_init PRIVATE ${LAMMPS_DEFINES} OMPI_SKIP_MPICXX)
+target_link_libraries(test_plugin_init PRIVATE GTest::gtest ${LAMMPS_LIBRARY} MPI::MPI_CXX
+                                               ${CMAKE_DL_LIBS})
+target_compile_definitions(test_plugin_init PRIVATE
+                           PLUGIN_PATH="$<TARGET_FILE:mesolucianiplugin>")
+add_dependencies(test_plugin_init mesolucianiplugin)
+gtest_discover_tests(test_plugin_init)
+
+# The LAMMPS-level tests use Debian's python3-lammps, which works only with /usr/bin/python3.
+find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME pytest
+         COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(pytest PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  TIMEOUT 1500)

@@ -1,0 +1,315 @@
+// The force law alone, without LAMMPS: every expectation is an analytic value or an
+// independent numerical computation (quadrature, finite differences).
+
+#include "meso_law.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+using namespace MesoLuciani;
+
+namespace {
+
+struct Evaluated {
+  PackedTable table;
+  const PackedPair &pair() const { return table.pair(1, 1); }
+  double force(double r, double rdot = 0.0) const
+  {
+    return elastic_force<true>(table, pair(), r) + viscous_force<true>(table, pair(), r, rdot);
+  }
+  double energy(double r) const { return elastic_energy<true>(table, pair(), r); }
+  double fast_force(double r, double rdot = 0.0) const
+  {
+    return elastic_force<false>(table, pair(), r) + viscous_force<false>(table, pair(), r, rdot);
+  }
+  double fast_energy(double r) const { return elastic_energy<false>(table, pair(), r); }
+};
+
+Evaluated evaluate(const PairLaw &law)
+{
+  Evaluated e;
+  e.table.build(1, {PairLaw(), PairLaw(), PairLaw(), law});
+  return e;
+}
+
+PairLaw parse_or_throw(const std::vector<std::string> &args)
+{
+  PairLaw law;
+  parse_law(args, law, [](const std::string &msg) { throw std::runtime_error(msg); });
+  return law;
+}
+
+std::string parse_error(const std::vector<std::string> &args)
+{
+  PairLaw law;
+  std::string seen;
+  const bool ok = parse_law(args, law, [&](const std::string &msg) { seen = msg; });
+  EXPECT_FALSE(ok);
+  return seen;
+}
+
+// Simpson's rule for -int_D^cut F_elastic(s) ds, split at every piece boundary so the
+// integrand is smooth on each panel.
+double quadrature_energy(const PairLaw &law, double D)
+{
+  std::vector<double> edges = {D, law.cutoff()};
+  for (const Piece &p : law.pieces) edges.insert(edges.end(), {p.lo, p.hi});
+  std::sort(edges.begin(), edges.end());
+  double u = 0.0;
+  for (size_t m = 0; m + 1 < edges.size(); ++m) {
+    const double a = std::max(edges[m], D), b = edges[m + 1];
+    if (b <= a) continue;
+    auto F = [&](double s) {
+      double f = 0.0;
+      for (const Piece &p : law.pieces)
+        if (p.kind == PieceKind::Elastic && s >= p.lo && s < p.hi) f += p.k * (s - p.d0);
+      return f;
+    };
+    const int n = 64;
+    const double h = (b - a) / n;
+    double sum = 0.0;
+    // Sample strictly inside the panel: the integrand is linear there, Simpson is exact.
+    for (int k = 0; k <= n; ++k) {
+      const double s = a + k * h;
+      const double inside = std::min(std::max(s, a + 1e-13), b - 1e-13);
+      const double w = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
+      sum += w * F(inside);
+    }
+    u -= sum * h / 3.0;
+  }
+  return u;
+}
+
+}    // namespace
+
+TEST(Pieces, SumOfOverlappingPieces)
+{
+  const PairLaw law = parse_or_throw({"elastic", "3", "1.0", "0", "2", "elastic", "-2", "2.5", "1",
+                                      "3", "viscous", "0.5", "0", "1.5", "viscous", "0.25", "1",
+                                      "2.5"});
+  const auto e = evaluate(law);
+  // D = 1.2: both elastic pieces and both viscous pieces act.
+  EXPECT_DOUBLE_EQ(e.force(1.2, 0.4), 3 * (1.2 - 1.0) + -2 * (1.2 - 2.5) + (0.5 + 0.25) * 0.4);
+  // D = 0.5: only the first elastic and the first viscous piece.
+  EXPECT_DOUBLE_EQ(e.force(0.5, -1.0), 3 * (0.5 - 1.0) + 0.5 * -1.0);
+  // D = 2.7: only the second elastic piece.
+  EXPECT_DOUBLE_EQ(e.force(2.7, 5.0), -2 * (2.7 - 2.5));
+  EXPECT_DOUBLE_EQ(law.cutoff(), 3.0);
+  EXPECT_DOUBLE_EQ(e.force(3.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(e.force(4.0, 1.0), 0.0);
+}
+
+TEST(Pieces, LowerBoundIncludedUpperBoundExcluded)
+{
+  const auto e = evaluate(parse_or_throw({"elastic", "4", "0", "1", "2", "viscous", "2", "1", "2"}));
+  EXPECT_DOUBLE_EQ(e.force(1.0, 1.0), 4 * 1.0 + 2 * 1.0);
+  EXPECT_DOUBLE_EQ(e.force(std::nextafter(1.0, 0.0), 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(e.force(std::nextafter(2.0, 0.0), 0.0), 4 * std::nextafter(2.0, 0.0));
+  EXPECT_DOUBLE_EQ(e.force(2.0, 1.0), 0.0);
+}
+
+TEST(Energy, MatchesQuadratureAndFiniteDifferences)
+{
+  const PairLaw law = parse_or_throw({"elastic", "3", "1.0", "0", "2", "elastic", "-2", "2.5", "1",
+                                      "3", "elastic", "7", "0.2", "0.1", "0.6"});
+  const auto e = evaluate(law);
+  EXPECT_DOUBLE_EQ(e.energy(3.0), 0.0);
+  EXPECT_DOUBLE_EQ(e.energy(3.5), 0.0);
+  const double h = 1e-6;
+  for (double D = 0.0; D < 3.0; D += 0.0371) {
+    EXPECT_NEAR(e.energy(D), quadrature_energy(law, D), 1e-9) << "D=" << D;
+    if (D > h) {    // away from piece boundaries, F = dU/dD
+      bool near_edge = false;
+      for (const Piece &p : law.pieces)
+        near_edge = near_edge || std::fabs(D - p.lo) < 2 * h || std::fabs(D - p.hi) < 2 * h;
+      if (!near_edge)
+        EXPECT_NEAR(e.force(D), (e.energy(D + h) - e.energy(D - h)) / (2 * h), 1e-6) << "D=" << D;
+    }
+  }
+}
+
+TEST(Presets, FourParameterFormIsElasticPlusViscousPiece)
+{
+  const PairLaw law = parse_or_throw({"5", "1.2", "0.7", "1.6"});
+  ASSERT_TRUE(law.four_parameter);
+  ASSERT_EQ(law.pieces.size(), 2u);
+  EXPECT_EQ(law.pieces[0].kind, PieceKind::Elastic);
+  EXPECT_DOUBLE_EQ(law.pieces[0].k, 5);
+  EXPECT_DOUBLE_EQ(law.pieces[0].d0, 1.2);
+  EXPECT_DOUBLE_EQ(law.pieces[0].lo, 0);
+  EXPECT_DOUBLE_EQ(law.pieces[0].hi, 1.2);
+  EXPECT_EQ(law.pieces[1].kind, PieceKind::Viscous);
+  EXPECT_DOUBLE_EQ(law.pieces[1].k, 0.7);
+  EXPECT_DOUBLE_EQ(law.pieces[1].lo, 0);
+  EXPECT_DOUBLE_EQ(law.pieces[1].hi, 1.6);
+  EXPECT_DOUBLE_EQ(law.cutoff(), 1.6);
+}
+
+// For each profile of Figure 3: the force at sample distances from the paper's formula,
+// and the fast four-parameter kernel agreeing with the general piece walk.
+TEST(Presets, ProfilesIP1toIP5)
+{
+  struct Case {
+    const char *name;
+    double K, De, Z, Dv;
+  };
+  const Case cases[] = {{"IP1", 10, 1, 0, 0},  {"IP2", 0, 1, 2, 1},   {"IP3", 10, 1, 2, 1},
+                        {"IP4", 1, 2, 5, 1},   {"IP5", 10, 1, 2, 2},  {"IP5 Rs=4", 10, 1, 2, 4},
+                        {"IP5 Rs=6", 10, 1, 2, 6}};
+  for (const Case &c : cases) {
+    const auto e = evaluate(four_parameter_law(c.K, c.De, c.Z, c.Dv));
+    for (double D = 0.0; D < 7.0; D += 0.05)
+      for (double rdot : {-1.5, 0.0, 0.8}) {
+        double expected = 0.0;
+        if (D < c.De) expected += c.K * (D - c.De);
+        if (D < c.Dv) expected += c.Z * rdot;
+        EXPECT_DOUBLE_EQ(e.force(D, rdot), expected) << c.name << " D=" << D;
+        EXPECT_DOUBLE_EQ(e.fast_force(D, rdot), expected) << c.name << " D=" << D;
+      }
+    for (double D = 0.0; D < 7.0; D += 0.05) {
+      const double expected = D < c.De ? 0.5 * c.K * (c.De - D) * (c.De - D) : 0.0;
+      EXPECT_NEAR(e.energy(D), expected, 1e-12) << c.name;
+      EXPECT_NEAR(e.fast_energy(D), expected, 1e-12) << c.name;
+    }
+  }
+  EXPECT_FALSE(ip1(10, 1).has_viscous());
+  EXPECT_TRUE(ip2(1, 1).has_viscous());
+  EXPECT_DOUBLE_EQ(ip3(10, 2, 1.5).cutoff(), 1.5);
+}
+
+TEST(LinearisedLJ, ShippedExampleHasTheShapeOfFigure1b)
+{
+  std::ifstream in(LJ_EXAMPLE);
+  ASSERT_TRUE(in.good()) << LJ_EXAMPLE;
+  std::string line;
+  std::vector<std::string> args;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string w, i, j;
+    words >> w;
+    if (w != "pair_coeff") continue;
+    words >> i >> j;
+    while (words >> w && w[0] != '#') args.push_back(w);
+    break;
+  }
+  ASSERT_FALSE(args.empty()) << "no pair_coeff line in the example";
+  const PairLaw law = parse_or_throw(args);
+  ASSERT_FALSE(law.four_parameter);
+  const auto e = evaluate(law);
+  const double D0 = 1.0, cut = law.cutoff();
+  EXPECT_DOUBLE_EQ(cut, 2.0);
+  // Repulsive (F < 0 pushes i away from j) below D0, attractive above, zero from the cutoff.
+  for (double D = 0.0; D < D0 - 1e-9; D += 0.01) EXPECT_LT(e.force(D), 0.0) << D;
+  for (double D = D0 + 0.01; D < cut - 1e-9; D += 0.01) EXPECT_GT(e.force(D), 0.0) << D;
+  EXPECT_DOUBLE_EQ(e.force(cut), 0.0);
+  EXPECT_DOUBLE_EQ(e.energy(cut), 0.0);
+  // Continuous at the joint of the rising and falling branches, and at the cutoff.
+  EXPECT_NEAR(e.force(std::nextafter(1.5, 0.0)), e.force(1.5), 1e-12);
+  EXPECT_NEAR(e.force(std::nextafter(cut, 0.0)), 0.0, 1e-12);
+  // A well: the energy minimum is at D0 and is negative.
+  EXPECT_LT(e.energy(D0), 0.0);
+  for (double D = 0.0; D < cut; D += 0.01) EXPECT_GE(e.energy(D), e.energy(D0) - 1e-12);
+  // The falling branch needs a negative slope, which only the piecewise form allows.
+  bool has_negative_slope = false;
+  for (const Piece &p : law.pieces) has_negative_slope = has_negative_slope || p.k < 0.0;
+  EXPECT_TRUE(has_negative_slope);
+}
+
+TEST(Mixing, GeometricStiffnessArithmeticThresholds)
+{
+  PairLaw mixed;
+  ASSERT_TRUE(mix(four_parameter_law(4, 1, 9, 2), four_parameter_law(16, 3, 1, 4), mixed));
+  EXPECT_DOUBLE_EQ(mixed.K, 8);
+  EXPECT_DOUBLE_EQ(mixed.Z, 3);
+  EXPECT_DOUBLE_EQ(mixed.De, 2);
+  EXPECT_DOUBLE_EQ(mixed.Dv, 3);
+  EXPECT_DOUBLE_EQ(mixed.cutoff(), 3);
+  const PairLaw piecewise = parse_or_throw({"elastic", "1", "1", "0", "1"});
+  EXPECT_FALSE(mix(piecewise, four_parameter_law(1, 1, 1, 1), mixed));
+  EXPECT_FALSE(mix(four_parameter_law(1, 1, 1, 1), piecewise, mixed));
+}
+
+TEST(Parsing, BadInputNamesTheProblem)
+{
+  EXPECT_NE(parse_error({"1", "2", "3"}).find("exactly 4"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "2", "3", "4", "5"}).find("exactly 4"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "x", "3", "4"}).find("De, got 'x'"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "1", "3", "nan"}).find("Dv"), std::string::npos);
+  EXPECT_NE(parse_error({"-1", "1", "0", "1"}).find("K must be >= 0"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "1", "-0.5", "1"}).find("Z must be >= 0"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "-1", "0", "1"}).find("De must be >= 0"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "1", "0", "-1"}).find("Dv must be >= 0"), std::string::npos);
+  EXPECT_NE(parse_error({"1", "0", "0", "0"}).find("De or Dv"), std::string::npos);
+  EXPECT_NE(parse_error({"viscous", "-1", "0", "1"}).find("Z must be >= 0"), std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "1", "1", "-1", "1"}).find("Dlo must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "1", "1", "1", "1"}).find("Dlo < Dhi"), std::string::npos);
+  EXPECT_NE(parse_error({"viscous", "1", "2", "1"}).find("Dlo < Dhi"), std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "1", "1", "0"}).find("missing value for elastic Dhi"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "1", "1", "0", "2", "plastic", "1"}).find("unknown keyword 'plastic'"),
+            std::string::npos);
+  EXPECT_NE(parse_error({}).find("expected"), std::string::npos);
+  // A negative slope is legal in a piecewise elastic piece.
+  EXPECT_NO_THROW(parse_or_throw({"elastic", "-3", "2", "1", "2"}));
+}
+
+TEST(RoundTrip, FormatAndSerializeRebuildTheLaw)
+{
+  for (const PairLaw &law :
+       {four_parameter_law(1.0 / 3.0, 0.1, 2.0 / 7.0, 0.3),
+        parse_or_throw({"elastic", "10", "1", "0", "1.5", "elastic", "-10", "2", "1.5", "2",
+                        "viscous", "0.123456789012345", "0", "1.5"})}) {
+    std::istringstream words(format_law(law));
+    std::vector<std::string> args;
+    for (std::string w; words >> w;) args.push_back(w);
+    for (const PairLaw &back : {parse_or_throw(args), [&] {
+                                  PairLaw d;
+                                  EXPECT_TRUE(deserialize_law(serialize_law(law), d));
+                                  return d;
+                                }()}) {
+      EXPECT_EQ(back.four_parameter, law.four_parameter);
+      EXPECT_EQ(back.K, law.K);
+      EXPECT_EQ(back.Z, law.Z);
+      ASSERT_EQ(back.pieces.size(), law.pieces.size());
+      for (size_t m = 0; m < law.pieces.size(); ++m) {
+        EXPECT_EQ(back.pieces[m].kind, law.pieces[m].kind);
+        EXPECT_EQ(back.pieces[m].k, law.pieces[m].k);
+        EXPECT_EQ(back.pieces[m].lo, law.pieces[m].lo);
+        EXPECT_EQ(back.pieces[m].hi, law.pieces[m].hi);
+        if (law.pieces[m].kind == PieceKind::Elastic) EXPECT_EQ(back.pieces[m].d0, law.pieces[m].d0);
+      }
+    }
+  }
+  PairLaw d;
+  EXPECT_FALSE(deserialize_law({1, 2, 3}, d));
+  EXPECT_FALSE(deserialize_law({0, 0, 0, 0, 0, 2, 0, 1, 1, 0, 1}, d));
+}
+
+TEST(Coincident, DirectionIsUnitAntisymmetricAndDeterministic)
+{
+  for (int64_t a : {1, 2, 17, 1000003})
+    for (int64_t b : {3, 5, 99, 123456789}) {
+      if (a == b) continue;
+      for (int dim : {2, 3}) {
+        double nab[3], nba[3], again[3];
+        coincident_direction(a, b, dim, nab);
+        coincident_direction(b, a, dim, nba);
+        coincident_direction(a, b, dim, again);
+        EXPECT_NEAR(nab[0] * nab[0] + nab[1] * nab[1] + nab[2] * nab[2], 1.0, 1e-14);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_EQ(nab[k], -nba[k]);
+          EXPECT_EQ(nab[k], again[k]);
+        }
+        if (dim == 2) EXPECT_EQ(nab[2], 0.0);
+      }
+    }
+  // Different pairs get different directions, so coincident clusters do not line up.
+  double n12[3], n13[3];
+  coincident_direction(1, 2, 3, n12);
+  coincident_direction(1, 3, 3, n13);
+  EXPECT_GT(std::fabs(n12[0] - n13[0]) + std::fabs(n12[1] - n13[1]), 1e-3);
+}

@@ -1,0 +1,125 @@
+"""Shared helpers for the LAMMPS-level tests.
+
+Each test opens its own lammps() instance (closed afterwards).  Anything that can end the
+process (a LAMMPS ERROR: Debian's LAMMPS has no C++ exceptions) or needs MPI ranks runs
+build/lmp-meso in a subprocess instead.
+"""
+
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+from lammps import lammps, LMP_STYLE_GLOBAL, LMP_STYLE_ATOM, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR
+
+import meso_luciani
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+LMP_MESO = BUILD / "lmp-meso"
+MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def open_lammps():
+    lmp = lammps(cmdargs=["-log", "none", "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"), "-nocite"])
+    meso_luciani.load(lmp)
+    return lmp
+
+
+@pytest.fixture
+def lmp():
+    instance = open_lammps()
+    yield instance
+    instance.close()
+
+
+def gathered(lmp, name, count=3):
+    """A per-atom quantity ordered by atom ID, as a numpy array."""
+    natoms = lmp.get_natoms()
+    data = lmp.gather_atoms(name, 0 if name in ("type", "id", "mask") else 1, count)
+    return np.array(data[: natoms * count], dtype=float).reshape(natoms, count)
+
+
+def compute_scalar(lmp, compute_id):
+    return lmp.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
+
+
+def compute_vector(lmp, compute_id, n):
+    vec = lmp.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)
+    return np.array([vec[k] for k in range(n)])
+
+
+def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600):
+    """Run an input script with build/lmp-meso (under mpirun for nprocs > 1)."""
+    workdir = pathlib.Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.test").write_text(script)
+    cmd = [str(LMP_MESO), "-in", "in.test", "-log", "log.lammps", "-nocite", *args]
+    if nprocs > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs), *cmd]
+    return subprocess.run(cmd, cwd=workdir, env=MPI_ENV, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def read_dump(path):
+    """{timestep: array of rows sorted by id} from a 'dump custom' text file."""
+    frames, lines = {}, pathlib.Path(path).read_text().splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step = int(lines[k + 1])
+            n = int(lines[k + 3])
+            rows = np.array([[float(w) for w in line.split()] for line in lines[k + 9:k + 9 + n]])
+            frames[step] = rows[np.argsort(rows[:, 0])]
+            k += 9 + n
+        else:
+            k += 1
+    return frames
+
+
+# ---------------------------------------------------------------------------
+# The force law, written again independently of meso_law.h from the issue's text.
+# pieces: list of ("elastic", K, D0, lo, hi) and ("viscous", Z, lo, hi).
+
+def four_parameter(K, De, Z, Dv):
+    pieces = []
+    if De > 0:
+        pieces.append(("elastic", K, De, 0.0, De))
+    if Dv > 0:
+        pieces.append(("viscous", Z, 0.0, Dv))
+    return pieces
+
+
+def reference_force(pieces, D, Ddot=0.0):
+    F = 0.0
+    for p in pieces:
+        if p[0] == "elastic":
+            _, K, D0, lo, hi = p
+            if lo <= D < hi:
+                F += K * (D - D0)
+        else:
+            _, Z, lo, hi = p
+            if lo <= D < hi:
+                F += Z * Ddot
+    return F
+
+
+def reference_energy(pieces, D):
+    U = 0.0
+    for p in pieces:
+        if p[0] != "elastic":
+            continue
+        _, K, D0, lo, hi = p
+        a = max(D, lo)
+        if a < hi:
+            U -= K * ((hi - D0) ** 2 - (a - D0) ** 2) / 2
+    return U
+
+
+def coeff_args(pieces):
+    words = []
+    for p in pieces:
+        words += [p[0]] + [repr(float(v)) for v in p[1:]]
+    return " ".join(words)

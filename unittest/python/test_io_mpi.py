@@ -1,0 +1,120 @@
+"""Restart and data-file round trips, and 1 rank against 2 ranks."""
+
+import numpy as np
+import pytest
+
+from conftest import gathered, open_lammps, read_dump, run_lmp_meso
+
+# Three types: 1 and 2 four-parameter (their 1-2 pair is mixed), 3 piecewise (set explicitly).
+COEFFS = """
+pair_style meso/visco-elastic
+pair_coeff 1 1 40 1.0 2.0 1.3
+pair_coeff 2 2 20 1.2 0.5 1.2
+pair_coeff 3 3 elastic 10 1.0 0 1.5 elastic -10 2.0 1.5 2.0 viscous 0.5 0 1.5
+pair_coeff 1 3 elastic 30 1.1 0 1.1 viscous 1.0 0 1.4
+pair_coeff 2 3 25 1.1 1.0 1.1
+"""
+
+
+def placed_atoms(natoms, seed, size):
+    """create_atoms lines with positions fixed here, so atom IDs do not depend on the rank count."""
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(0, size, (natoms, 3))
+    return "\n".join(f"create_atoms {1 + k % 3} single {p[0]!r} {p[1]!r} {p[2]!r} units box"
+                     for k, p in enumerate(x))
+
+
+def box_script(natoms=240, seed=3, size=7.0, coincident=False):
+    return f"""
+units lj
+atom_style atomic
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block 0 {size} 0 {size} 0 {size}
+create_box 3 box
+{placed_atoms(natoms, seed, size)}
+{"create_atoms 1 single 3.51 3.49 3.5 units box" if coincident else ""}
+{"create_atoms 2 single 3.51 3.49 3.5 units box" if coincident else ""}
+mass * 1.0
+velocity all create 1.0 {seed} loop geom
+{COEFFS}
+neigh_modify delay 0 every 1 check yes
+fix move all nve
+timestep 0.002
+"""
+
+
+def test_restart_continues_the_same_trajectory(tmp_path):
+    lmp = open_lammps()
+    lmp.commands_string(box_script())
+    lmp.command("run 100")
+    lmp.command(f"write_restart {tmp_path}/state.restart")
+    lmp.command("run 100")
+    reference = gathered(lmp, "x")
+    lmp.close()
+
+    lmp = open_lammps()
+    # No pair_style, pair_coeff or comm_modify: all of it must come from the restart file.
+    lmp.command(f"read_restart {tmp_path}/state.restart")
+    lmp.commands_string("neigh_modify delay 0 every 1 check yes\nfix move all nve\nrun 100")
+    continued = gathered(lmp, "x")
+    assert lmp.extract_global("ntimestep") == 200
+    lmp.close()
+    np.testing.assert_allclose(continued, reference, atol=1e-9)
+
+
+@pytest.mark.parametrize("pairflag", ["pair ij", "pair ii"])
+def test_data_file_coefficients_read_back(tmp_path, pairflag):
+    lmp = open_lammps()
+    script = box_script()
+    if pairflag == "pair ii":    # "Pair Coeffs" hold I,I only: every I,J must come from mixing
+        script = script.replace("pair_coeff 1 3 elastic 30 1.1 0 1.1 viscous 1.0 0 1.4", "")
+        script = script.replace("pair_coeff 2 3 25 1.1 1.0 1.1", "")
+        script = script.replace("pair_coeff 3 3 elastic", "pair_coeff 3 3 15 0.9 0.3 1.4 #")
+    lmp.commands_string(script)
+    lmp.command("run 0")
+    f_before = gathered(lmp, "f")
+    lmp.command(f"write_data {tmp_path}/state.data {pairflag}")
+    lmp.close()
+
+    text = (tmp_path / "state.data").read_text()
+    assert ("PairIJ Coeffs" in text) == (pairflag == "pair ij")
+    lmp = open_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style atomic
+        atom_modify map array
+        comm_modify vel yes
+        pair_style meso/visco-elastic
+        read_data {tmp_path}/state.data
+        run 0
+        """)
+    f_after = gathered(lmp, "f")
+    lmp.close()
+    assert np.abs(f_before).max() > 1.0
+    np.testing.assert_allclose(f_after, f_before, atol=1e-12)
+
+
+def dumped_run(tmp_path, nprocs, steps=300):
+    script = box_script(natoms=450, size=9.0, coincident=True) + f"""
+dump forces all custom {steps} dump.lammpstrj id x y z fx fy fz
+dump_modify forces format float %.17g
+run {steps}
+"""
+    result = run_lmp_meso(script, tmp_path / f"np{nprocs}", nprocs=nprocs)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    log = (tmp_path / f"np{nprocs}" / "log.lammps").read_text()
+    assert f"on {nprocs} procs" in log or f"{nprocs} by" in log
+    return read_dump(tmp_path / f"np{nprocs}" / "dump.lammpstrj")
+
+
+def test_two_ranks_match_one_rank(tmp_path):
+    one = dumped_run(tmp_path, 1)
+    two = dumped_run(tmp_path, 2)
+    # Step 0: identical configuration, forces equal to round-off (the sum order differs).
+    np.testing.assert_allclose(two[0][:, 4:7], one[0][:, 4:7], atol=1e-10)
+    assert np.abs(one[0][:, 4:7]).max() > 1.0
+    # A few hundred steps later the trajectories still agree within round-off growth.
+    np.testing.assert_allclose(two[300][:, 1:4], one[300][:, 1:4], atol=1e-7)
+    assert np.isfinite(one[300]).all()
