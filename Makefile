@@ -7,7 +7,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test clean format
+.PHONY: all setup configure build demo test figures clean format
 
 all: build
 
@@ -26,8 +26,14 @@ build: configure
 
 demo: build
 	@mkdir -p $(BUILD)/demo
-	cd $(BUILD)/demo && ../lmp-meso -in ../../examples/demo/in.demo -log log.lammps -screen none
+	cd $(BUILD)/demo && $(abspath $(BUILD))/lmp-meso -in $(CURDIR)/examples/demo/in.demo -log log.lammps -screen none
+	@grep -A1 '^ *Step' $(BUILD)/demo/log.lammps | head -n 2; tail -n 1 $(BUILD)/demo/log.lammps
 	@echo "demo: wrote $(BUILD)/demo/pile.png and $(BUILD)/demo/log.lammps"
+
+# The figures the docs show; each is made by the code it documents.
+figures: build demo
+	PYTHONPATH=python /usr/bin/python3 doc/figures/force_law.py doc/figures/force_law.png
+	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure

@@ -24,3 +24,10 @@ add_test(NAME pytest
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
   TIMEOUT 1500)
+
+# The doc figure is made by the pair style itself; keep the script working.
+add_test(NAME doc_force_law_figure
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/doc/figures/force_law.py
+                 ${CMAKE_BINARY_DIR}/doc/force_law.png)
+set_tests_properties(doc_force_law_figure PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")

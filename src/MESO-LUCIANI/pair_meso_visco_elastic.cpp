@@ -174,7 +174,6 @@ void PairMesoViscoElastic::init_style()
   if (!atom->tag_enable)
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
   neighbor->request(this, instance_me);
-  // init_one() runs after this, so ghost velocities are checked once the table is built.
   table_stale = true;
 }
 
@@ -212,7 +211,6 @@ void PairMesoViscoElastic::refresh_table()
 {
   table.build(atom->ntypes, active_law);
   table_stale = false;
-  require_ghost_velocities();
 }
 
 void PairMesoViscoElastic::require_ghost_velocities()
@@ -228,6 +226,8 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (table_stale) refresh_table();
+  // Checked here rather than in init_style(): pair_write and single() need no velocities.
+  require_ghost_velocities();
 
   // Each kernel carries only the terms this scene uses: no velocity reads without
   // viscous pieces, no piece loop when every pair is four-parameter.
