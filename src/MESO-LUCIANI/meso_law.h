@@ -31,8 +31,8 @@ enum class PieceKind : int { Elastic = 0, Viscous = 1 };
 // One linear piece acting while lo <= D < hi.  For a viscous piece d0 is unused.
 struct Piece {
   PieceKind kind;
-  double k;    // K (force per length) or Z (force per velocity)
-  double d0;   // rest length of an elastic piece
+  double k;  // K (force per length) or Z (force per velocity)
+  double d0; // rest length of an elastic piece
   double lo, hi;
 };
 
@@ -74,9 +74,18 @@ inline PairLaw four_parameter_law(double K, double De, double Z, double Dv)
 }
 
 // The paper's profiles (Figure 3), as four-parameter laws.
-inline PairLaw ip1(double K, double De) { return four_parameter_law(K, De, 0.0, 0.0); }
-inline PairLaw ip2(double Z, double Dv) { return four_parameter_law(0.0, Dv, Z, Dv); }
-inline PairLaw ip3(double K, double Z, double D) { return four_parameter_law(K, D, Z, D); }
+inline PairLaw ip1(double K, double De)
+{
+  return four_parameter_law(K, De, 0.0, 0.0);
+}
+inline PairLaw ip2(double Z, double Dv)
+{
+  return four_parameter_law(0.0, Dv, Z, Dv);
+}
+inline PairLaw ip3(double K, double Z, double D)
+{
+  return four_parameter_law(K, D, Z, D);
+}
 
 // Stiffnesses mix geometrically, thresholds (apparent sizes) arithmetically.
 // Returns false when either side is not a four-parameter law.
@@ -129,7 +138,8 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
       return false;
     if (K < 0.0) return fail("K must be >= 0 in the four-parameter form, got " + args[0]);
     if (De < 0.0) return fail("threshold De must be >= 0, got " + args[1]);
-    if (Z < 0.0) return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
+    if (Z < 0.0)
+      return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
     if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + args[3]);
     if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
     law = four_parameter_law(K, De, Z, Dv);
@@ -225,7 +235,8 @@ inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
   law.Dv = in[4];
   for (size_t m = 0; m < n; ++m) {
     const double *q = &in[6 + 5 * m];
-    law.pieces.push_back({q[0] == 0.0 ? PieceKind::Elastic : PieceKind::Viscous, q[1], q[2], q[3], q[4]});
+    law.pieces.push_back(
+        {q[0] == 0.0 ? PieceKind::Elastic : PieceKind::Viscous, q[1], q[2], q[3], q[4]});
   }
   return true;
 }
@@ -243,8 +254,8 @@ struct PackedPiece {
 
 struct PackedPair {
   double cutsq;
-  double coincident_sq;    // below this squared distance the direction comes from the IDs
-  double k, de, z, dv;     // four-parameter values (zero for piecewise pairs)
+  double coincident_sq; // below this squared distance the direction comes from the IDs
+  double k, de, z, dv;  // four-parameter values (zero for piecewise pairs)
   int first_elastic, n_elastic;
   int first_viscous, n_viscous;
 };
@@ -254,7 +265,7 @@ constexpr double coincident_fraction = 1.0e-10;
 
 class PackedTable {
  public:
-  int stride = 0;    // ntypes + 1, so types index from 1 as in LAMMPS
+  int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
   bool any_viscous = false;
   bool all_four_parameter = true;
   std::vector<PackedPair> pairs;
@@ -299,7 +310,10 @@ class PackedTable {
       }
   }
 
-  const PackedPair &pair(int itype, int jtype) const { return pairs[size_t(itype) * stride + jtype]; }
+  const PackedPair &pair(int itype, int jtype) const
+  {
+    return pairs[size_t(itype) * stride + jtype];
+  }
 };
 
 // Evaluation.  PIECEWISE=false reads only the four-parameter record, which is
@@ -378,6 +392,6 @@ inline void coincident_direction(int64_t tag_i, int64_t tag_j, int dimension, do
   n[2] = sign * cos_theta;
 }
 
-}    // namespace MesoLuciani
+} // namespace MesoLuciani
 
 #endif

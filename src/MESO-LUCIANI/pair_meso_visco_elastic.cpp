@@ -89,8 +89,10 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
 void PairMesoViscoElastic::coeff(int narg, char **arg)
 {
   if (narg < 3)
-    error->all(FLERR, "pair_coeff for meso/visco-elastic: expected 'I J K De Z Dv' or "
-                      "'I J elastic ...', got {} arguments", narg);
+    error->all(FLERR,
+               "pair_coeff for meso/visco-elastic: expected 'I J K De Z Dv' or "
+               "'I J elastic ...', got {} arguments",
+               narg);
   if (!allocated) allocate();
 
   const int ntypes = atom->ntypes;
@@ -100,8 +102,8 @@ void PairMesoViscoElastic::coeff(int narg, char **arg)
       char *end = nullptr;
       const long t = std::strtol(arg[a], &end, 10);
       if (*end != '\0' || t < 1 || t > ntypes)
-        error->all(FLERR, "pair_coeff for meso/visco-elastic: atom type '{}' is not in 1-{}",
-                   word, ntypes);
+        error->all(FLERR, "pair_coeff for meso/visco-elastic: atom type '{}' is not in 1-{}", word,
+                   ntypes);
     }
   }
   int ilo, ihi, jlo, jhi;
@@ -146,22 +148,30 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
     if (!said.four_parameter) {
       if (!std::isnan(K[i][j]) || !std::isnan(Z[i][j]) || !std::isnan(De[i][j]) ||
           !std::isnan(Dv[i][j]))
-        error->all(FLERR, "{}: fix adapt can ramp K, Z, De, Dv only of four-parameter pairs; "
-                          "pair {} {} uses the piecewise form", STYLE, i, j);
+        error->all(FLERR,
+                   "{}: fix adapt can ramp K, Z, De, Dv only of four-parameter pairs; "
+                   "pair {} {} uses the piecewise form",
+                   STYLE, i, j);
       return said;
     }
     if (K[i][j] < 0.0 || Z[i][j] < 0.0 || De[i][j] < 0.0 || Dv[i][j] < 0.0 ||
-        (De[i][j] == 0.0 && Dv[i][j] == 0.0) || !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
-      error->all(FLERR, "{}: pair {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
-                        "with De or Dv > 0", STYLE, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+        (De[i][j] == 0.0 && Dv[i][j] == 0.0) ||
+        !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
+      error->all(FLERR,
+                 "{}: pair {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
+                 "with De or Dv > 0",
+                 STYLE, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
     return MesoLuciani::four_parameter_law(K[i][j], De[i][j], Z[i][j], Dv[i][j]);
   }
   PairLaw mixed;
   if (!MesoLuciani::mix(current_law(i, i), current_law(j, j), mixed))
-    error->all(FLERR, "{}: pair_coeff {} {} is not set and cannot be mixed, because {} uses the "
-                      "piecewise form; set it with pair_coeff {} {}", STYLE, i, j,
+    error->all(FLERR,
+               "{}: pair_coeff {} {} is not set and cannot be mixed, because {} uses the "
+               "piecewise form; set it with pair_coeff {} {}",
+               STYLE, i, j,
                coeff_law[index(i, i)].four_parameter ? fmt::format("{} {}", j, j)
-                                                      : fmt::format("{} {}", i, i), i, j);
+                                                     : fmt::format("{} {}", i, i),
+               i, j);
   K[i][j] = mixed.K;
   De[i][j] = mixed.De;
   Z[i][j] = mixed.Z;
@@ -200,9 +210,11 @@ void PairMesoViscoElastic::reinit()
     for (int j = i; j <= n; j++) {
       const double cut = active_law[index(i, j)].cutoff();
       if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
-        error->all(FLERR, "{}: fix adapt raised the cutoff of pair {} {} to {} beyond the {} the "
-                          "neighbour lists were built for; start the run with the largest "
-                          "thresholds", STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
+        error->all(FLERR,
+                   "{}: fix adapt raised the cutoff of pair {} {} to {} beyond the {} the "
+                   "neighbour lists were built for; start the run with the largest "
+                   "thresholds",
+                   STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
     }
   refresh_table();
 }
@@ -216,8 +228,10 @@ void PairMesoViscoElastic::refresh_table()
 void PairMesoViscoElastic::require_ghost_velocities()
 {
   if (table.any_viscous && !comm->ghost_velocity)
-    error->all(FLERR, "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
-                      "'comm_modify vel yes' to the input", STYLE);
+    error->all(FLERR,
+               "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
+               "'comm_modify vel yes' to the input",
+               STYLE);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -232,11 +246,15 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   // Each kernel carries only the terms this scene uses: no velocity reads without
   // viscous pieces, no piece loop when every pair is four-parameter.
   if (evflag) {
-    if (force->newton_pair) eval_dispatch<1, 1>();
-    else eval_dispatch<1, 0>();
+    if (force->newton_pair)
+      eval_dispatch<1, 1>();
+    else
+      eval_dispatch<1, 0>();
   } else {
-    if (force->newton_pair) eval_dispatch<0, 1>();
-    else eval_dispatch<0, 0>();
+    if (force->newton_pair)
+      eval_dispatch<0, 1>();
+    else
+      eval_dispatch<0, 0>();
   }
   if (vflag_fdotr) virial_fdotr_compute();
 }
@@ -244,16 +262,19 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 template <int EVFLAG, int NEWTON_PAIR> void PairMesoViscoElastic::eval_dispatch()
 {
   if (table.any_viscous) {
-    if (table.all_four_parameter) eval<EVFLAG, NEWTON_PAIR, 1, 0>();
-    else eval<EVFLAG, NEWTON_PAIR, 1, 1>();
+    if (table.all_four_parameter)
+      eval<EVFLAG, NEWTON_PAIR, 1, 0>();
+    else
+      eval<EVFLAG, NEWTON_PAIR, 1, 1>();
   } else {
-    if (table.all_four_parameter) eval<EVFLAG, NEWTON_PAIR, 0, 0>();
-    else eval<EVFLAG, NEWTON_PAIR, 0, 1>();
+    if (table.all_four_parameter)
+      eval<EVFLAG, NEWTON_PAIR, 0, 0>();
+    else
+      eval<EVFLAG, NEWTON_PAIR, 0, 1>();
   }
 }
 
-template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE>
-void PairMesoViscoElastic::eval()
+template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE> void PairMesoViscoElastic::eval()
 {
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
@@ -318,7 +339,8 @@ void PairMesoViscoElastic::eval()
         f[j][2] -= fz;
       }
       if (EVFLAG) {
-        const double evdwl = eflag_either ? factor_lj * MesoLuciani::elastic_energy<PIECEWISE>(t, p, r) : 0.0;
+        const double evdwl =
+            eflag_either ? factor_lj * MesoLuciani::elastic_energy<PIECEWISE>(t, p, r) : 0.0;
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
       }
     }
@@ -342,7 +364,8 @@ double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, 
   if (rsq >= p.cutsq) return 0.0;
   const double r = std::sqrt(rsq);
   // At D = 0 the direction is undefined and del is zero, so no fforce can express the force.
-  if (rsq > p.coincident_sq) fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r) / r;
+  if (rsq > p.coincident_sq)
+    fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r) / r;
   return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r);
 }
 

@@ -60,7 +60,7 @@ class PairMesoViscoElastic : public Pair {
   template <int EVFLAG, int NEWTON_PAIR> void eval_dispatch();
 };
 
-}    // namespace LAMMPS_NS
+} // namespace LAMMPS_NS
 
 #endif
 #endif

@@ -83,13 +83,13 @@ double quadrature_energy(const PairLaw &law, double D)
   return u;
 }
 
-}    // namespace
+} // namespace
 
 TEST(Pieces, SumOfOverlappingPieces)
 {
-  const PairLaw law = parse_or_throw({"elastic", "3", "1.0", "0", "2", "elastic", "-2", "2.5", "1",
-                                      "3", "viscous", "0.5", "0", "1.5", "viscous", "0.25", "1",
-                                      "2.5"});
+  const PairLaw law =
+      parse_or_throw({"elastic", "3", "1.0", "0", "2", "elastic", "-2", "2.5", "1", "3", "viscous",
+                      "0.5", "0", "1.5", "viscous", "0.25", "1", "2.5"});
   const auto e = evaluate(law);
   // D = 1.2: both elastic pieces and both viscous pieces act.
   EXPECT_DOUBLE_EQ(e.force(1.2, 0.4), 3 * (1.2 - 1.0) + -2 * (1.2 - 2.5) + (0.5 + 0.25) * 0.4);
@@ -104,7 +104,8 @@ TEST(Pieces, SumOfOverlappingPieces)
 
 TEST(Pieces, LowerBoundIncludedUpperBoundExcluded)
 {
-  const auto e = evaluate(parse_or_throw({"elastic", "4", "0", "1", "2", "viscous", "2", "1", "2"}));
+  const auto e =
+      evaluate(parse_or_throw({"elastic", "4", "0", "1", "2", "viscous", "2", "1", "2"}));
   EXPECT_DOUBLE_EQ(e.force(1.0, 1.0), 4 * 1.0 + 2 * 1.0);
   EXPECT_DOUBLE_EQ(e.force(std::nextafter(1.0, 0.0), 1.0), 0.0);
   EXPECT_DOUBLE_EQ(e.force(std::nextafter(2.0, 0.0), 0.0), 4 * std::nextafter(2.0, 0.0));
@@ -121,7 +122,7 @@ TEST(Energy, MatchesQuadratureAndFiniteDifferences)
   const double h = 1e-6;
   for (double D = 0.0; D < 3.0; D += 0.0371) {
     EXPECT_NEAR(e.energy(D), quadrature_energy(law, D), 1e-9) << "D=" << D;
-    if (D > h) {    // away from piece boundaries, F = dU/dD
+    if (D > h) { // away from piece boundaries, F = dU/dD
       bool near_edge = false;
       for (const Piece &p : law.pieces)
         near_edge = near_edge || std::fabs(D - p.lo) < 2 * h || std::fabs(D - p.hi) < 2 * h;
@@ -156,8 +157,8 @@ TEST(Presets, ProfilesIP1toIP5)
     const char *name;
     double K, De, Z, Dv;
   };
-  const Case cases[] = {{"IP1", 10, 1, 0, 0},  {"IP2", 0, 1, 2, 1},   {"IP3", 10, 1, 2, 1},
-                        {"IP4", 1, 2, 5, 1},   {"IP5", 10, 1, 2, 2},  {"IP5 Rs=4", 10, 1, 2, 4},
+  const Case cases[] = {{"IP1", 10, 1, 0, 0},     {"IP2", 0, 1, 2, 1},  {"IP3", 10, 1, 2, 1},
+                        {"IP4", 1, 2, 5, 1},      {"IP5", 10, 1, 2, 2}, {"IP5 Rs=4", 10, 1, 2, 4},
                         {"IP5 Rs=6", 10, 1, 2, 6}};
   for (const Case &c : cases) {
     const auto e = evaluate(four_parameter_law(c.K, c.De, c.Z, c.Dv));
@@ -250,7 +251,8 @@ TEST(Parsing, BadInputNamesTheProblem)
   EXPECT_NE(parse_error({"viscous", "1", "2", "1"}).find("Dlo < Dhi"), std::string::npos);
   EXPECT_NE(parse_error({"elastic", "1", "1", "0"}).find("missing value for elastic Dhi"),
             std::string::npos);
-  EXPECT_NE(parse_error({"elastic", "1", "1", "0", "2", "plastic", "1"}).find("unknown keyword 'plastic'"),
+  EXPECT_NE(parse_error({"elastic", "1", "1", "0", "2", "plastic", "1"})
+                .find("unknown keyword 'plastic'"),
             std::string::npos);
   EXPECT_NE(parse_error({}).find("expected"), std::string::npos);
   // A negative slope is legal in a piecewise elastic piece.
@@ -280,7 +282,8 @@ TEST(RoundTrip, FormatAndSerializeRebuildTheLaw)
         EXPECT_EQ(back.pieces[m].k, law.pieces[m].k);
         EXPECT_EQ(back.pieces[m].lo, law.pieces[m].lo);
         EXPECT_EQ(back.pieces[m].hi, law.pieces[m].hi);
-        if (law.pieces[m].kind == PieceKind::Elastic) EXPECT_EQ(back.pieces[m].d0, law.pieces[m].d0);
+        if (law.pieces[m].kind == PieceKind::Elastic)
+          EXPECT_EQ(back.pieces[m].d0, law.pieces[m].d0);
       }
     }
   }

@@ -35,7 +35,7 @@ void *open_plugin()
   return handle;
 }
 
-}    // namespace
+} // namespace
 
 TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
 {

@@ -35,6 +35,21 @@ def lmp():
     instance.close()
 
 
+def box(ntypes=1, lo=-5.0, hi=5.0, boundary="f f f", newton="on"):
+    """The preamble every test box shares: atomic, lj units, IDs mapped, ghost velocities."""
+    return f"""
+units lj
+atom_style atomic
+atom_modify map array
+boundary {boundary}
+newton {newton}
+comm_modify vel yes
+region box block {lo} {hi} {lo} {hi} {lo} {hi}
+create_box {ntypes} box
+mass * 1.0
+"""
+
+
 def gathered(lmp, name, count=3):
     """A per-atom quantity ordered by atom ID, as a numpy array."""
     natoms = lmp.get_natoms()

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import gathered, open_lammps, read_dump, run_lmp_meso
+from conftest import box, gathered, open_lammps, read_dump, run_lmp_meso
 
 # Three types: 1 and 2 four-parameter (their 1-2 pair is mixed), 3 piecewise (set explicitly).
 COEFFS = """
@@ -24,19 +24,11 @@ def placed_atoms(natoms, seed, size):
                      for k, p in enumerate(x))
 
 
-def box_script(natoms=240, seed=3, size=7.0, coincident=False):
-    return f"""
-units lj
-atom_style atomic
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 {size} 0 {size} 0 {size}
-create_box 3 box
+def box_script(natoms=240, seed=3, size=7.0, coincident=False, newton="on"):
+    return box(3, 0.0, size, "p p p", newton) + f"""
 {placed_atoms(natoms, seed, size)}
 {"create_atoms 1 single 3.51 3.49 3.5 units box" if coincident else ""}
 {"create_atoms 2 single 3.51 3.49 3.5 units box" if coincident else ""}
-mass * 1.0
 velocity all create 1.0 {seed} loop geom
 {COEFFS}
 neigh_modify delay 0 every 1 check yes
@@ -118,3 +110,21 @@ def test_two_ranks_match_one_rank(tmp_path):
     # A few hundred steps later the trajectories still agree within round-off growth.
     np.testing.assert_allclose(two[300][:, 1:4], one[300][:, 1:4], atol=1e-7)
     assert np.isfinite(one[300]).all()
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_newton_off_matches_newton_on_with_ghost_atoms(tmp_path, nprocs):
+    """Periodic box: pairs across the boundary go through ghost atoms, where newton matters."""
+    forces = {}
+    for newton in ("on", "off"):
+        script = box_script(natoms=300, size=7.0, newton=newton)
+        script += """
+dump forces all custom 1 dump.lammpstrj id fx fy fz
+dump_modify forces format float %.17g
+run 0
+"""
+        result = run_lmp_meso(script, tmp_path / newton, nprocs=nprocs)
+        assert result.returncode == 0, result.stdout[-2000:]
+        forces[newton] = read_dump(tmp_path / newton / "dump.lammpstrj")[0]
+    np.testing.assert_allclose(forces["off"], forces["on"], atol=1e-11)
+    assert np.abs(forces["on"][:, 1:]).max() > 1.0

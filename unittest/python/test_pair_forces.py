@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_VECTOR
 
-from conftest import (coeff_args, compute_scalar, compute_vector, four_parameter, gathered,
+from conftest import (box, coeff_args, compute_scalar, compute_vector, four_parameter, gathered,
                       open_lammps, reference_energy, reference_force)
 
 PROFILES = {
@@ -28,16 +28,7 @@ def coeff(name):
 
 
 def setup_atoms(lmp, positions, velocities, pair_coeff, newton="on", extra=""):
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        boundary f f f
-        newton {newton}
-        comm_modify vel yes
-        region box block -6 6 -6 6 -6 6
-        create_box 1 box
-        mass 1 1.0
+    lmp.commands_string(box(1, -6.0, 6.0, "f f f", newton) + f"""
         pair_style meso/visco-elastic
         pair_coeff 1 1 {pair_coeff}
         """)
@@ -174,16 +165,7 @@ def cluster_script(pair_coeff, n=40, seed=7):
         v = rng.normal(0, 1.0, 3)
         lines.append("create_atoms 1 single {} {} {} units box".format(*x))
         lines.append("set atom {} vx {} vy {} vz {}".format(k + 1, *v))
-    return f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        boundary p p p
-        comm_modify vel yes
-        region box block -3 3 -3 3 -3 3
-        create_box 1 box
-        mass 1 1.0
-        """ + "\n".join(lines) + f"""
+    return box(1, -3.0, 3.0, "p p p") + "\n".join(lines) + f"""
         pair_style meso/visco-elastic
         pair_coeff 1 1 {pair_coeff}
         neigh_modify delay 0 every 1 check yes

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import coeff_args, compute_scalar, gathered, reference_energy, reference_force
+from conftest import box, coeff_args, compute_scalar, gathered, reference_energy, reference_force
 
 LJLIN = [("elastic", 10.0, 1.0, 0.0, 1.5), ("elastic", -10.0, 2.0, 1.5, 2.0),
          ("viscous", 0.5, 0.0, 1.5)]
@@ -11,15 +11,7 @@ IP5 = [("elastic", 40.0, 0.8, 0.0, 0.8), ("viscous", 3.0, 0.0, 1.6)]
 
 
 def two_type_box(lmp, extra=""):
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        boundary f f f
-        comm_modify vel yes
-        region box block -5 5 -5 5 -5 5
-        create_box 2 box
-        mass * 1.0
+    lmp.commands_string(box(2) + f"""
         pair_style meso/visco-elastic
         pair_coeff 1 1 {coeff_args(LJLIN)}
         pair_coeff 2 2 40 0.8 3 1.6
@@ -65,15 +57,7 @@ def test_compute_pair_local_uses_single(lmp, tmp_path):
 
 
 def adapt_box(lmp, D, extra):
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        boundary f f f
-        comm_modify vel yes
-        region box block -5 5 -5 5 -5 5
-        create_box 2 box
-        mass * 1.0
+    lmp.commands_string(box(2) + f"""
         create_atoms 1 single 0 0 0 units box
         create_atoms 2 single {D} 0 0 units box
         pair_style meso/visco-elastic
