@@ -9,6 +9,7 @@
 #include "modify.h"
 #include "version.h"
 
+#include "fix_meso_ground.h"
 #include "pair_meso_visco_elastic.h"
 
 #include <string>
@@ -20,6 +21,11 @@ namespace {
 Pair *create_pair_meso_visco_elastic(LAMMPS *lmp)
 {
   return new PairMesoViscoElastic(lmp);
+}
+
+Fix *create_fix_meso_ground(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixMesoGround(lmp, narg, arg);
 }
 
 const char *const AUTHOR = "MESO-LUCIANI developers";
@@ -61,6 +67,12 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
   plugin.name = "meso/visco-elastic";
   plugin.info = "Luciani thresholded visco-elastic pair style";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_meso_visco_elastic;
+  (*regfunc)(&plugin, regfunc_arg);
+
+  plugin.style = "fix";
+  plugin.name = "meso/ground";
+  plugin.info = "Luciani ground of virtual particles (friction from coarseness)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_ground;
   (*regfunc)(&plugin, regfunc_arg);
 }
 

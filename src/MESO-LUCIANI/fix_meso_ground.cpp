@@ -1,0 +1,367 @@
+/* ----------------------------------------------------------------------
+   MESO-LUCIANI: fix meso/ground.
+   Each atom of the group meets the ground points within the law's cutoff; the
+   points are never stored: they are enumerated from the lattice around each atom.
+------------------------------------------------------------------------- */
+
+#include "fix_meso_ground.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "region.h"
+#include "respa.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static const char *const STYLE = "fix meso/ground";
+
+static bool is_keyword(const char *word)
+{
+  return strcmp(word, "lattice") == 0 || strcmp(word, "origin") == 0 ||
+         strcmp(word, "velocity") == 0 || strcmp(word, "region") == 0;
+}
+
+FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), cut(0.0), ilevel_respa(0),
+    energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0), sums_current(false),
+    ground_force(nullptr)
+{
+  if (narg < 7)
+    error->all(FLERR,
+               "{}: expected 'fix ID group meso/ground AXIS POS SPACING K De Z Dv "
+               "[keywords]', got {} arguments",
+               STYLE, narg);
+  auto number = [&](int iarg, const char *name) {
+    double value;
+    if (iarg >= narg || !MesoLuciani::parse_number(arg[iarg], value))
+      error->all(FLERR, "{}: expected a number for {}, got '{}'", STYLE, name,
+                 iarg < narg ? arg[iarg] : "nothing");
+    return value;
+  };
+
+  const std::string axis_word = arg[3];
+  if (axis_word == "x")
+    axis = 0;
+  else if (axis_word == "y")
+    axis = 1;
+  else if (axis_word == "z")
+    axis = 2;
+  else
+    error->all(FLERR, "{}: unknown AXIS '{}', expected x, y or z", STYLE, axis_word);
+  if (domain->dimension == 2 && axis == 2)
+    error->all(FLERR, "{}: in 2d the ground is a line, so AXIS must be x or y", STYLE);
+  dir_a = axis == 0 ? 1 : 0;
+  if (domain->dimension == 3) dir_b = axis == 2 ? 1 : 2;
+
+  plane = number(4, "POS");
+  spacing = number(5, "SPACING");
+  if (spacing <= 0.0) error->all(FLERR, "{}: SPACING must be > 0, got {}", STYLE, arg[5]);
+
+  // The four-parameter form is exactly four numbers; pieces run up to the first keyword.
+  int iarg = 6;
+  std::vector<std::string> law_args;
+  double first;
+  const bool four = MesoLuciani::parse_number(arg[iarg], first);
+  while (iarg < narg && !is_keyword(arg[iarg]) && !(four && law_args.size() == 4))
+    law_args.emplace_back(arg[iarg++]);
+  MesoLuciani::parse_law(law_args, law,
+                         [&](const std::string &msg) { error->all(FLERR, "{}: {}", STYLE, msg); });
+
+  origin[0] = origin[1] = 0.0;
+  ground_velocity[0] = ground_velocity[1] = 0.0;
+  while (iarg < narg) {
+    const std::string word = arg[iarg];
+    if (word == "lattice") {
+      if (iarg + 1 >= narg) error->all(FLERR, "{}: 'lattice' needs square or hex", STYLE);
+      const std::string kind = arg[iarg + 1];
+      if (kind == "square")
+        hex = false;
+      else if (kind == "hex")
+        hex = true;
+      else
+        error->all(FLERR, "{}: unknown lattice '{}', expected square or hex", STYLE, kind);
+      iarg += 2;
+    } else if (word == "origin") {
+      origin[0] = number(iarg + 1, "origin A");
+      origin[1] = number(iarg + 2, "origin B");
+      iarg += 3;
+    } else if (word == "velocity") {
+      ground_velocity[0] = number(iarg + 1, "velocity VA");
+      ground_velocity[1] = number(iarg + 2, "velocity VB");
+      iarg += 3;
+    } else if (word == "region") {
+      if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
+      region_id = arg[iarg + 1];
+      if (domain->find_region(region_id) < 0)
+        error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "{}: unknown keyword '{}'", STYLE, word);
+    }
+  }
+  if (hex && domain->dimension == 2) hex = false; // a line of points either way
+
+  table.build(1, {MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), law});
+  cut = law.cutoff();
+  const double across = 2.0 * cut / spacing + 1.0;
+  const double points =
+      domain->dimension == 2 ? across : across * across * (hex ? 2.0 / std::sqrt(3.0) : 1.0);
+  if (points > max_points_per_atom)
+    error->all(FLERR,
+               "{}: SPACING {} is so fine against the cutoff {} that an atom would see "
+               "about {:.0f} ground points (at most {:.0f})",
+               STYLE, spacing, cut, points, max_points_per_atom);
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 5;
+  global_freq = 1;
+  extscalar = 1;
+  extvector = 1;
+  energy_global_flag = 1;
+  virial_global_flag = virial_peratom_flag = 1;
+  respa_level_support = 1;
+  peratom_flag = 1;
+  size_peratom_cols = 3;
+  peratom_freq = 1;
+  force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nlocal; i++)
+    ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
+}
+
+FixMesoGround::~FixMesoGround()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(ground_force);
+}
+
+int FixMesoGround::setmask()
+{
+  return POST_FORCE | POST_FORCE_RESPA | MIN_POST_FORCE;
+}
+
+void FixMesoGround::init()
+{
+  region = nullptr;
+  if (!region_id.empty()) {
+    const int iregion = domain->find_region(region_id);
+    if (iregion < 0) error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
+    region = domain->regions[iregion];
+  }
+  if (utils::strmatch(update->integrate_style, "^respa")) {
+    ilevel_respa = ((Respa *) update->integrate)->nlevels - 1;
+    if (respa_level >= 0) ilevel_respa = std::min(respa_level, ilevel_respa);
+  }
+}
+
+void FixMesoGround::setup(int vflag)
+{
+  if (utils::strmatch(update->integrate_style, "^verlet")) {
+    post_force(vflag);
+  } else {
+    auto respa = (Respa *) update->integrate;
+    respa->copy_flevel_f(ilevel_respa);
+    post_force_respa(vflag, ilevel_respa, 0);
+    respa->copy_f_flevel(ilevel_respa);
+  }
+}
+
+void FixMesoGround::min_setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixMesoGround::min_post_force(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixMesoGround::post_force_respa(int vflag, int ilevel, int)
+{
+  if (ilevel == ilevel_respa) post_force(vflag);
+}
+
+void FixMesoGround::post_force(int vflag)
+{
+  v_init(vflag);
+  energy_local = 0.0;
+  force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
+  sums_current = false;
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
+    if (!(mask[i] & groupbit)) continue;
+    visit_contacts(i, ground_force[i], vflag);
+    f[i][0] += ground_force[i][0];
+    f[i][1] += ground_force[i][1];
+    f[i][2] += ground_force[i][2];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   All ground points within the cutoff of atom i.  In a periodic in-plane
+   direction the lattice is the set of its points inside the box, repeated
+   with the box; so the atom is shifted by whole box lengths instead, and the
+   point is kept only if it lies inside the box.
+------------------------------------------------------------------------- */
+
+void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
+{
+  const double *xi = atom->x[i];
+  const double *vi = atom->v[i];
+  const double h = xi[axis] - plane;
+  if (std::fabs(h) >= cut) return;
+  const double reach = std::sqrt(cut * cut - h * h);
+  const MesoLuciani::PackedPair &p = table.pair(1, 1);
+  const bool tally = update->setupflag == 0;
+  const double dt = update->dt;
+
+  const int dims = dir_b < 0 ? 1 : 2;
+  const int dir[2] = {dir_a, dir_b};
+  int images[2] = {0, 0};
+  double length[2] = {0.0, 0.0};
+  for (int d = 0; d < dims; d++)
+    if (domain->periodicity[dir[d]]) {
+      length[d] = domain->prd[dir[d]];
+      images[d] = int(std::ceil(cut / length[d]));
+    }
+  const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
+
+  for (int ka = -images[0]; ka <= images[0]; ka++)
+    for (int kb = -images[1]; kb <= images[1]; kb++) {
+      const double ua = xi[dir_a] + ka * length[0];
+      const double ub = dims == 2 ? xi[dir_b] + kb * length[1] : 0.0;
+      int jlo = 0, jhi = 0;
+      if (dims == 2) {
+        jlo = int(std::ceil((ub - origin[1] - reach) / row));
+        jhi = int(std::floor((ub - origin[1] + reach) / row));
+      }
+      for (int j = jlo; j <= jhi; j++) {
+        const double pb = origin[1] + j * row;
+        const double shift = hex && (j % 2 != 0) ? 0.5 * spacing : 0.0;
+        const double ilo = std::ceil((ua - origin[0] - shift - reach) / spacing);
+        const double ihi = std::floor((ua - origin[0] - shift + reach) / spacing);
+        for (double ia = ilo; ia <= ihi; ia += 1.0) {
+          double point[3];
+          point[axis] = plane;
+          point[dir_a] = origin[0] + shift + ia * spacing;
+          if (dims == 2)
+            point[dir_b] = pb;
+          else
+            point[2] = 0.0;
+          bool outside = false;
+          for (int d = 0; d < dims; d++)
+            if (domain->periodicity[dir[d]] &&
+                (point[dir[d]] < domain->boxlo[dir[d]] || point[dir[d]] >= domain->boxhi[dir[d]]))
+              outside = true;
+          if (outside) continue;
+          if (region && !region->match(point[0], point[1], point[2])) continue;
+
+          double del[3];
+          del[axis] = h;
+          del[dir_a] = ua - point[dir_a];
+          if (dims == 2)
+            del[dir_b] = ub - point[dir_b];
+          else
+            del[2] = 0.0;
+          const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+          if (rsq >= p.cutsq) continue;
+          const double r = std::sqrt(rsq);
+          double n[3] = {0.0, 0.0, 0.0};
+          if (rsq > p.coincident_sq) {
+            n[0] = del[0] / r;
+            n[1] = del[1] / r;
+            n[2] = del[2] / r;
+          } else {
+            n[axis] = h < 0.0 ? -1.0 : 1.0; // straight off the plane
+          }
+          double vrel[3] = {vi[0], vi[1], vi[2]};
+          vrel[dir_a] -= ground_velocity[0];
+          if (dims == 2) vrel[dir_b] -= ground_velocity[1];
+          const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
+          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, r, rdot);
+          const double fmag = MesoLuciani::elastic_force<true>(table, p, r) + f_viscous;
+          const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
+          fi[0] += fx;
+          fi[1] += fy;
+          fi[2] += fz;
+          force_local[0] -= fx;
+          force_local[1] -= fy;
+          force_local[2] -= fz;
+          force_local[3] += 1.0;
+          energy_local += MesoLuciani::elastic_energy<true>(table, p, r);
+          // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
+          if (tally) dissipated_local += f_viscous * rdot * dt;
+          if (evflag) {
+            double v[6] = {del[0] * fx, del[1] * fy, del[2] * fz,
+                           del[0] * fy, del[0] * fz, del[1] * fz};
+            v_tally(i, v);
+          }
+        }
+      }
+    }
+  (void) vflag;
+}
+
+void FixMesoGround::gather_sums()
+{
+  if (sums_current) return;
+  double local[6] = {energy_local,   force_local[0], force_local[1],
+                     force_local[2], force_local[3], dissipated_local};
+  double global[6];
+  MPI_Allreduce(local, global, 6, MPI_DOUBLE, MPI_SUM, world);
+  sums[0] = global[0];
+  sums[1] = global[1];
+  sums[2] = global[2];
+  sums[3] = global[3];
+  sums[4] = global[4];
+  dissipated_total = global[5];
+  sums_current = true;
+}
+
+double FixMesoGround::compute_scalar()
+{
+  gather_sums();
+  return sums[0];
+}
+
+// 1-3: force on the ground, 4: contacts, 5: energy dissipated by the ground so far.
+double FixMesoGround::compute_vector(int n)
+{
+  gather_sums();
+  if (n < 4) return sums[n + 1];
+  return dissipated_total;
+}
+
+void FixMesoGround::grow_arrays(int nmax)
+{
+  memory->grow(ground_force, nmax, 3, "meso/ground:ground_force");
+  array_atom = ground_force;
+}
+
+void FixMesoGround::copy_arrays(int i, int j, int)
+{
+  ground_force[j][0] = ground_force[i][0];
+  ground_force[j][1] = ground_force[i][1];
+  ground_force[j][2] = ground_force[i][2];
+}
+
+double FixMesoGround::memory_usage()
+{
+  return 3.0 * sizeof(double) * atom->nmax;
+}

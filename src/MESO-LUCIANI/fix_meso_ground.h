@@ -1,0 +1,67 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   MESO-LUCIANI: fix meso/ground, a floor of virtual ground particles that
+   act on atoms through the same law as pair_style meso/visco-elastic.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(meso/ground,FixMesoGround);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_MESO_GROUND_H
+#define LMP_FIX_MESO_GROUND_H
+
+#include "fix.h"
+#include "meso_law.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class FixMesoGround : public Fix {
+ public:
+  FixMesoGround(class LAMMPS *, int, char **);
+  ~FixMesoGround() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void min_setup(int) override;
+  void post_force(int) override;
+  void post_force_respa(int, int, int) override;
+  void min_post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  double memory_usage() override;
+
+  // Ground points one atom may see at most; a finer lattice is an error.
+  static constexpr double max_points_per_atom = 10000.0;
+
+ protected:
+  int axis, dir_a, dir_b; // plane normal and the in-plane directions (dir_b = -1 in 2d)
+  double plane, spacing;
+  bool hex;
+  double origin[2], ground_velocity[2];
+  std::string region_id;
+  class Region *region;
+  MesoLuciani::PairLaw law;
+  MesoLuciani::PackedTable table;
+  double cut;
+  int ilevel_respa;
+
+  double energy_local, dissipated_local, dissipated_total;
+  double force_local[4]; // force on the ground (3) and contact count
+  bool sums_current;
+  double sums[5];
+  double **ground_force; // per-atom: force of the ground on each atom
+
+  void visit_contacts(int i, double *fi, int vflag);
+  void gather_sums();
+};
+
+} // namespace LAMMPS_NS
+
+#endif
+#endif

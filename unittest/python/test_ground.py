@@ -1,0 +1,224 @@
+"""fix meso/ground against the same floor built from real frozen atoms, and its behaviour."""
+
+import numpy as np
+import pytest
+
+from conftest import gathered, open_lammps, read_dump, run_lmp_meso, compute_scalar, compute_vector
+
+GRAIN = "2000 1.0 0 0"              # IP1 between grains
+GROUND = "2000 0.75 5.0 0.75"       # IP3 between a grain and a ground point
+
+
+def lattice_points(dim, spacing, lattice, lo, hi, origin=(0.0, 0.0)):
+    """Ground points inside [lo, hi) of the in-plane box, written independently of the fix."""
+    pts = []
+    if dim == 2:
+        i0, i1 = int(np.floor((lo[0] - origin[0]) / spacing)) - 1, int(np.ceil((hi[0] - origin[0]) / spacing)) + 1
+        for i in range(i0, i1 + 1):
+            a = origin[0] + i * spacing
+            if lo[0] <= a < hi[0]:
+                pts.append((a,))
+        return pts
+    row = spacing * np.sqrt(3) / 2 if lattice == "hex" else spacing
+    for j in range(int(np.floor((lo[1] - origin[1]) / row)) - 1, int(np.ceil((hi[1] - origin[1]) / row)) + 2):
+        b = origin[1] + j * row
+        shift = 0.5 * spacing if lattice == "hex" and j % 2 else 0.0
+        for i in range(int(np.floor((lo[0] - origin[0]) / spacing)) - 2, int(np.ceil((hi[0] - origin[0]) / spacing)) + 2):
+            a = origin[0] + shift + i * spacing
+            if lo[0] <= a < hi[0] and lo[1] <= b < hi[1]:
+                pts.append((a, b))
+    return pts
+
+
+def grains(dim, n, seed, width):
+    """n grains on a jittered grid of spacing 1.05 (touching neighbours barely), above the plane."""
+    rng = np.random.default_rng(seed)
+    per_row = int(width / 1.05)
+    out = []
+    for k in range(n):
+        a, b = k % per_row, k // per_row
+        if dim == 2:
+            out.append((0.3 + 1.05 * a, 0.7 + 1.05 * b, 0.0))
+        else:
+            out.append((0.3 + 1.05 * a, 0.3 + 1.05 * (b % per_row), 0.7 + 1.05 * (b // per_row)))
+    jitter = rng.uniform(-0.05, 0.05, (n, 3))
+    if dim == 2:
+        jitter[:, 2] = 0.0
+    return np.array(out) + jitter
+
+
+def scene(dim, lattice, spacing, frozen, width=7.3, n=60, seed=1):
+    """A small pile falling onto the ground; the ground is the fix, or frozen type-2 atoms."""
+    axis = "y" if dim == 2 else "z"
+    bound = "p f p" if dim == 2 else "p p f"
+    zlo, zhi = (-0.5, 0.5) if dim == 2 else (-1.0, 8.0)
+    ylo, yhi = (-1.0, 14.0) if dim == 2 else (0.0, width)
+    lines = [f"units lj", f"dimension {dim}", "atom_style atomic", "atom_modify map array",
+             f"boundary {bound}", "comm_modify vel yes",
+             f"region box block 0 {width} {ylo} {yhi} {zlo} {zhi}", "create_box 2 box"]
+    for p in grains(dim, n, seed, width):
+        lines.append(f"create_atoms 1 single {p[0]!r} {p[1]!r} {p[2]!r} units box")
+    if frozen:
+        lo, hi = ((0.0,), (width,)) if dim == 2 else ((0.0, 0.0), (width, width))
+        for q in lattice_points(dim, spacing, lattice, lo, hi, origin=(0.13, 0.21)):
+            pos = (q[0], 0.0, 0.0) if dim == 2 else (q[0], q[1], 0.0)
+            lines.append(f"create_atoms 2 single {pos[0]!r} {pos[1]!r} {pos[2]!r} units box")
+    lines += ["mass * 1.0", "group grains type 1", "group ground type 2",
+              "pair_style meso/visco-elastic", f"pair_coeff 1 1 {GRAIN}", f"pair_coeff 2 2 {GRAIN}",
+              f"pair_coeff 1 2 {GROUND}" if frozen else f"pair_coeff 1 2 {GRAIN}",
+              "neigh_modify delay 0 every 1 check yes exclude type 2 2",
+              "fix move grains nve", f"fix fall grains gravity 1.0 vector 0 {-1 if dim == 2 else 0} {0 if dim == 2 else -1}",
+              "compute vir all pressure NULL virial"]
+    if frozen:
+        lines.append("compute gg grains group/group ground")
+    else:
+        lines.append(f"fix floor grains meso/ground {axis} 0.0 {spacing} {GROUND} lattice {lattice} "
+                     f"origin 0.13 0.21")
+        lines.append("fix_modify floor energy yes virial yes")
+    if dim == 2:
+        lines.append("fix flat all enforce2d")
+    lines += ["timestep 0.001", "thermo_style custom step pe c_vir[1] c_vir[2] c_vir[3]"]
+    return "\n".join(lines) + "\n"
+
+
+CASES = [(2, "square", 0.4), (3, "square", 0.45), (3, "hex", 0.5)]
+
+
+@pytest.mark.parametrize("dim,lattice,spacing", CASES)
+def test_ground_equals_frozen_atoms(dim, lattice, spacing):
+    results = {}
+    for frozen in (False, True):
+        lmp = open_lammps()
+        lmp.commands_string(scene(dim, lattice, spacing, frozen))
+        lmp.command("run 0")
+        ngrain = 60
+        state = {"f0": gathered(lmp, "f")[:ngrain], "pe0": compute_scalar(lmp, "thermo_pe"),
+                 "vir0": compute_vector(lmp, "vir", 3)}
+        if frozen:
+            state["ground_energy"] = compute_scalar(lmp, "gg")
+            state["ground_force"] = -compute_vector(lmp, "gg", 3)
+        else:
+            state["ground_energy"] = lmp.extract_fix("floor", 0, 0)
+            state["ground_force"] = np.array([lmp.extract_fix("floor", 0, 1, k) for k in range(3)])
+            state["contacts"] = lmp.extract_fix("floor", 0, 1, 3)
+        lmp.command("run 500")
+        state["x"] = gathered(lmp, "x")[:ngrain]
+        state["f"] = gathered(lmp, "f")[:ngrain]
+        if not frozen:
+            state["dissipated"] = lmp.extract_fix("floor", 0, 1, 4)
+        lmp.close()
+        results[frozen] = state
+    fix, ref = results[False], results[True]
+    assert fix["contacts"] > 0 and np.abs(fix["f0"]).max() > 1.0
+    np.testing.assert_allclose(fix["f0"], ref["f0"], atol=1e-9)
+    assert fix["pe0"] == pytest.approx(ref["pe0"], abs=1e-9)
+    assert fix["ground_energy"] == pytest.approx(ref["ground_energy"], abs=1e-9)
+    np.testing.assert_allclose(fix["vir0"], ref["vir0"], atol=1e-9)
+    np.testing.assert_allclose(fix["x"], ref["x"], atol=1e-8)
+    np.testing.assert_allclose(fix["f"], ref["f"], atol=1e-6)
+    assert fix["dissipated"] > 0.0
+
+
+def test_ground_force_mpi_matches_serial(tmp_path):
+    frames = {}
+    for nprocs in (1, 2):
+        script = scene(3, "hex", 0.5, frozen=False) + """
+dump forces all custom 100 dump.lammpstrj id fx fy fz
+dump_modify forces format float %.17g
+run 200
+"""
+        result = run_lmp_meso(script, tmp_path / f"np{nprocs}", nprocs=nprocs)
+        assert result.returncode == 0, result.stdout[-2000:]
+        frames[nprocs] = read_dump(tmp_path / f"np{nprocs}" / "dump.lammpstrj")
+    np.testing.assert_allclose(frames[2][0], frames[1][0], atol=1e-10)
+    np.testing.assert_allclose(frames[2][200], frames[1][200], atol=1e-6)
+
+
+BAD_BASE = """
+units lj
+atom_style atomic
+boundary p p f
+region box block 0 4 0 4 -1 4
+create_box 1 box
+create_atoms 1 single 1.0 1.0 0.6
+mass * 1.0
+pair_style meso/visco-elastic
+pair_coeff 1 1 10 1.0 0 0
+fix floor all meso/ground {args}
+run 1
+"""
+
+BAD_GROUND = {
+    "zero spacing": ("z 0 0 10 1.0 0 0", "SPACING must be > 0"),
+    "negative spacing": ("z 0 -1 10 1.0 0 0", "SPACING must be > 0"),
+    "unknown axis": ("w 0 0.5 10 1.0 0 0", "unknown AXIS 'w'"),
+    "negative threshold": ("z 0 0.5 10 -1.0 0 0", "De must be >= 0"),
+    "negative piece threshold": ("z 0 0.5 elastic 10 1 -1 1", "Dlo must be >= 0"),
+    "too fine": ("z 0 0.001 10 1.0 0 0", "ground points (at most 10000)"),
+    "no region": ("z 0 0.5 10 1.0 0 0 region nowhere", "region 'nowhere' does not exist"),
+    "unknown lattice": ("z 0 0.5 10 1.0 0 0 lattice fcc", "unknown lattice 'fcc'"),
+    "unknown keyword": ("z 0 0.5 10 1.0 0 0 belt 1 2", "unknown keyword 'belt'"),
+    "few arguments": ("z 0", "expected 'fix ID group meso/ground"),
+    "non-numeric": ("z zero 0.5 10 1.0 0 0", "expected a number for POS, got 'zero'"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_GROUND))
+def test_ground_bad_input_is_a_clear_error(tmp_path, case):
+    args, expected = BAD_GROUND[case]
+    result = run_lmp_meso(BAD_BASE.format(args=args), tmp_path)
+    errors = [line for line in (result.stdout + result.stderr).splitlines() if line.startswith("ERROR")]
+    assert result.returncode != 0 and errors, result.stdout[-1500:]
+    assert expected in errors[0], errors[0]
+
+
+def test_ground_good_input_runs_without_ghost_velocities(tmp_path):
+    """Z > 0 on the ground needs only the atoms' own velocities: no comm_modify vel yes."""
+    result = run_lmp_meso(BAD_BASE.format(args="z 0 0.5 10 1.0 2.0 1.0 region box"), tmp_path)
+    assert result.returncode == 0, result.stdout[-1500:]
+
+
+def slide_distance(spacing, steps=6000, speed=1.0):
+    """A grain launched along the ground under gravity: how far it gets before it stops.
+    The ground's stiffness per unit length is kept fixed: K of a point scales with SPACING."""
+    K = 2000 * spacing / 0.3
+    lmp = open_lammps()
+    lmp.commands_string(f"""
+        units lj
+        dimension 2
+        atom_style atomic
+        atom_modify map array
+        boundary p f p
+        region box block 0 400 -1 50 -0.5 0.5
+        create_box 1 box
+        create_atoms 1 single 1.0 0.7 0.0 units box
+        mass * 1.0
+        pair_style meso/visco-elastic
+        pair_coeff 1 1 2000 1.0 0 0
+        fix floor all meso/ground y 0.0 {spacing} {K} 0.75 {5.0 * spacing / 0.3} 0.75
+        fix fall all gravity 1.0 vector 0 -1 0
+        fix move all nve
+        fix flat all enforce2d
+        timestep 0.001
+        velocity all set 0 0 0
+        run 3000
+        velocity all set {speed} 0 0
+        run {steps}
+        """)
+    x = gathered(lmp, "x")[0]
+    v = gathered(lmp, "v")[0]
+    lmp.close()
+    return x[0] - 1.0, v[0]
+
+
+def test_friction_emerges_from_coarseness():
+    """De = 0.75; launched at speed 1 for 6 time units (6 units of travel if nothing slows it)."""
+    travel = {s: slide_distance(s) for s in (0.01, 0.2, 0.4, 0.9)}
+    smooth_distance, smooth_speed = travel[0.01]
+    # On a smooth ground (SPACING/De ~ 0.01) the grain keeps its tangential speed.
+    assert smooth_speed == pytest.approx(1.0, rel=0.03)
+    assert smooth_distance == pytest.approx(6.0, rel=0.03)
+    # A coarser ground stops it sooner; at SPACING/De = 1.2 it stays in its first dimples.
+    assert travel[0.2][0] < smooth_distance
+    assert travel[0.4][0] < 0.8 * travel[0.2][0]
+    assert abs(travel[0.9][0]) < 1.5
