@@ -27,12 +27,13 @@ build: configure
 demo: build
 	@mkdir -p $(BUILD)/demo
 	cd $(BUILD)/demo && $(abspath $(BUILD))/lmp-meso -in $(CURDIR)/examples/demo/in.demo -log log.lammps -screen none
-	@grep -A1 '^ *Step' $(BUILD)/demo/log.lammps | head -n 2; tail -n 1 $(BUILD)/demo/log.lammps
+	@grep -B1 'Loop time' $(BUILD)/demo/log.lammps | head -n 1
 	@echo "demo: wrote $(BUILD)/demo/pile.png and $(BUILD)/demo/log.lammps"
 
 # The figures the docs show; each is made by the code it documents.
 figures: build demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/force_law.py doc/figures/force_law.png
+	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
 test: build

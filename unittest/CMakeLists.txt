@@ -25,9 +25,11 @@ set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
   TIMEOUT 1500)
 
-# The doc figure is made by the pair style itself; keep the script working.
-add_test(NAME doc_force_law_figure
-         COMMAND ${DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/doc/figures/force_law.py
-                 ${CMAKE_BINARY_DIR}/doc/force_law.png)
-set_tests_properties(doc_force_law_figure PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")
+# The doc figures are made by the styles themselves; keep the scripts working.
+foreach(figure force_law ground_dimple)
+  add_test(NAME doc_figure_${figure}
+           COMMAND ${DEBIAN_PYTHON} ${CMAKE_SOURCE_DIR}/doc/figures/${figure}.py
+                   ${CMAKE_BINARY_DIR}/doc/${figure}.png)
+  set_tests_properties(doc_figure_${figure} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")
+endforeach()

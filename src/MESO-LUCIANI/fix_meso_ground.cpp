@@ -233,6 +233,10 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
 
   const int dims = dir_b < 0 ? 1 : 2;
   const int dir[2] = {dir_a, dir_b};
+  // A moving ground carries its lattice along: the anchor moves with the ground velocity.
+  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  const double anchor[2] = {origin[0] + ground_velocity[0] * (now - time_defined),
+                            origin[1] + ground_velocity[1] * (now - time_defined)};
   int images[2] = {0, 0};
   double length[2] = {0.0, 0.0};
   for (int d = 0; d < dims; d++)
@@ -248,18 +252,18 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
       const double ub = dims == 2 ? xi[dir_b] + kb * length[1] : 0.0;
       int jlo = 0, jhi = 0;
       if (dims == 2) {
-        jlo = int(std::ceil((ub - origin[1] - reach) / row));
-        jhi = int(std::floor((ub - origin[1] + reach) / row));
+        jlo = int(std::ceil((ub - anchor[1] - reach) / row));
+        jhi = int(std::floor((ub - anchor[1] + reach) / row));
       }
       for (int j = jlo; j <= jhi; j++) {
-        const double pb = origin[1] + j * row;
+        const double pb = anchor[1] + j * row;
         const double shift = hex && (j % 2 != 0) ? 0.5 * spacing : 0.0;
-        const double ilo = std::ceil((ua - origin[0] - shift - reach) / spacing);
-        const double ihi = std::floor((ua - origin[0] - shift + reach) / spacing);
+        const double ilo = std::ceil((ua - anchor[0] - shift - reach) / spacing);
+        const double ihi = std::floor((ua - anchor[0] - shift + reach) / spacing);
         for (double ia = ilo; ia <= ihi; ia += 1.0) {
           double point[3];
           point[axis] = plane;
-          point[dir_a] = origin[0] + shift + ia * spacing;
+          point[dir_a] = anchor[0] + shift + ia * spacing;
           if (dims == 2)
             point[dir_b] = pb;
           else

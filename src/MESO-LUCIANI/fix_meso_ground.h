@@ -44,6 +44,7 @@ class FixMesoGround : public Fix {
   double plane, spacing;
   bool hex;
   double origin[2], ground_velocity[2];
+  double time_defined; // the lattice sits at `origin` at this simulation time
   std::string region_id;
   class Region *region;
   MesoLuciani::PairLaw law;

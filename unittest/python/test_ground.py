@@ -222,3 +222,194 @@ def test_friction_emerges_from_coarseness():
     assert travel[0.2][0] < smooth_distance
     assert travel[0.4][0] < 0.8 * travel[0.2][0]
     assert abs(travel[0.9][0]) < 1.5
+
+
+def test_resting_particle_stays_in_its_dimple():
+    """Square lattice, gravity: the grain settles where four ground points hold it and stays."""
+    s = 0.6
+    lmp = open_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style atomic
+        atom_modify map array
+        boundary p p f
+        region box block 0 6 0 6 -1 5
+        create_box 1 box
+        create_atoms 1 single 2.23 3.37 0.8 units box
+        mass * 1.0
+        pair_style meso/visco-elastic
+        pair_coeff 1 1 2000 1.0 0 0
+        fix floor all meso/ground z 0.0 {s} 2000 0.75 5.0 0.75 lattice square origin 0.1 0.2
+        fix fall all gravity 1.0 vector 0 0 -1
+        fix move all nve
+        timestep 0.001
+        run 20000
+        """)
+    settled = gathered(lmp, "x")[0]
+    lmp.command("run 80000")
+    final = gathered(lmp, "x")[0]
+    lmp.close()
+    np.testing.assert_allclose(final, settled, atol=1e-9)
+    # The dimple is the centre of a lattice cell: origin + (i + 1/2) s in both directions.
+    cell = (final[:2] - np.array([0.1, 0.2])) / s - 0.5
+    np.testing.assert_allclose(cell, np.round(cell), atol=1e-6)
+    # Four points at distance sqrt(2) s / 2 in-plane; each carries a quarter of the weight.
+    rho = np.sqrt(2) * s / 2
+    D = np.hypot(rho, final[2])
+    assert 4 * 2000 * (0.75 - D) * final[2] / D == pytest.approx(1.0, rel=1e-6)
+
+
+def collapse(spacing, steps=40000):
+    """A 2d column of 10 x 20 IP1 grains with ambient viscosity and gravity, collapsing on the
+    ground (IP1, De = 0.5, K scaled with SPACING so the ground's stiffness per length is fixed)."""
+    from meso_luciani.analysis import pile_slope
+    lmp = open_lammps()
+    lmp.commands_string(f"""
+        units lj
+        dimension 2
+        atom_style atomic
+        atom_modify map array
+        boundary f f p
+        region box block 0 100 -1 30 -0.5 0.5
+        create_box 1 box
+        lattice sq 1.0
+        region column block 45 54.5 1 20.5 -0.1 0.1 units box
+        create_atoms 1 region column
+        mass * 1.0
+        pair_style meso/visco-elastic
+        pair_coeff 1 1 2000 1.0 0 0
+        displace_atoms all random 0.05 0.05 0 4242 units box
+        fix floor all meso/ground y 0.0 {spacing} {2000 * spacing / 0.5} 0.5 0 0
+        fix fall all gravity 1.0 vector 0 -1 0
+        fix ambient all viscous 0.5
+        fix sides all wall/reflect xlo EDGE xhi EDGE
+        fix move all nve
+        fix flat all enforce2d
+        neigh_modify delay 0 every 1 check yes
+        timestep 0.002
+        run {steps}
+        """)
+    x = gathered(lmp, "x")
+    speed = np.abs(gathered(lmp, "v")).max()
+    lmp.close()
+    return pile_slope(x[:, 0], x[:, 1]) + (speed,)
+
+
+def test_coarse_ground_holds_a_heap_smooth_ground_spreads_it():
+    heap_slope, heap_height, heap_half_width, heap_speed = collapse(0.5)
+    flat_slope, flat_height, flat_half_width, _ = collapse(0.01)
+    assert heap_speed < 1e-3, "the heap should be at rest"
+    assert heap_slope > 0.15 and heap_height > 6.0
+    assert flat_slope < 0.4 * heap_slope
+    assert flat_height < 0.6 * heap_height
+    assert flat_half_width > 1.4 * heap_half_width
+
+
+def ground_box(extra, atoms, dim=3, boundary="p p f"):
+    lines = ["units lj", f"dimension {dim}", "atom_style atomic", "atom_modify map array",
+             f"boundary {boundary}", "region box block 0 6 0 6 -20 8" if dim == 3 else
+             "region box block 0 6 -20 8 -0.5 0.5", "create_box 1 box"]
+    lines += [f"create_atoms 1 single {a[0]} {a[1]} {a[2]} units box" for a in atoms]
+    lines += ["mass * 1.0", "pair_style meso/visco-elastic", "pair_coeff 1 1 2000 1.0 0 0"]
+    return "\n".join(lines) + "\n" + extra
+
+
+def test_dissipated_energy_balances_the_energy_lost():
+    """Only the ground's dashpot dissipates: what the total energy loses, the fix reports."""
+    lmp = open_lammps()
+    lmp.commands_string(ground_box("""
+        fix floor all meso/ground z 0.0 0.5 2000 0.75 5.0 0.75
+        fix_modify floor energy yes
+        fix fall all gravity 1.0 vector 0 0 -1
+        fix_modify fall energy yes
+        fix move all nve
+        compute ke all ke
+        thermo_style custom step pe c_ke
+        timestep 0.0005
+        run 0
+        """, [(2.1, 2.3, 2.0)]))
+    # compute ke, not thermo ke: a single atom has no degrees of freedom left for a temperature
+    e0 = compute_scalar(lmp, "thermo_pe") + compute_scalar(lmp, "ke")
+    lmp.command("run 20000")
+    e1 = compute_scalar(lmp, "thermo_pe") + compute_scalar(lmp, "ke")
+    dissipated = lmp.extract_fix("floor", 0, 1, 4)
+    lmp.close()
+    assert e0 - e1 > 0.5, "the grain should have landed and lost energy"
+    # to the integrator's O(dt) accuracy: the dashpot power is taken at the half-step velocity
+    assert dissipated == pytest.approx(e0 - e1, rel=5e-3)
+
+
+def test_belt_carries_a_resting_grain_along():
+    """The lattice moves with the belt (6 = 20 x 0.3, so the belt is seamless across the
+    periodic boundary): a grain caught in a dimple rides along at the belt's speed."""
+    lmp = open_lammps()
+    lmp.commands_string(ground_box("""
+        fix belt all meso/ground z 0.0 0.3 2000 0.75 20.0 0.75 velocity 0.5 0.0
+        fix fall all gravity 1.0 vector 0 0 -1
+        fix move all nve
+        timestep 0.0005
+        run 100000
+        """, [(2.25, 2.35, 0.72)]))
+    v = gathered(lmp, "v")[0]
+    lmp.close()
+    assert v[0] == pytest.approx(0.5, abs=1e-3)
+    assert abs(v[1]) < 1e-3
+
+
+def test_region_makes_a_hole_in_the_floor():
+    """Ground points only inside the region: the grain over the hole falls through."""
+    lmp = open_lammps()
+    lmp.commands_string(ground_box("""
+        region solid block 1.5 4.5 INF INF INF INF units box side out
+        fix floor all meso/ground z 0.0 0.3 2000 0.75 20.0 0.75 region solid
+        fix fall all gravity 1.0 vector 0 0 -1
+        fix move all nve
+        timestep 0.001
+        run 4000
+        """, [(0.5, 2.0, 0.8), (3.0, 2.0, 0.8)]))
+    z = gathered(lmp, "x")[:, 2]
+    lmp.close()
+    assert z[0] > 0.4
+    assert z[1] < -2.0
+
+
+def test_minimization_relaxes_a_grain_out_of_the_ground():
+    lmp = open_lammps()
+    lmp.commands_string(ground_box("""
+        fix floor all meso/ground z 0.0 0.6 2000 0.75 0 0
+        fix_modify floor energy yes
+        thermo_style custom step pe
+        min_modify line backtrack
+        minimize 0 1e-10 1000 10000
+        """, [(2.1, 2.3, 0.4)]))
+    f = gathered(lmp, "f")[0]
+    z = gathered(lmp, "x")[0][2]
+    energy = lmp.extract_fix("floor", 0, 0)
+    lmp.close()
+    assert np.abs(f).max() < 1e-8
+    assert energy < 1e-10
+    assert z > 0.4
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_respa_gives_the_verlet_trajectory(dim):
+    """One grain bouncing on the ground: the ground acts at the outer rRESPA level, whose step
+    is the Verlet step, so both integrators give the same trajectory."""
+    trajectories = []
+    for style in ("verlet", "respa 2 2 pair 2"):
+        lmp = open_lammps()
+        atom = (2.1, 2.3, 1.5) if dim == 3 else (2.1, 1.5, 0.0)
+        plane = "z" if dim == 3 else "y"
+        lmp.commands_string(ground_box(f"""
+            fix floor all meso/ground {plane} 0.0 0.5 2000 0.75 5.0 0.75
+            fix fall all gravity 1.0 vector 0 {0 if dim == 3 else -1} {-1 if dim == 3 else 0}
+            fix move all nve
+            run_style {style}
+            timestep 0.001
+            run 10000
+            """, [atom], dim=dim, boundary="p p f" if dim == 3 else "p f p"))
+        trajectories.append(gathered(lmp, "x")[0])
+        assert lmp.extract_fix("floor", 0, 1, 4) >= 0
+        lmp.close()
+    np.testing.assert_allclose(trajectories[1], trajectories[0], atol=1e-10)
+    assert trajectories[0][2 if dim == 3 else 1] < 1.2, "the grain must have hit the ground"
