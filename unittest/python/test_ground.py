@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
 from conftest import gathered, open_lammps, read_dump, run_lmp_meso, compute_scalar, compute_vector
 
@@ -246,9 +247,12 @@ def test_resting_particle_stays_in_its_dimple():
         run 20000
         """)
     settled = gathered(lmp, "x")[0]
-    lmp.command("run 80000")
+    lmp.command("run 100000")
     final = gathered(lmp, "x")[0]
+    # The per-atom array holds the ground's force on the grain: here it carries the weight.
+    ground_force = np.array(lmp.numpy.extract_fix("floor", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[0]
     lmp.close()
+    np.testing.assert_allclose(ground_force, [0.0, 0.0, 1.0], atol=1e-9)
     np.testing.assert_allclose(final, settled, atol=1e-9)
     # The dimple is the centre of a lattice cell: origin + (i + 1/2) s in both directions.
     cell = (final[:2] - np.array([0.1, 0.2])) / s - 0.5
