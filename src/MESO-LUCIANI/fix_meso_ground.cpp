@@ -99,6 +99,8 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[0] = number(iarg + 1, "velocity VA");
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
+    } else if (word == "dtcheck") {
+      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
     } else if (word == "region") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
       region_id = arg[iarg + 1];
@@ -169,6 +171,13 @@ void FixMesoGround::init()
 
 void FixMesoGround::setup(int vflag)
 {
+  // Ground points have infinite mass: the reduced mass is the atom's own.
+  double k, z;
+  MesoLuciani::stiffest(law, k, z);
+  const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
+  dtcheck.report(lmp, STYLE, MesoLuciani::critical_timestep(k, z, mass),
+                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, m = {:.6g}", k, z, mass));
+
   if (utils::strmatch(update->integrate_style, "^verlet")) {
     post_force(vflag);
   } else {

@@ -14,6 +14,7 @@ FixStyle(meso/ground,FixMesoGround);
 
 #include "fix.h"
 #include "meso_law.h"
+#include "meso_timestep_check.h"
 
 #include <string>
 
@@ -51,6 +52,7 @@ class FixMesoGround : public Fix {
   MesoLuciani::PackedTable table;
   double cut;
   int ilevel_respa;
+  MesoTimestepCheck dtcheck;
 
   double energy_local, dissipated_local, dissipated_total;
   double force_local[4]; // force on the ground (3) and contact count

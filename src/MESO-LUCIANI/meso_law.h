@@ -359,6 +359,48 @@ inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r
 }
 
 /* ---------------------------------------------------------------------------
+   Time-step advice.  LAMMPS's velocity Verlet evaluates the force at step n+1
+   with the half-step velocity v(n+1/2), so for the two-body damped oscillator
+   mu x'' = -K x - Z x' it is the leapfrog map
+     u' = (1 - b) u - (a/dt) x,   x' = (1 - a) x + dt (1 - b) u,
+   with a = (omega dt)^2, b = Z dt / mu.  Its eigenvalues stay in the unit
+   circle iff 0 <= b <= 2 and a + 2b <= 4, that is
+     dt <= (2/omega) (sqrt(1 + zeta^2) - zeta),  zeta = Z / (2 sqrt(K mu)),
+   and dt <= 2 mu / Z when K = 0.  (Jury's criteria on trace 2 - a - b and
+   determinant 1 - b; the second bound is the looser one whenever K > 0.)
+--------------------------------------------------------------------------- */
+
+inline double critical_timestep(double K, double Z, double mu)
+{
+  K = std::max(K, 0.0);
+  Z = std::max(Z, 0.0);
+  if (!(mu > 0.0) || (K == 0.0 && Z == 0.0)) return INFINITY;
+  if (K == 0.0) return 2.0 * mu / Z;
+  const double omega = std::sqrt(K / mu);
+  const double zeta = Z / (2.0 * std::sqrt(K * mu));
+  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+// The largest total slope of elastic pieces, and of viscous pieces, acting at the same
+// distance: the stiffest the pair can be.  Sums only change at piece boundaries.
+inline void stiffest(const PairLaw &law, double &K, double &Z)
+{
+  K = Z = 0.0;
+  for (const Piece &at : law.pieces) {
+    double k = 0.0, z = 0.0;
+    for (const Piece &p : law.pieces)
+      if (at.lo >= p.lo && at.lo < p.hi) (p.kind == PieceKind::Elastic ? k : z) += p.k;
+    K = std::max(K, k);
+    Z = std::max(Z, z);
+  }
+}
+
+inline double reduced_mass(double m1, double m2)
+{
+  return m1 * m2 / (m1 + m2);
+}
+
+/* ---------------------------------------------------------------------------
    Coincident particles.  When D is zero (or round-off), the pair direction is
    taken from the two atom IDs alone: a unit vector e whose angles come from a
    hash of (lower ID, higher ID), and n = +e for the atom with the higher ID,

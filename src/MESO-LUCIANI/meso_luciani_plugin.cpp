@@ -10,6 +10,7 @@
 #include "version.h"
 
 #include "fix_meso_ground.h"
+#include "fix_meso_nve.h"
 #include "pair_meso_visco_elastic.h"
 
 #include <string>
@@ -26,6 +27,11 @@ Pair *create_pair_meso_visco_elastic(LAMMPS *lmp)
 Fix *create_fix_meso_ground(LAMMPS *lmp, int narg, char **arg)
 {
   return new FixMesoGround(lmp, narg, arg);
+}
+
+Fix *create_fix_meso_nve(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixMesoNVE(lmp, narg, arg);
 }
 
 const char *const AUTHOR = "MESO-LUCIANI developers";
@@ -73,6 +79,11 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
   plugin.name = "meso/ground";
   plugin.info = "Luciani ground of virtual particles (friction from coarseness)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_ground;
+  (*regfunc)(&plugin, regfunc_arg);
+
+  plugin.name = "meso/nve";
+  plugin.info = "velocity Verlet with a predicted full-step velocity for dashpots";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_nve;
   (*regfunc)(&plugin, regfunc_arg);
 }
 

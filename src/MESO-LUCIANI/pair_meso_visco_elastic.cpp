@@ -76,9 +76,13 @@ size_t PairMesoViscoElastic::index(int i, int j) const
 
 void PairMesoViscoElastic::settings(int narg, char **arg)
 {
-  if (narg != 0)
-    error->all(FLERR, "{} takes no arguments, got '{}'; coefficients go in pair_coeff", STYLE,
-               arg[0]);
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "dtcheck") == 0) iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
+    else
+      error->all(FLERR, "{}: unknown keyword '{}' (the only setting is 'dtcheck'; coefficients "
+                        "go in pair_coeff)", STYLE, arg[iarg]);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -217,6 +221,48 @@ void PairMesoViscoElastic::reinit()
                    STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
     }
   refresh_table();
+}
+
+// The stiffest type pair sets the critical time step (meso_law.h derives it for velocity
+// Verlet).  Per-atom masses (atom_style sphere) give every pair the two smallest masses.
+void PairMesoViscoElastic::setup()
+{
+  const int n = atom->ntypes;
+  const double smallest = atom->rmass_flag ? MesoTimestepCheck::smallest_mass(lmp, 1) : 0.0;
+  double dt_critical = INFINITY;
+  std::string origin;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      double k, z;
+      MesoLuciani::stiffest(active_law[index(i, j)], k, z);
+      const double mu = atom->rmass_flag ? 0.5 * smallest
+                                         : MesoLuciani::reduced_mass(atom->mass[i], atom->mass[j]);
+      const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
+      if (dt_pair < dt_critical) {
+        dt_critical = dt_pair;
+        origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, mu = {:.6g}", i, j, k, z, mu);
+      }
+    }
+  dtcheck.report(lmp, STYLE, dt_critical, origin);
+}
+
+void PairMesoViscoElastic::write_restart_settings(FILE *fp)
+{
+  fwrite(&dtcheck.policy, sizeof(int), 1, fp);
+  fwrite(&dtcheck.warn_fraction, sizeof(double), 1, fp);
+  fwrite(&dtcheck.error_fraction, sizeof(double), 1, fp);
+}
+
+void PairMesoViscoElastic::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &dtcheck.policy, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &dtcheck.warn_fraction, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &dtcheck.error_fraction, sizeof(double), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&dtcheck.policy, 1, MPI_INT, 0, world);
+  MPI_Bcast(&dtcheck.warn_fraction, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&dtcheck.error_fraction, 1, MPI_DOUBLE, 0, world);
 }
 
 void PairMesoViscoElastic::refresh_table()

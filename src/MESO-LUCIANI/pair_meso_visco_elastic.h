@@ -13,6 +13,7 @@ PairStyle(meso/visco-elastic,PairMesoViscoElastic);
 #define LMP_PAIR_MESO_VISCO_ELASTIC_H
 
 #include "meso_law.h"
+#include "meso_timestep_check.h"
 #include "pair.h"
 
 #include <vector>
@@ -30,6 +31,9 @@ class PairMesoViscoElastic : public Pair {
   void init_style() override;
   double init_one(int, int) override;
   void reinit() override;
+  void setup() override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_data(FILE *) override;
@@ -44,6 +48,7 @@ class PairMesoViscoElastic : public Pair {
   std::vector<MesoLuciani::PairLaw> active_law;
   MesoLuciani::PackedTable table;
   bool table_stale;
+  MesoTimestepCheck dtcheck;
 
   // Four-parameter values per type pair, exposed through extract() so that
   // fix adapt can ramp them.  NaN marks a piecewise pair, which adapt cannot ramp.

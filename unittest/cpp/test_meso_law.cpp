@@ -316,3 +316,54 @@ TEST(Coincident, DirectionIsUnitAntisymmetricAndDeterministic)
   coincident_direction(1, 3, 3, n13);
   EXPECT_GT(std::fabs(n12[0] - n13[0]) + std::fabs(n12[1] - n13[1]), 1e-3);
 }
+
+// The advice must match the integrator LAMMPS runs: iterate its map for the damped two-body
+// oscillator and find where it stops being bounded, independently of the closed form.
+namespace {
+bool verlet_stays_bounded(double K, double Z, double mu, double dt, int steps = 20000)
+{
+  double x = 1.0, v = 1.0;
+  double f = -K * x - Z * v;
+  for (int n = 0; n < steps; ++n) {
+    v += 0.5 * dt * f / mu;    // fix nve initial_integrate
+    x += dt * v;
+    f = -K * x - Z * v;        // force with the half-step velocity
+    v += 0.5 * dt * f / mu;    // final_integrate
+    if (!(std::fabs(x) < 1e6)) return false;
+  }
+  return true;
+}
+}    // namespace
+
+TEST(Timestep, ClosedFormIsTheEdgeOfStabilityOfVelocityVerlet)
+{
+  for (double K : {1.0, 50.0, 2000.0})
+    for (double Z : {0.0, 0.3, 5.0, 40.0})
+      for (double mu : {0.5, 1.0, 7.0}) {
+        const double dtc = critical_timestep(K, Z, mu);
+        EXPECT_TRUE(verlet_stays_bounded(K, Z, mu, 0.98 * dtc)) << K << " " << Z << " " << mu;
+        EXPECT_FALSE(verlet_stays_bounded(K, Z, mu, 1.02 * dtc)) << K << " " << Z << " " << mu;
+      }
+  // A pure dashpot: 2 mu / Z.
+  EXPECT_DOUBLE_EQ(critical_timestep(0.0, 4.0, 1.0), 0.5);
+  EXPECT_TRUE(verlet_stays_bounded(0.0, 4.0, 1.0, 0.49));
+  EXPECT_FALSE(verlet_stays_bounded(0.0, 4.0, 1.0, 0.51));
+  // Undamped: 2/omega.
+  EXPECT_DOUBLE_EQ(critical_timestep(100.0, 0.0, 1.0), 0.2);
+  EXPECT_TRUE(std::isinf(critical_timestep(0.0, 0.0, 1.0)));
+}
+
+TEST(Timestep, StiffestSumsOverlappingPieces)
+{
+  double K, Z;
+  stiffest(parse_or_throw({"elastic", "200", "1", "0", "1", "elastic", "10", "1", "0", "1.5",
+                           "elastic", "-10", "2", "1.5", "2", "viscous", "0.5", "0", "1.5",
+                           "viscous", "2", "1", "3"}),
+           K, Z);
+  EXPECT_DOUBLE_EQ(K, 210.0);
+  EXPECT_DOUBLE_EQ(Z, 2.5);
+  stiffest(four_parameter_law(40, 1, 3, 2), K, Z);
+  EXPECT_DOUBLE_EQ(K, 40.0);
+  EXPECT_DOUBLE_EQ(Z, 3.0);
+  EXPECT_DOUBLE_EQ(reduced_mass(1.0, 1000.0), 1000.0 / 1001.0);
+}

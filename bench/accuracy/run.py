@@ -1,0 +1,397 @@
+#!/usr/bin/python3
+"""What accuracy costs in time: dt swept from near the critical step dt_c down to dt_c/64,
+under LAMMPS's fix nve and under fix meso/nve, for the canonical scenes of the model.
+
+For every run: the error of the scene's observable (against an analytic value, or a reference
+run at dt_c/256) and the wall time per simulated time unit, measured in that same run.
+
+Run:  PYTHONPATH=python /usr/bin/python3 bench/accuracy/run.py [OUTDIR]   (a few minutes)
+Writes OUTDIR/accuracy.csv, accuracy.md and accuracy.png (default build/bench/accuracy).
+"""
+
+import csv
+import os
+import sys
+import time
+
+import numpy as np
+from lammps import lammps
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import meso_luciani
+from meso_luciani.analysis import pile_slope
+
+FRACTIONS = [0.8, 0.5, 0.25, 0.125, 1 / 16, 1 / 32, 1 / 64]
+REFERENCE = 1 / 256
+INTEGRATORS = ["nve", "meso/nve"]
+
+
+def critical_timestep(K, Z, mu):
+    """The velocity-Verlet limit (derivation in src/MESO-LUCIANI/meso_law.h)."""
+    if K == 0:
+        return 2 * mu / Z
+    omega, zeta = np.sqrt(K / mu), Z / (2 * np.sqrt(K * mu))
+    return 2 / omega * (np.sqrt(1 + zeta ** 2) - zeta)
+
+
+def open_lammps():
+    return meso_luciani.load(lammps(cmdargs=["-log", "none", "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"), "-nocite"]))
+
+
+def atoms(lmp, name):
+    n = lmp.get_natoms()
+    return np.array(lmp.gather_atoms(name, 1, 3)[: 3 * n]).reshape(n, 3)
+
+
+COPIES = 20    # two-body scenes run COPIES^2 identical pairs, 6 apart, so that timing means something
+
+
+def pair_copies(left, right):
+    """create_atoms lines for COPIES^2 copies of a pair at x offsets left/right."""
+    lines = []
+    for a in range(COPIES):
+        for b in range(COPIES):
+            for x in (left, right):
+                lines.append(f"create_atoms 1 single {x + 6 * a} {6 * b} 0 units box")
+    return "\n".join(lines)
+
+
+def set_pair_velocities(v_left, v_right):
+    return f"""group left id {' '.join(str(2 * k + 1) for k in range(COPIES * COPIES))}
+group right subtract all left
+velocity left set {v_left} 0 0
+velocity right set {v_right} 0 0"""
+
+
+def timed_run(lmp, steps):
+    start = time.perf_counter()
+    lmp.command(f"run {steps}")
+    return time.perf_counter() - start
+
+
+class Scene:
+    """A scene: its LAMMPS set-up, the simulated time, and what is measured at the end."""
+    name, observable, time, dt_c = "", "", 1.0, 1.0
+    analytic = None
+
+    def setup(self, integrator):
+        raise NotImplementedError
+
+    def measure(self, lmp, dt):
+        raise NotImplementedError
+
+    def run(self, fraction, integrator):
+        dt = fraction * self.dt_c
+        steps = int(round(self.time / dt))
+        dt = self.time / steps    # land exactly on the scene's end time
+        lmp = open_lammps()
+        lmp.commands_string(self.setup(integrator))
+        lmp.command("thermo_modify lost ignore")
+        lmp.command(f"timestep {dt}")
+        natoms = lmp.get_natoms()
+        wall, value = self.measure(lmp, dt, steps)
+        if lmp.get_natoms() != natoms or not np.isfinite(value):
+            value = float("nan")    # blew up
+        lmp.close()
+        return value, wall / self.time
+
+
+class GasIP1(Scene):
+    name, observable, time = "IP1 gas", "max relative energy drift", 5.0
+    dt_c = critical_timestep(2000.0, 0.0, 0.5)
+    analytic = 0.0
+
+    def setup(self, integrator):
+        return f"""units lj
+atom_style atomic
+atom_modify map array
+region box block 0 7.5 0 7.5 0 7.5
+create_box 1 box
+lattice sc 0.2963
+create_atoms 1 box
+mass 1 1.0
+velocity all create 2.0 7 loop geom
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 2000 1.0 0 0
+neigh_modify delay 0 every 1 check yes
+fix move all {integrator}
+compute ke all ke
+thermo_style custom step pe c_ke
+"""
+
+    def measure(self, lmp, dt, steps):
+        lmp.command("run 0")
+        e0 = lmp.get_thermo("pe") * lmp.get_natoms() + lmp.extract_compute("ke", 0, 0)
+        chunks, wall, drift = 50, 0.0, 0.0
+        for _ in range(chunks):
+            wall += timed_run(lmp, steps // chunks)
+            e = lmp.get_thermo("pe") * lmp.get_natoms() + lmp.extract_compute("ke", 0, 0)
+            drift = max(drift, abs(e - e0) / abs(e0))
+        return wall, drift
+
+
+class CollisionIP3(Scene):
+    name, observable, time = "IP3 collision", "restitution coefficient", 1.5
+    K, mu, zeta = 2000.0, 0.5, 0.3
+    Z = zeta * 2 * np.sqrt(K * mu)
+    dt_c = critical_timestep(K, Z, mu)
+    # Linear spring-dashpot contact: e = exp(-zeta pi / sqrt(1 - zeta^2)).
+    analytic = float(np.exp(-zeta * np.pi / np.sqrt(1 - zeta ** 2)))
+
+    def setup(self, integrator):
+        return f"""units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 {6 * COPIES + 5} -5 {6 * COPIES + 5} -5 5
+create_box 1 box
+{pair_copies(-0.6, 0.6)}
+mass 1 1.0
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 {self.K} 1.0 {self.Z} 1.0
+{set_pair_velocities(0.5, -0.5)}
+fix move all {integrator}
+"""
+
+    def measure(self, lmp, dt, steps):
+        wall = timed_run(lmp, steps)
+        v = atoms(lmp, "v")
+        return wall, (v[1, 0] - v[0, 0]) / 1.0
+
+
+class OscillatorIP3(Scene):
+    """Two permanently linked atoms (the pieces span [0, 3)): the smooth damped oscillator,
+    where only the integrator's treatment of the dashpot matters."""
+    name, observable, time = "IP3 linked pair", "displacement x(T) / amplitude", 0.3
+    K, mu, zeta, amplitude = 2000.0, 0.5, 0.3, 0.2
+    Z = zeta * 2 * np.sqrt(K * mu)
+    dt_c = critical_timestep(K, Z, mu)
+
+    def __init__(self):
+        w = np.sqrt(self.K / self.mu)
+        wd = w * np.sqrt(1 - self.zeta ** 2)
+        T = self.time
+        self.exact = self.amplitude * np.exp(-self.zeta * w * T) * (
+            np.cos(wd * T) + self.zeta / np.sqrt(1 - self.zeta ** 2) * np.sin(wd * T))
+        self.analytic = self.exact
+
+    def setup(self, integrator):
+        return f"""units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 {6 * COPIES + 5} -5 {6 * COPIES + 5} -5 5
+create_box 1 box
+{pair_copies(-0.6, 0.6)}
+mass 1 1.0
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 elastic {self.K} 1.0 0 3 viscous {self.Z} 0 3
+fix move all {integrator}
+"""
+
+    def measure(self, lmp, dt, steps):
+        wall = timed_run(lmp, steps)
+        x = atoms(lmp, "x")
+        # error relative to the amplitude, reported through the generic relative error
+        return wall, self.exact + (x[1, 0] - x[0, 0] - 1.0 - self.exact) * abs(self.exact) / self.amplitude
+
+
+def meso_nve_critical_fraction(zeta, lam=0.5):
+    """Largest dt/dt_c for which fix meso/nve's map stays bounded on the linear oscillator
+    (K = mu = 1), found by bisection on the iterated map."""
+    K, mu = 1.0, 1.0
+    Z = 2 * zeta
+    def bounded(dt):
+        x, v = 1.0, 1.0
+        f = -K * x - Z * v
+        for _ in range(4000):
+            vh = v + 0.5 * dt * f / mu
+            x += dt * vh
+            f = -K * x - Z * (vh + lam * dt * f / mu)
+            v = vh + 0.5 * dt * f / mu
+            if abs(x) > 1e6:
+                return False
+        return True
+    dtc = critical_timestep(K, Z, mu)
+    lo, hi = 0.0, 2.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if bounded(mid * dtc) else (lo, mid)
+    return lo
+
+
+class PasteIP5(Scene):
+    name, observable, time = "IP5 paste blob", "centre-of-mass height", 15.0
+    dt_c = critical_timestep(200.0, 20.0, 0.5)
+
+    def setup(self, integrator):
+        return f"""units lj
+dimension 2
+atom_style atomic
+atom_modify map array
+boundary f f p
+comm_modify vel yes
+region box block 0 40 0 30 -0.5 0.5
+create_box 1 box
+lattice sq 2.0
+region blob block 15 25 5 15 -0.1 0.1 units box
+create_atoms 1 region blob
+mass 1 1.0
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 200 0.5 20 1.0
+fix floor all meso/ground y 0.0 0.3 200 0.4 20 0.4 dtcheck no
+fix fall all gravity 1.0 vector 0 -1 0
+fix move all {integrator}
+fix flat all enforce2d
+neigh_modify delay 0 every 1 check yes
+"""
+
+    def measure(self, lmp, dt, steps):
+        wall = timed_run(lmp, steps)
+        return wall, float(atoms(lmp, "x")[:, 1].mean())
+
+
+class ColumnCollapse(Scene):
+    name, observable, time = "2d column collapse", "heap slope", 30.0
+    dt_c = critical_timestep(2000.0, 0.0, 0.5)
+
+    def setup(self, integrator):
+        return f"""units lj
+dimension 2
+atom_style atomic
+atom_modify map array
+boundary f f p
+region box block 0 100 0 30 -0.5 0.5
+create_box 1 box
+lattice sq 1.0
+region column block 45 54.5 1 20.5 -0.1 0.1 units box
+create_atoms 1 region column
+mass * 1.0
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 2000 1.0 0 0
+displace_atoms all random 0.05 0.05 0 4242 units box
+fix floor all meso/ground y 0.0 0.5 2000 0.5 0 0 dtcheck no
+fix fall all gravity 1.0 vector 0 -1 0
+fix ambient all viscous 0.5
+fix sides all wall/reflect xlo EDGE xhi EDGE
+fix move all {integrator}
+fix flat all enforce2d
+neigh_modify delay 0 every 1 check yes
+"""
+
+    def measure(self, lmp, dt, steps):
+        wall = timed_run(lmp, steps)
+        x = atoms(lmp, "x")
+        return wall, pile_slope(x[:, 0], x[:, 1])[0]
+
+
+class RunOut(ColumnCollapse):
+    observable = "run-out (base half-width)"
+
+    def measure(self, lmp, dt, steps):
+        wall = timed_run(lmp, steps)
+        x = atoms(lmp, "x")
+        return wall, pile_slope(x[:, 0], x[:, 1])[2]
+
+
+def main(outdir):
+    os.makedirs(outdir, exist_ok=True)
+    rows = []
+    for scene in (GasIP1(), OscillatorIP3(), CollisionIP3(), PasteIP5(), ColumnCollapse(), RunOut()):
+        for integrator in INTEGRATORS:
+            truth = scene.analytic
+            if truth is None:
+                truth, _ = scene.run(REFERENCE, integrator)
+            for fraction in FRACTIONS:
+                value, cost = scene.run(fraction, integrator)
+                if not np.isfinite(value):
+                    error = float("inf")
+                elif scene.analytic == 0.0:
+                    error = abs(value)
+                else:
+                    error = abs(value - truth) / abs(truth)
+                rows.append(dict(scene=scene.name, observable=scene.observable,
+                                 integrator=integrator, dt_fraction=fraction,
+                                 dt=fraction * scene.dt_c, value=value, reference=truth,
+                                 error=error, wall_per_time_unit=cost))
+                print(f"{scene.name:20s} {scene.observable:28s} {integrator:9s} "
+                      f"dt = dt_c/{1 / fraction:5.3g}: error {error:.2e}, "
+                      f"{cost:.3g} s per time unit", flush=True)
+    write(rows, outdir)
+
+
+def write(rows, outdir):
+    with open(os.path.join(outdir, "accuracy.csv"), "w", newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+    def key(r):
+        return (r["scene"], r["observable"])
+    groups = {}
+    for r in rows:
+        groups.setdefault(key(r), []).append(r)
+    lines = ["| scene | observable | integrator | " +
+             " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) + " | 1% error needs dt <= |",
+             "|---|---|---|" + "---|" * len(FRACTIONS) + "---|"]
+    for (scene, observable), members in groups.items():
+        for integrator in INTEGRATORS:
+            mine = [r for r in members if r["integrator"] == integrator]
+            # the largest dt whose error, and that of every smaller dt tried, is <= 1%
+            best = "none tried"
+            for r in sorted(mine, key=lambda r: r["dt_fraction"]):
+                if r["error"] > 0.01:
+                    break
+                best = f"dt_c/{1 / r['dt_fraction']:.3g}"
+            lines.append(f"| {scene} | {observable} | {integrator} | " +
+                         " | ".join(f"{r['error']:.1e}" for r in mine) + f" | {best} |")
+    lines.append("")
+    lines.append("Wall time per simulated time unit (s), fix nve; fix meso/nve costs the same "
+                 "within noise (see the CSV):")
+    lines.append("")
+    lines.append("| scene | " + " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) + " |")
+    lines.append("|---|" + "---|" * len(FRACTIONS))
+    for (scene, observable), members in groups.items():
+        if observable.startswith("run-out"):
+            continue
+        mine = [r for r in members if r["integrator"] == "nve"]
+        lines.append(f"| {scene} | " + " | ".join(f"{r['wall_per_time_unit']:.3g}" for r in mine) + " |")
+    lines.append("")
+    lines.append("Stability of fix meso/nve (lambda = 1/2) on the linear damped oscillator, as the "
+                 "largest stable dt over the fix nve limit dt_c:")
+    lines.append("")
+    zetas = [0.0, 0.1, 0.3, 1.0, 3.0]
+    lines.append("| damping ratio zeta | " + " | ".join(f"{z:g}" for z in zetas) + " |")
+    lines.append("|---|" + "---|" * len(zetas))
+    lines.append("| meso/nve limit / dt_c | " +
+                 " | ".join(f"{meso_nve_critical_fraction(z):.3f}" for z in zetas) + " |")
+    with open(os.path.join(outdir, "accuracy.md"), "w") as out:
+        out.write("\n".join(lines) + "\n")
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, (len(groups) + 1) // 2, figsize=(13, 7.5))
+    axes = axes.ravel()
+    for ax, ((scene, observable), members) in zip(axes, groups.items()):
+        for integrator, style in zip(INTEGRATORS, ("o-", "s--")):
+            mine = [r for r in members if r["integrator"] == integrator]
+            ax.loglog([r["wall_per_time_unit"] for r in mine],
+                      [max(r["error"], 1e-16) for r in mine], style, label=f"fix {integrator}")
+        ax.axhline(0.01, color="0.6", lw=0.8, ls=":")
+        ax.set_title(f"{scene}\n{observable}", fontsize=9)
+        ax.set_xlabel("wall s per time unit")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("error")
+    axes[len(axes) // 2].set_ylabel("error")
+    axes[0].legend(fontsize=8)
+    fig.suptitle("accuracy against cost: dt from 0.8 dt_c (left of each curve) to dt_c/64")
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "accuracy.png"), dpi=90)
+    print(f"wrote {outdir}/accuracy.csv, accuracy.md, accuracy.png")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "build/bench/accuracy")

@@ -1,0 +1,93 @@
+/* ----------------------------------------------------------------------
+   MESO-LUCIANI: time-step advice.  The critical step itself is computed in
+   meso_law.h (critical_timestep); this applies the user's policy to it.
+------------------------------------------------------------------------- */
+
+#include "meso_timestep_check.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "lammps.h"
+#include "update.h"
+#include "utils.h"
+
+#include "meso_law.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+
+int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg)
+{
+  Error *error = lmp->error;
+  if (iarg + 1 >= narg) error->all(FLERR, "{}: 'dtcheck' needs warn, error or no", style);
+  const std::string word = arg[iarg + 1];
+  if (word == "no") policy = NO;
+  else if (word == "warn") policy = WARN;
+  else if (word == "error") policy = ERROR;
+  else error->all(FLERR, "{}: unknown dtcheck policy '{}', expected warn, error or no", style, word);
+  iarg += 2;
+  double value;
+  if (iarg < narg && MesoLuciani::parse_number(arg[iarg], value)) {
+    if (iarg + 1 >= narg || !MesoLuciani::parse_number(arg[iarg + 1], error_fraction))
+      error->all(FLERR, "{}: dtcheck thresholds come in pairs: WARN ERROR", style);
+    warn_fraction = value;
+    if (!(warn_fraction > 0.0) || !(error_fraction >= warn_fraction))
+      error->all(FLERR, "{}: dtcheck needs 0 < WARN <= ERROR, got {} {}", style, arg[iarg],
+                 arg[iarg + 1]);
+    iarg += 2;
+  }
+  return iarg;
+}
+
+void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
+                               const std::string &origin)
+{
+  if (policy == NO || lmp->update->whichflag != 1) return;    // dynamics only
+  const double dt = lmp->update->dt;
+  if (dt == reported_dt && dt_critical == reported_critical) return;
+  reported_dt = dt;
+  reported_critical = dt_critical;
+  const bool me0 = lmp->comm->me == 0;
+  if (!std::isfinite(dt_critical)) {
+    if (me0) utils::logmesg(lmp, "{}: no stiffness or viscosity, no time-step limit\n", style);
+    return;
+  }
+  const double fraction = dt / dt_critical;
+  if (me0)
+    utils::logmesg(lmp,
+                   "{}: critical velocity-Verlet time step dt_c = {:.6g} ({}); dt = {:.6g} is "
+                   "{:.3g} dt_c.\n  Dense packings with n contacts per atom lower the limit by "
+                   "about sqrt(n).\n",
+                   style, dt_critical, origin, dt, fraction);
+  if (fraction > error_fraction) {
+    if (policy == ERROR)
+      lmp->error->all(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the error threshold {} "
+                             "(dtcheck error): the run would be unstable; use dt <= {:.6g}",
+                      style, dt, fraction, error_fraction, warn_fraction * dt_critical);
+    if (me0)
+      lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
+                                 "unstable; use dt <= {:.6g}",
+                          style, dt, fraction, error_fraction, warn_fraction * dt_critical);
+  } else if (fraction > warn_fraction && me0) {
+    lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}",
+                        style, dt, fraction, warn_fraction);
+  }
+}
+
+double MesoTimestepCheck::smallest_mass(LAMMPS *lmp, int groupbit)
+{
+  Atom *atom = lmp->atom;
+  double local = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    local = std::min(local, m);
+  }
+  double global = local;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, lmp->world);
+  return global;
+}

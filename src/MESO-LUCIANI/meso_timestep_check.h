@@ -1,0 +1,39 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   MESO-LUCIANI: the time-step advice shared by the pair style and the ground
+   fix: "dtcheck warn|error|no [WARN ERROR]" and the report at setup.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_MESO_TIMESTEP_CHECK_H
+#define LMP_MESO_TIMESTEP_CHECK_H
+
+#include "pointers.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class MesoTimestepCheck {
+ public:
+  enum Policy { NO = 0, WARN = 1, ERROR = 2 };
+  int policy = WARN;
+  double warn_fraction = 0.5;     // warn above this fraction of dt_c
+  double error_fraction = 1.0;    // the run is unstable above this fraction of dt_c
+
+  // Reads "dtcheck POLICY [WARN ERROR]" starting at arg[iarg] (which is "dtcheck");
+  // returns the index after it.
+  int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg);
+
+  // Prints (rank 0) the smallest critical time step, where it comes from and dt as a
+  // fraction of it, whenever one of them changed, and applies the policy.
+  void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin);
+
+  // The smallest atom mass: per type or per atom (rmass), over `groupbit`'s atoms on all ranks.
+  static double smallest_mass(class LAMMPS *lmp, int groupbit);
+
+ private:
+  double reported_dt = -1.0, reported_critical = -1.0;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
