@@ -79,7 +79,7 @@ void FixMesoNVE::initial_integrate(int)
   const int *mask = atom->mask, *type = atom->type;
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int nlocal = atom->nlocal;
-  const double predict = 2.0 * lambda;    // lambda dt f/m = predict * dtf/m
+  const double predict = 2.0 * lambda; // lambda dt f/m = predict * dtf/m
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf / (rmass ? rmass[i] : mass[type[i]]);

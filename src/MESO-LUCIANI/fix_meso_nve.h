@@ -32,12 +32,12 @@ class FixMesoNVE : public Fix {
   double memory_usage() override;
 
  protected:
-  double lambda;    // predicted v(t+dt) = v(t+dt/2) + lambda dt f(t)/m
+  double lambda; // predicted v(t+dt) = v(t+dt/2) + lambda dt f(t)/m
   double dtv, dtf;
-  double **v_half;    // the true half-step velocity, kept while atom->v holds the prediction
+  double **v_half; // the true half-step velocity, kept while atom->v holds the prediction
 };
 
-}    // namespace LAMMPS_NS
+} // namespace LAMMPS_NS
 
 #endif
 #endif

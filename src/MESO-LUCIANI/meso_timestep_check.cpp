@@ -25,10 +25,14 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   Error *error = lmp->error;
   if (iarg + 1 >= narg) error->all(FLERR, "{}: 'dtcheck' needs warn, error or no", style);
   const std::string word = arg[iarg + 1];
-  if (word == "no") policy = NO;
-  else if (word == "warn") policy = WARN;
-  else if (word == "error") policy = ERROR;
-  else error->all(FLERR, "{}: unknown dtcheck policy '{}', expected warn, error or no", style, word);
+  if (word == "no")
+    policy = NO;
+  else if (word == "warn")
+    policy = WARN;
+  else if (word == "error")
+    policy = ERROR;
+  else
+    error->all(FLERR, "{}: unknown dtcheck policy '{}', expected warn, error or no", style, word);
   iarg += 2;
   double value;
   if (iarg < narg && MesoLuciani::parse_number(arg[iarg], value)) {
@@ -46,7 +50,7 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
 void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
                                const std::string &origin)
 {
-  if (policy == NO || lmp->update->whichflag != 1) return;    // dynamics only
+  if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
   const double dt = lmp->update->dt;
   if (dt == reported_dt && dt_critical == reported_critical) return;
   reported_dt = dt;
@@ -65,16 +69,18 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
                    style, dt_critical, origin, dt, fraction);
   if (fraction > error_fraction) {
     if (policy == ERROR)
-      lmp->error->all(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the error threshold {} "
-                             "(dtcheck error): the run would be unstable; use dt <= {:.6g}",
+      lmp->error->all(FLERR,
+                      "{}: dt = {:.6g} is {:.3g} dt_c, above the error threshold {} "
+                      "(dtcheck error): the run would be unstable; use dt <= {:.6g}",
                       style, dt, fraction, error_fraction, warn_fraction * dt_critical);
     if (me0)
-      lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
-                                 "unstable; use dt <= {:.6g}",
+      lmp->error->warning(FLERR,
+                          "{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
+                          "unstable; use dt <= {:.6g}",
                           style, dt, fraction, error_fraction, warn_fraction * dt_critical);
   } else if (fraction > warn_fraction && me0) {
-    lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}",
-                        style, dt, fraction, warn_fraction);
+    lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}", style,
+                        dt, fraction, warn_fraction);
   }
 }
 

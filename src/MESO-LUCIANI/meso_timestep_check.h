@@ -16,8 +16,8 @@ class MesoTimestepCheck {
  public:
   enum Policy { NO = 0, WARN = 1, ERROR = 2 };
   int policy = WARN;
-  double warn_fraction = 0.5;     // warn above this fraction of dt_c
-  double error_fraction = 1.0;    // the run is unstable above this fraction of dt_c
+  double warn_fraction = 0.5;  // warn above this fraction of dt_c
+  double error_fraction = 1.0; // the run is unstable above this fraction of dt_c
 
   // Reads "dtcheck POLICY [WARN ERROR]" starting at arg[iarg] (which is "dtcheck");
   // returns the index after it.
@@ -34,6 +34,6 @@ class MesoTimestepCheck {
   double reported_dt = -1.0, reported_critical = -1.0;
 };
 
-}    // namespace LAMMPS_NS
+} // namespace LAMMPS_NS
 
 #endif

@@ -78,10 +78,13 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "dtcheck") == 0) iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
+    if (strcmp(arg[iarg], "dtcheck") == 0)
+      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
     else
-      error->all(FLERR, "{}: unknown keyword '{}' (the only setting is 'dtcheck'; coefficients "
-                        "go in pair_coeff)", STYLE, arg[iarg]);
+      error->all(FLERR,
+                 "{}: unknown keyword '{}' (the only setting is 'dtcheck'; coefficients "
+                 "go in pair_coeff)",
+                 STYLE, arg[iarg]);
   }
 }
 

@@ -325,15 +325,15 @@ bool verlet_stays_bounded(double K, double Z, double mu, double dt, int steps = 
   double x = 1.0, v = 1.0;
   double f = -K * x - Z * v;
   for (int n = 0; n < steps; ++n) {
-    v += 0.5 * dt * f / mu;    // fix nve initial_integrate
+    v += 0.5 * dt * f / mu; // fix nve initial_integrate
     x += dt * v;
-    f = -K * x - Z * v;        // force with the half-step velocity
-    v += 0.5 * dt * f / mu;    // final_integrate
+    f = -K * x - Z * v;     // force with the half-step velocity
+    v += 0.5 * dt * f / mu; // final_integrate
     if (!(std::fabs(x) < 1e6)) return false;
   }
   return true;
 }
-}    // namespace
+} // namespace
 
 TEST(Timestep, ClosedFormIsTheEdgeOfStabilityOfVelocityVerlet)
 {
@@ -356,9 +356,9 @@ TEST(Timestep, ClosedFormIsTheEdgeOfStabilityOfVelocityVerlet)
 TEST(Timestep, StiffestSumsOverlappingPieces)
 {
   double K, Z;
-  stiffest(parse_or_throw({"elastic", "200", "1", "0", "1", "elastic", "10", "1", "0", "1.5",
-                           "elastic", "-10", "2", "1.5", "2", "viscous", "0.5", "0", "1.5",
-                           "viscous", "2", "1", "3"}),
+  stiffest(parse_or_throw({"elastic", "200", "1",       "0",       "1", "elastic", "10", "1",
+                           "0",       "1.5", "elastic", "-10",     "2", "1.5",     "2",  "viscous",
+                           "0.5",     "0",   "1.5",     "viscous", "2", "1",       "3"}),
            K, Z);
   EXPECT_DOUBLE_EQ(K, 210.0);
   EXPECT_DOUBLE_EQ(Z, 2.5);

@@ -138,3 +138,30 @@ def coeff_args(pieces):
     for p in pieces:
         words += [p[0]] + [repr(float(v)) for v in p[1:]]
     return " ".join(words)
+
+
+def thermo_blocks(log_text):
+    """Every thermo table of a LAMMPS log, as a list of {column: numpy array}."""
+    blocks, lines, k = [], log_text.splitlines(), 0
+    while k < len(lines):
+        words = lines[k].split()
+        if words and words[0] == "Step":
+            header, rows = words, []
+            k += 1
+            while k < len(lines):
+                fields = lines[k].split()
+                if lines[k].startswith("WARNING"):
+                    k += 1
+                    continue
+                if len(fields) != len(header):
+                    break
+                try:
+                    rows.append([float(w) for w in fields])
+                except ValueError:
+                    break
+                k += 1
+            data = np.array(rows) if rows else np.zeros((0, len(header)))
+            blocks.append({name: data[:, c] for c, name in enumerate(header)})
+        else:
+            k += 1
+    return blocks

@@ -26,7 +26,10 @@ run 2
 GOOD = "pair_coeff * * 10 1.0 0 1.0"
 
 CASES = {
-    "style arguments": (dict(style_args="2.5"), "takes no arguments"),
+    "style arguments": (dict(style_args="2.5"), "unknown keyword '2.5'"),
+    "dtcheck policy": (dict(style_args="dtcheck sometimes"), "unknown dtcheck policy 'sometimes'"),
+    "dtcheck thresholds": (dict(style_args="dtcheck warn 0.5"), "thresholds come in pairs"),
+    "dtcheck order": (dict(style_args="dtcheck warn 0.9 0.5"), "needs 0 < WARN <= ERROR"),
     "too few arguments": (dict(coeffs="pair_coeff 1 1"), "expected 'I J K De Z Dv'"),
     "wrong count": (dict(coeffs="pair_coeff 1 1 10 1.0 0"), "exactly 4 values"),
     "five values": (dict(coeffs="pair_coeff 1 1 10 1.0 0 1 2"), "exactly 4 values"),
