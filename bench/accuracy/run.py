@@ -63,6 +63,24 @@ velocity left set {v_left} 0 0
 velocity right set {v_right} 0 0"""
 
 
+def pair_copies_scene(pair_coeff, integrator, velocities=""):
+    """COPIES^2 copies of a two-atom system, 1.2 apart, with the given law."""
+    return f"""units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 {6 * COPIES + 5} -5 {6 * COPIES + 5} -5 5
+create_box 1 box
+{pair_copies(-0.6, 0.6)}
+mass 1 1.0
+pair_style meso/visco-elastic dtcheck no
+pair_coeff 1 1 {pair_coeff}
+{velocities}
+fix move all {integrator}
+"""
+
+
 def timed_run(lmp, steps):
     start = time.perf_counter()
     lmp.command(f"run {steps}")
@@ -139,20 +157,8 @@ class CollisionIP3(Scene):
     analytic = float(np.exp(-zeta * np.pi / np.sqrt(1 - zeta ** 2)))
 
     def setup(self, integrator):
-        return f"""units lj
-atom_style atomic
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -5 {6 * COPIES + 5} -5 {6 * COPIES + 5} -5 5
-create_box 1 box
-{pair_copies(-0.6, 0.6)}
-mass 1 1.0
-pair_style meso/visco-elastic dtcheck no
-pair_coeff 1 1 {self.K} 1.0 {self.Z} 1.0
-{set_pair_velocities(0.5, -0.5)}
-fix move all {integrator}
-"""
+        return pair_copies_scene(f"{self.K} 1.0 {self.Z} 1.0", integrator,
+                                 set_pair_velocities(0.5, -0.5))
 
     def measure(self, lmp, dt, steps):
         wall = timed_run(lmp, steps)
@@ -177,19 +183,7 @@ class OscillatorIP3(Scene):
         self.analytic = self.exact
 
     def setup(self, integrator):
-        return f"""units lj
-atom_style atomic
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -5 {6 * COPIES + 5} -5 {6 * COPIES + 5} -5 5
-create_box 1 box
-{pair_copies(-0.6, 0.6)}
-mass 1 1.0
-pair_style meso/visco-elastic dtcheck no
-pair_coeff 1 1 elastic {self.K} 1.0 0 3 viscous {self.Z} 0 3
-fix move all {integrator}
-"""
+        return pair_copies_scene(f"elastic {self.K} 1.0 0 3 viscous {self.Z} 0 3", integrator)
 
     def measure(self, lmp, dt, steps):
         wall = timed_run(lmp, steps)
@@ -254,32 +248,24 @@ neigh_modify delay 0 every 1 check yes
 
 
 class ColumnCollapse(Scene):
+    """The column-collapse scene of examples/demo, 10 x 20 grains on an IP1 ground."""
     name, observable, time = "2d column collapse", "heap slope", 30.0
     dt_c = critical_timestep(2000.0, 0.0, 0.5)
 
-    def setup(self, integrator):
-        return f"""units lj
-dimension 2
-atom_style atomic
-atom_modify map array
-boundary f f p
-region box block 0 100 0 30 -0.5 0.5
-create_box 1 box
-lattice sq 1.0
-region column block 45 54.5 1 20.5 -0.1 0.1 units box
-create_atoms 1 region column
-mass * 1.0
-pair_style meso/visco-elastic dtcheck no
-pair_coeff 1 1 2000 1.0 0 0
-displace_atoms all random 0.05 0.05 0 4242 units box
-fix floor all meso/ground y 0.0 0.5 2000 0.5 0 0 dtcheck no
-fix fall all gravity 1.0 vector 0 -1 0
-fix ambient all viscous 0.5
-fix sides all wall/reflect xlo EDGE xhi EDGE
-fix move all {integrator}
-fix flat all enforce2d
-neigh_modify delay 0 every 1 check yes
-"""
+    def run(self, fraction, integrator):
+        dt = fraction * self.dt_c
+        steps = int(round(self.time / dt))
+        dt = self.time / steps
+        lmp = open_lammps()
+        meso_luciani.run_scene(lmp, "column-collapse", columns=10, rows=20, width=100,
+                               ground_De=0.5, integrator=integrator, dt=dt, steps=0, image="no")
+        lmp.command("thermo_modify lost ignore")
+        natoms = lmp.get_natoms()
+        wall, value = self.measure(lmp, dt, steps)
+        if lmp.get_natoms() != natoms or not np.isfinite(value):
+            value = float("nan")
+        lmp.close()
+        return value, wall / self.time
 
     def measure(self, lmp, dt, steps):
         wall = timed_run(lmp, steps)

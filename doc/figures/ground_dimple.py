@@ -18,27 +18,12 @@ from lammps import lammps
 
 import meso_luciani
 
-SPACING, DE, ORIGIN = 0.6, 0.75, (0.1, 0.2)
+SPACING, DE, ORIGIN = 0.6, 0.75, (0.1, 0.2)    # as in examples/ground-rest
 
 
 def settle():
     lmp = meso_luciani.load(lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"]))
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        boundary p p f
-        region box block 0 6 0 6 -1 5
-        create_box 1 box
-        create_atoms 1 single 2.23 3.37 0.8 units box
-        mass * 1.0
-        pair_style meso/visco-elastic
-        pair_coeff 1 1 2000 1.0 0 0
-        fix floor all meso/ground z 0.0 {SPACING} 2000 {DE} 5.0 {DE} origin {ORIGIN[0]} {ORIGIN[1]}
-        fix fall all gravity 1.0 vector 0 0 -1
-        fix move all nve
-        timestep 0.001
-        run 20000
-        """)
+    meso_luciani.run_scene(lmp, "ground-rest", spacing=SPACING, De=DE, steps=20000)
     x = np.array(lmp.gather_atoms("x", 1, 3)[:3])
     contacts = lmp.extract_fix("floor", 0, 1, 3)
     lmp.close()

@@ -12,9 +12,19 @@ LAMMPS 29Sep2021 rebuilds its style tables on ``clear``; call ``load(lmp)`` agai
 import ctypes
 import os
 
-__all__ = ["load", "plugin_path", "styles"]
+__all__ = ["load", "plugin_path", "run_scene", "styles", "SCENES"]
 
 _library = None
+
+# The shipped scenes (input scripts driven by index variables), by name.
+SCENES = {
+    "column-collapse": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                    "examples", "demo", "in.demo"),
+    "ground-rest": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "examples", "ground-rest", "in.ground-rest"),
+    "ground-slide": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                 "examples", "ground-slide", "in.ground-slide"),
+}
 
 
 def plugin_path():
@@ -57,4 +67,16 @@ def load(lmp):
     if not handle:
         raise TypeError("meso_luciani.load() needs an open lammps.lammps instance")
     _open().meso_luciani_register_styles(handle)
+    return lmp
+
+
+def run_scene(lmp, scene, **variables):
+    """Run a scene file (a path, or a name in SCENES) in `lmp`, with its index variables set
+    first, as `lmp -var NAME VALUE` would: scenes are data shared by examples, tests and
+    benchmarks.  Registers the package's styles first (load() is idempotent)."""
+    load(lmp)
+    path = SCENES.get(scene, scene)
+    for name, value in variables.items():
+        lmp.command(f"variable {name} index {value}")
+    lmp.file(os.path.normpath(path))
     return lmp

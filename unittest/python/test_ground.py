@@ -180,36 +180,14 @@ def test_ground_good_input_runs_without_ghost_velocities(tmp_path):
 
 
 def slide_distance(spacing, steps=6000, speed=1.0):
-    """A grain launched along the ground under gravity: how far it gets before it stops.
-    The ground's stiffness per unit length is kept fixed: K of a point scales with SPACING."""
-    K = 2000 * spacing / 0.3
+    """examples/ground-slide: how far a grain launched along the ground gets in `steps`."""
+    import meso_luciani
     lmp = open_lammps()
-    lmp.commands_string(f"""
-        units lj
-        dimension 2
-        atom_style atomic
-        atom_modify map array
-        boundary p f p
-        region box block 0 400 -1 50 -0.5 0.5
-        create_box 1 box
-        create_atoms 1 single 1.0 0.7 0.0 units box
-        mass * 1.0
-        pair_style meso/visco-elastic
-        pair_coeff 1 1 2000 1.0 0 0
-        fix floor all meso/ground y 0.0 {spacing} {K} 0.75 {5.0 * spacing / 0.3} 0.75
-        fix fall all gravity 1.0 vector 0 -1 0
-        fix move all nve
-        fix flat all enforce2d
-        timestep 0.001
-        velocity all set 0 0 0
-        run 3000
-        velocity all set {speed} 0 0
-        run {steps}
-        """)
-    x = gathered(lmp, "x")[0]
-    v = gathered(lmp, "v")[0]
+    meso_luciani.run_scene(lmp, "ground-slide", spacing=spacing, steps=steps, speed=speed)
+    travel = lmp.extract_variable("travel", None, 0)
+    vx = lmp.extract_variable("vx", None, 0)
     lmp.close()
-    return x[0] - 1.0, v[0]
+    return travel, vx
 
 
 def test_friction_emerges_from_coarseness():
@@ -219,33 +197,18 @@ def test_friction_emerges_from_coarseness():
     # On a smooth ground (SPACING/De ~ 0.01) the grain keeps its tangential speed.
     assert smooth_speed == pytest.approx(1.0, rel=0.03)
     assert smooth_distance == pytest.approx(6.0, rel=0.03)
-    # A coarser ground stops it sooner; at SPACING/De = 1.2 it stays in its first dimples.
+    # A coarser ground stops it sooner; at SPACING/De = 1.2 its first bumps send it back.
     assert travel[0.2][0] < smooth_distance
     assert travel[0.4][0] < 0.8 * travel[0.2][0]
-    assert abs(travel[0.9][0]) < 1.5
+    assert travel[0.9][0] < 0.5
 
 
 def test_resting_particle_stays_in_its_dimple():
-    """Square lattice, gravity: the grain settles where four ground points hold it and stays."""
+    """examples/ground-rest: the grain settles where four ground points hold it and stays."""
+    import meso_luciani
     s = 0.6
     lmp = open_lammps()
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        boundary p p f
-        region box block 0 6 0 6 -1 5
-        create_box 1 box
-        create_atoms 1 single 2.23 3.37 0.8 units box
-        mass * 1.0
-        pair_style meso/visco-elastic
-        pair_coeff 1 1 2000 1.0 0 0
-        fix floor all meso/ground z 0.0 {s} 2000 0.75 5.0 0.75 lattice square origin 0.1 0.2
-        fix fall all gravity 1.0 vector 0 0 -1
-        fix move all nve
-        timestep 0.001
-        run 20000
-        """)
+    meso_luciani.run_scene(lmp, "ground-rest", spacing=s, steps=20000)
     settled = gathered(lmp, "x")[0]
     lmp.command("run 100000")
     final = gathered(lmp, "x")[0]
@@ -264,35 +227,14 @@ def test_resting_particle_stays_in_its_dimple():
 
 
 def collapse(spacing, steps=40000):
-    """A 2d column of 10 x 20 IP1 grains with ambient viscosity and gravity, collapsing on the
-    ground (IP1, De = 0.5, K scaled with SPACING so the ground's stiffness per length is fixed)."""
+    """The column-collapse scene (examples/demo) with 10 x 20 grains on an IP1 ground with
+    De = 0.5, K scaled with SPACING so that the ground's stiffness per length is fixed."""
+    import meso_luciani
     from meso_luciani.analysis import pile_slope
     lmp = open_lammps()
-    lmp.commands_string(f"""
-        units lj
-        dimension 2
-        atom_style atomic
-        atom_modify map array
-        boundary f f p
-        region box block 0 100 -1 30 -0.5 0.5
-        create_box 1 box
-        lattice sq 1.0
-        region column block 45 54.5 1 20.5 -0.1 0.1 units box
-        create_atoms 1 region column
-        mass * 1.0
-        pair_style meso/visco-elastic
-        pair_coeff 1 1 2000 1.0 0 0
-        displace_atoms all random 0.05 0.05 0 4242 units box
-        fix floor all meso/ground y 0.0 {spacing} {2000 * spacing / 0.5} 0.5 0 0
-        fix fall all gravity 1.0 vector 0 -1 0
-        fix ambient all viscous 0.5
-        fix sides all wall/reflect xlo EDGE xhi EDGE
-        fix move all nve
-        fix flat all enforce2d
-        neigh_modify delay 0 every 1 check yes
-        timestep 0.002
-        run {steps}
-        """)
+    meso_luciani.run_scene(lmp, "column-collapse", columns=10, rows=20, width=100,
+                           ground_spacing=spacing, ground_K=2000 * spacing / 0.5,
+                           ground_De=0.5, steps=steps, image="no")
     x = gathered(lmp, "x")
     speed = np.abs(gathered(lmp, "v")).max()
     lmp.close()

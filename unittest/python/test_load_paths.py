@@ -95,3 +95,12 @@ def test_shipped_scenes_run_in_short_mode(tmp_path, scene, steps, outputs):
             assert is_png(path)
     # thermo numbers stay finite
     assert "nan" not in log.lower().split("loop time")[0].split("step")[-1]
+
+
+def test_run_scene_loads_the_styles_and_sets_index_variables():
+    from lammps import lammps
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    meso_luciani.run_scene(lmp, "column-collapse", columns=4, rows=3, steps=10, image="no")
+    assert lmp.get_natoms() == 12
+    assert lmp.extract_global("ntimestep") == 10
+    lmp.close()
