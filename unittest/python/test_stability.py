@@ -323,3 +323,35 @@ timestep {dt}
     assert "types 1 1: K = 2000" in log
     e = table["v_etot"]
     assert e.max() <= e[0] * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("policy,printed", [("", True), ("dtcheck warn", True), ("dtcheck no", False)])
+def test_dtcheck_no_is_silent(tmp_path, policy, printed):
+    K = 1.0e5
+    dt = 0.9 * critical_timestep(K, 0.0, 0.5)
+    _, log, _ = run_case(tmp_path, 1, linked_pair(K, 0.0, dt, policy=policy), 10)
+    assert ("critical velocity-Verlet time step" in log) == printed
+    assert ("WARNING" in log) == printed
+
+
+def test_per_atom_masses_use_the_smallest_mass(tmp_path):
+    """atom_style sphere: mu is half the smallest per-atom mass, on all ranks."""
+    script = """units lj
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single -0.3 0 0 units box
+create_atoms 1 single 0.4 0 0 units box
+set atom 1 mass 8.0
+set atom 2 mass 2.0
+pair_style meso/visco-elastic
+pair_coeff 1 1 100 1.0 0 0
+fix move all nve
+timestep 0.001
+"""
+    _, log, _ = run_case(tmp_path, 2, script, 10)
+    # mu = 2.0 / 2: dt_c = 2 / sqrt(100 / 1)
+    assert "dt_c = 0.2 (types 1 1: K = 100, Z = 0, mu = 1)" in log
