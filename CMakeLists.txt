@@ -32,7 +32,8 @@ target_include_directories(meso_luciani_objects PUBLIC ${PKG} ${LAMMPS_SOURCE_DI
 # Open MPI's C++ bindings leave MPI::Datatype::Free undefined in a plugin.
 target_compile_definitions(meso_luciani_objects PUBLIC ${LAMMPS_DEFINES} OMPI_SKIP_MPICXX
                                                        MPICH_SKIP_MPICXX)
-target_compile_options(meso_luciani_objects PRIVATE -Wall -Wextra)
+# sqrt of a distance never needs errno; without this GCC guards every sqrtsd with a branch.
+target_compile_options(meso_luciani_objects PRIVATE -Wall -Wextra -fno-math-errno)
 target_link_libraries(meso_luciani_objects PUBLIC MPI::MPI_CXX)
 
 add_library(mesolucianiplugin MODULE $<TARGET_OBJECTS:meso_luciani_objects>)

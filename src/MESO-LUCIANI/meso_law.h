@@ -50,12 +50,16 @@ struct PairLaw {
     for (const Piece &p : pieces) cut = std::max(cut, p.hi);
     return cut;
   }
-  bool has_viscous() const
+  bool has(PieceKind kind) const
   {
     for (const Piece &p : pieces)
-      if (p.kind == PieceKind::Viscous && p.k != 0.0) return true;
+      if (p.kind == kind && p.k != 0.0) return true;
     return false;
   }
+  bool has_viscous() const { return has(PieceKind::Viscous); }
+  bool has_elastic() const { return has(PieceKind::Elastic); }
+  // A pair without any non-zero coefficient exerts no force at all and needs no neighbours.
+  bool interacts() const { return has_elastic() || has_viscous(); }
 };
 
 // "K De Z Dv" means "elastic K De 0 De viscous Z 0 Dv": a collision spring whose
@@ -252,7 +256,8 @@ struct PackedPiece {
   double k, d0, lo, hi;
 };
 
-struct PackedPair {
+// One cache line per type pair: everything the inner loop reads about the pair.
+struct alignas(64) PackedPair {
   double cutsq;
   double coincident_sq; // below this squared distance the direction comes from the IDs
   double k, de, z, dv;  // four-parameter values (zero for piecewise pairs)
@@ -266,6 +271,7 @@ constexpr double coincident_fraction = 1.0e-10;
 class PackedTable {
  public:
   int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
+  bool any_elastic = false;
   bool any_viscous = false;
   bool all_four_parameter = true;
   std::vector<PackedPair> pairs;
@@ -277,13 +283,14 @@ class PackedTable {
     stride = ntypes + 1;
     pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
     pieces.clear();
+    any_elastic = false;
     any_viscous = false;
     all_four_parameter = true;
     for (int i = 1; i <= ntypes; ++i)
       for (int j = 1; j <= ntypes; ++j) {
         const PairLaw &law = laws[size_t(i) * stride + j];
         PackedPair &p = pairs[size_t(i) * stride + j];
-        const double cut = law.cutoff();
+        const double cut = law.interacts() ? law.cutoff() : 0.0;
         p.cutsq = cut * cut;
         p.coincident_sq = p.cutsq * coincident_fraction * coincident_fraction;
         if (law.four_parameter) {
@@ -294,6 +301,7 @@ class PackedTable {
         } else {
           all_four_parameter = false;
         }
+        any_elastic = any_elastic || law.has_elastic();
         any_viscous = any_viscous || law.has_viscous();
         for (int pass = 0; pass < 2; ++pass) {
           const PieceKind kind = pass == 0 ? PieceKind::Elastic : PieceKind::Viscous;
@@ -343,17 +351,22 @@ inline double viscous_force(const PackedTable &t, const PackedPair &p, double r,
 }
 
 // U(D) = -int_D^cut F_elastic: each piece contributes -K/2 [(hi-D0)^2 - (max(D,lo)-D0)^2] below hi.
+// Both forms evaluate the same expression, so the specialised kernel is bit-identical.
 template <bool PIECEWISE>
 inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r)
 {
-  if (!PIECEWISE) return r < p.de ? 0.5 * p.k * (p.de - r) * (p.de - r) : 0.0;
+  if (!PIECEWISE) {
+    if (r >= p.de) return 0.0;
+    const double a = r - p.de;
+    return 0.5 * p.k * (a * a);
+  }
   double u = 0.0;
   const PackedPiece *q = t.pieces.data() + p.first_elastic;
   for (int m = 0; m < p.n_elastic; ++m) {
     if (r >= q[m].hi) continue;
     const double a = std::max(r, q[m].lo) - q[m].d0;
     const double b = q[m].hi - q[m].d0;
-    u -= 0.5 * q[m].k * (b * b - a * a);
+    u += 0.5 * q[m].k * (a * a - b * b);
   }
   return u;
 }

@@ -28,7 +28,8 @@ using MesoLuciani::PairLaw;
 static const char *const STYLE = "pair_style meso/visco-elastic";
 
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
-    Pair(lmp), table_stale(true), K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr)
+    Pair(lmp), table_stale(true), K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr),
+    effects(ALL_EFFECTS), general_kernel(false)
 {
   writedata = 1;
   reinitflag = 1;
@@ -78,14 +79,25 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "dtcheck") == 0)
+    if (strcmp(arg[iarg], "dtcheck") == 0) {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
-    else
+    } else if (strcmp(arg[iarg], "kernel") == 0) {
+      const std::string kind = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (kind == "auto")
+        general_kernel = false;
+      else if (kind == "general")
+        general_kernel = true;
+      else
+        error->all(FLERR, "{}: 'kernel' needs auto or general, got '{}'", STYLE, kind);
+      iarg += 2;
+    } else {
       error->all(FLERR,
-                 "{}: unknown keyword '{}' (the only setting is 'dtcheck'; coefficients "
+                 "{}: unknown keyword '{}' (settings are 'dtcheck' and 'kernel'; coefficients "
                  "go in pair_coeff)",
                  STYLE, arg[iarg]);
+    }
   }
+  table_stale = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -204,7 +216,8 @@ double PairMesoViscoElastic::init_one(int i, int j)
   De[j][i] = De[i][j];
   Dv[j][i] = Dv[i][j];
   table_stale = true;
-  return law.cutoff();
+  // A pair that exerts no force is left out of the neighbour lists altogether.
+  return law.interacts() ? law.cutoff() : 0.0;
 }
 
 // fix adapt calls this each time it changes K, Z, De or Dv.  The cutoffs follow the new
@@ -215,7 +228,8 @@ void PairMesoViscoElastic::reinit()
   const int n = atom->ntypes;
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
-      const double cut = active_law[index(i, j)].cutoff();
+      const PairLaw &law = active_law[index(i, j)];
+      const double cut = law.interacts() ? law.cutoff() : 0.0;
       if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
         error->all(FLERR,
                    "{}: fix adapt raised the cutoff of pair {} {} to {} beyond the {} the "
@@ -272,6 +286,9 @@ void PairMesoViscoElastic::refresh_table()
 {
   table.build(atom->ntypes, active_law);
   table_stale = false;
+  effects = (table.any_elastic ? ELASTIC : 0) | (table.any_viscous ? VISCOUS : 0) |
+            (table.all_four_parameter ? 0 : PIECEWISE);
+  if (general_kernel) effects = ALL_EFFECTS;
 }
 
 void PairMesoViscoElastic::require_ghost_velocities()
@@ -310,30 +327,42 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 
 template <int EVFLAG, int NEWTON_PAIR> void PairMesoViscoElastic::eval_dispatch()
 {
-  if (table.any_viscous) {
-    if (table.all_four_parameter)
-      eval<EVFLAG, NEWTON_PAIR, 1, 0>();
-    else
-      eval<EVFLAG, NEWTON_PAIR, 1, 1>();
-  } else {
-    if (table.all_four_parameter)
-      eval<EVFLAG, NEWTON_PAIR, 0, 0>();
-    else
-      eval<EVFLAG, NEWTON_PAIR, 0, 1>();
+  switch (effects) {
+  case 0:
+    return; // no pair interacts: nothing is even in the neighbour lists
+  case ELASTIC:
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC>();
+  case VISCOUS:
+    return eval<EVFLAG, NEWTON_PAIR, VISCOUS>();
+  case ELASTIC | VISCOUS:
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS>();
+  case PIECEWISE:
+    return;
+  case ELASTIC | PIECEWISE:
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE>();
+  case VISCOUS | PIECEWISE:
+    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE>();
+  default:
+    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS>();
   }
 }
 
-template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE> void PairMesoViscoElastic::eval()
+template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::eval()
 {
-  const double *const *const x = atom->x;
-  const double *const *const v = atom->v;
-  double *const *const f = atom->f;
+  constexpr bool HAS_ELASTIC = (EFFECTS & ELASTIC) != 0;
+  constexpr bool HAS_VISCOUS = (EFFECTS & VISCOUS) != 0;
+  constexpr bool IS_PIECEWISE = (EFFECTS & PIECEWISE) != 0;
+  const int inum = list->inum;
+  if (inum == 0) return;
+  // Flat views of x, v, f (LAMMPS stores them contiguously): one indirection less per pair.
+  const double *const __restrict x = atom->x[0];
+  const double *const __restrict v = HAS_VISCOUS ? atom->v[0] : nullptr;
+  double *const __restrict f = atom->f[0];
   const int *const type = atom->type;
   const tagint *const tag = atom->tag;
   const int nlocal = atom->nlocal;
   const double *const special_lj = force->special_lj;
   const int dimension = domain->dimension;
-  const int inum = list->inum;
   const int *const ilist = list->ilist;
   const int *const numneigh = list->numneigh;
   int **const firstneigh = list->firstneigh;
@@ -341,61 +370,67 @@ template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE> void PairMeso
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    const int itype = type[i];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const PackedPair *const row = &t.pairs[size_t(type[i]) * t.stride];
     const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       int j = jlist[jj];
-      const double factor_lj = special_lj[sbmask(j)];
+      const int special = sbmask(j);
       j &= NEIGHMASK;
 
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
+      const double delx = xi - x[3 * j];
+      const double dely = yi - x[3 * j + 1];
+      const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const PackedPair &p = t.pair(itype, type[j]);
-      if (rsq >= p.cutsq) continue;
+      const PackedPair &p = row[type[j]];
+      if (rsq >= p.cutsq) continue; // no square root beyond the cutoff
 
       const double r = std::sqrt(rsq);
-      double n[3];
+      // n = (x_i - x_j)/D written as dir * scale: del/r normally, the ID-based unit vector
+      // for coincident atoms.
+      double dir[3] = {delx, dely, delz};
+      double scale;
       if (rsq > p.coincident_sq) {
-        const double rinv = 1.0 / r;
-        n[0] = delx * rinv;
-        n[1] = dely * rinv;
-        n[2] = delz * rinv;
+        scale = 1.0 / r;
       } else {
-        MesoLuciani::coincident_direction(tag[i], tag[j], dimension, n);
+        MesoLuciani::coincident_direction(tag[i], tag[j], dimension, dir);
+        scale = 1.0;
       }
 
-      double fmag = MesoLuciani::elastic_force<PIECEWISE>(t, p, r);
-      if (VISCOUS) {
+      double fmag = HAS_ELASTIC ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r) : 0.0;
+      if (HAS_VISCOUS) {
         const double rdot =
-            (v[i][0] - v[j][0]) * n[0] + (v[i][1] - v[j][1]) * n[1] + (v[i][2] - v[j][2]) * n[2];
-        fmag += MesoLuciani::viscous_force<PIECEWISE>(t, p, r, rdot);
+            ((v[3 * i] - v[3 * j]) * dir[0] + (v[3 * i + 1] - v[3 * j + 1]) * dir[1] +
+             (v[3 * i + 2] - v[3 * j + 2]) * dir[2]) *
+            scale;
+        fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, r, rdot);
       }
-      fmag *= factor_lj;
+      if (special) fmag *= special_lj[special];
 
-      const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
+      const double fpair = -fmag * scale;
+      const double fx = fpair * dir[0], fy = fpair * dir[1], fz = fpair * dir[2];
       fxi += fx;
       fyi += fy;
       fzi += fz;
       if (NEWTON_PAIR || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
+        f[3 * j] -= fx;
+        f[3 * j + 1] -= fy;
+        f[3 * j + 2] -= fz;
       }
       if (EVFLAG) {
-        const double evdwl =
-            eflag_either ? factor_lj * MesoLuciani::elastic_energy<PIECEWISE>(t, p, r) : 0.0;
+        const double factor_lj = special ? special_lj[special] : 1.0;
+        const double evdwl = eflag_either && HAS_ELASTIC
+                                 ? factor_lj * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, r)
+                                 : 0.0;
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
       }
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
+    f[3 * i] += fxi;
+    f[3 * i + 1] += fyi;
+    f[3 * i + 2] += fzi;
   }
 }
 

@@ -61,7 +61,11 @@ class PairMesoViscoElastic : public Pair {
   void refresh_table();
   void require_ghost_velocities();
 
-  template <int EVFLAG, int NEWTON_PAIR, int VISCOUS, int PIECEWISE> void eval();
+  // The effects a kernel is compiled with; init picks the fewest the coefficients need.
+  enum Effect { ELASTIC = 1, VISCOUS = 2, PIECEWISE = 4, ALL_EFFECTS = 7 };
+  int effects;
+  bool general_kernel; // "kernel general": always all effects (for tests and benchmarks)
+  template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void eval();
   template <int EVFLAG, int NEWTON_PAIR> void eval_dispatch();
 };
 

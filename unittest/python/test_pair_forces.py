@@ -209,3 +209,67 @@ def test_no_ghost_velocities_needed_without_viscous_pieces(lmp):
     lmp.commands_string(cluster_script(FOUR["IP1"]).replace("comm_modify vel yes", ""))
     lmp.command("run 10")
     assert np.isfinite(gathered(lmp, "x")).all()
+
+
+KERNEL_CASES = {
+    "elastic only (IP1)": ("40 1.0 0 0", "40 0.8 0 0", "30 0.9 0 0"),
+    "viscous only (IP2)": ("0 1.0 3 1.0", "0 1.2 2 1.2", "0 1.1 1 1.1"),
+    "both (IP3/IP5)": ("40 1.0 3 1.0", "40 0.8 3 1.6", "30 0.9 2 1.3"),
+    "piecewise": ("elastic 10 1.0 0 1.5 elastic -10 2.0 1.5 2.0 viscous 0.5 0 1.5", "40 0.8 3 1.6",
+                  "elastic 20 0.9 0 0.9"),
+    "piecewise elastic only": ("elastic 10 1.0 0 1.5 elastic -10 2.0 1.5 2.0", "40 0.8 0 0",
+                               "elastic 20 0.9 0 0.9"),
+}
+
+
+def kernel_state(kernel, coeffs, newton):
+    lmp = open_lammps()
+    lmp.commands_string(box(3, -3.0, 3.0, "p p p", newton))
+    rng = np.random.default_rng(4)
+    for k, p in enumerate(rng.uniform(-3, 3, (150, 3))):
+        lmp.command(f"create_atoms {1 + k % 3} single {p[0]!r} {p[1]!r} {p[2]!r} units box")
+    lmp.command("velocity all create 1.0 5 loop geom")
+    lmp.command(f"pair_style meso/visco-elastic kernel {kernel}")
+    for t, c in zip((1, 2, 3), coeffs):
+        lmp.command(f"pair_coeff {t} {t} {c}")
+    if any("elastic" in c for c in coeffs):    # piecewise laws do not mix
+        lmp.commands_string("\n".join(f"pair_coeff {i} {j} {coeffs[1]}" for i, j in ((1, 2), (1, 3), (2, 3))))
+    lmp.commands_string("""
+        compute pea all pe/atom
+        compute sa all stress/atom NULL virial
+        compute sumpe all reduce sum c_pea
+        compute vir all pressure NULL virial
+        thermo_style custom step pe c_sumpe c_vir[1] c_vir[4]
+        run 0
+        """)
+    out = (gathered(lmp, "f"), compute_scalar(lmp, "thermo_pe"), compute_vector(lmp, "vir", 6),
+           np.array(lmp.numpy.extract_compute("pea", LMP_STYLE_ATOM, LMP_TYPE_VECTOR)).copy())
+    lmp.commands_string("fix move all nve\nrun 50")
+    out += (gathered(lmp, "x"),)
+    lmp.close()
+    return out
+
+
+@pytest.mark.parametrize("case", sorted(KERNEL_CASES))
+@pytest.mark.parametrize("newton", ["on", "off"])
+def test_specialised_kernels_are_bit_identical_to_the_general_one(case, newton):
+    auto = kernel_state("auto", KERNEL_CASES[case], newton)
+    general = kernel_state("general", KERNEL_CASES[case], newton)
+    assert np.abs(auto[0]).max() > 0.1
+    for a, g in zip(auto, general):
+        np.testing.assert_array_equal(a, g)
+
+
+def test_pairs_without_interaction_are_not_in_the_neighbour_lists(tmp_path):
+    from conftest import run_lmp_meso
+    script = box(2, 0.0, 6.0, "p p p") + """
+create_atoms 2 random 200 7 NULL
+pair_style meso/visco-elastic
+pair_coeff 1 1 40 1.0 0 0
+pair_coeff 2 2 0 1.0 0 1.0
+pair_coeff 1 2 40 1.0 0 0
+run 0
+"""
+    result = run_lmp_meso(script, tmp_path)
+    assert result.returncode == 0, result.stdout[-2000:]
+    assert "Total # of neighbors = 0" in (tmp_path / "log.lammps").read_text()

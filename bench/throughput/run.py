@@ -1,0 +1,262 @@
+#!/usr/bin/python3
+"""Throughput of pair_style meso/visco-elastic side by side with LAMMPS's own styles.
+
+Every comparison runs in this one invocation, on this machine, one after the other; the table
+gives ratios of loop times (and the raw loop times, atom-steps per second and the machine).
+
+Run:  /usr/bin/python3 bench/throughput/run.py [OUTDIR] [--quick]     (a few minutes)
+Writes OUTDIR/throughput.md and throughput.csv (default build/bench/throughput).
+The chute reads data.chute from the LAMMPS source tree that `make` unpacked (not committed).
+"""
+
+import csv
+import glob
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+BUILD = os.environ.get("MESO_LUCIANI_BUILD", os.path.join(ROOT, "build"))
+LMP = os.path.join(BUILD, "lmp-meso")
+QUICK = "--quick" in sys.argv
+MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1", OMP_NUM_THREADS="1")
+
+
+def lammps_bench_dir():
+    source = open(os.path.join(BUILD, "lammps-source-dir")).read().strip()
+    return os.path.normpath(os.path.join(source, "..", "bench"))
+
+
+def run(script, nprocs=1):
+    """Run a script with lmp-meso; return the numbers of its log."""
+    with tempfile.TemporaryDirectory() as work:
+        with open(os.path.join(work, "in.bench"), "w") as out:
+            out.write(script)
+        cmd = [LMP, "-in", "in.bench", "-log", "log.lammps", "-screen", "none", "-nocite"]
+        if nprocs > 1:
+            cmd = ["mpirun", "--allow-run-as-root", "-np", str(nprocs), *cmd]
+        result = subprocess.run(cmd, cwd=work, env=MPI_ENV, capture_output=True, text=True)
+        log = open(os.path.join(work, "log.lammps")).read()
+    if result.returncode != 0:
+        raise RuntimeError(f"run failed:\n{log[-3000:]}")
+    loops = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)
+    loop, procs, steps, atoms = loops[-1]
+    pair = re.findall(r"^Pair\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)
+    neigh = re.findall(r"Total # of neighbors = (\d+)", log)
+    memory = re.findall(r"memory allocation \(min/avg/max\) = \S+ \| (\S+) \| \S+ Mbytes", log)
+    return dict(loop=float(loop), steps=int(steps), atoms=int(atoms),
+                pair=float(pair[-1]) if pair else float("nan"),
+                neighbors=int(neigh[-1]) if neigh else 0,
+                memory_mb=float(memory[-1]) if memory else float("nan"))
+
+
+# --- the chute of LAMMPS's bench/in.chute ---------------------------------------------------
+
+CHUTE_STEPS = 200 if QUICK else 1000
+KN, GAMMA_N = 200000.0, 50.0
+MASS = math.pi / 6.0                       # diameter 1, density 1 in data.chute
+Z = 0.5 * MASS * GAMMA_N                   # Z = meff gamma_n for equal masses
+
+
+def chute(pair_lines, integrator="nve/sphere", base="frozen"):
+    head = f"""units lj
+atom_style sphere
+boundary p p fs
+newton off
+comm_modify vel yes
+read_data {lammps_bench_dir()}/data.chute
+{pair_lines}
+neighbor 0.1 bin
+neigh_modify every 1 delay 0
+timestep 0.0001
+group bottom type 2
+group active subtract all bottom
+"""
+    if base == "frozen":
+        head += "neigh_modify exclude group bottom bottom\nfix 2 bottom freeze\n"
+    else:    # the base replaced by the virtual ground at the base's mean height, same density
+        head += ("delete_atoms group bottom\n"
+                 f"fix 2 active meso/ground z 0.568 0.94 {KN} 1.0 {Z} 1.0 dtcheck no\n")
+    return head + f"""fix 1 active gravity 1.0 chute 26.0
+fix 3 active {integrator}
+thermo 1000
+run {CHUTE_STEPS}
+"""
+
+
+GRAN_HISTORY = "pair_style gran/hooke/history 200000.0 NULL 50.0 NULL 0.5 0\npair_coeff * *"
+GRAN_NORMAL = "pair_style gran/hooke 200000.0 0.0 50.0 0.0 0.0 0\npair_coeff * *"
+MESO_IP3 = f"pair_style meso/visco-elastic dtcheck no\npair_coeff * * {KN} 1.0 {Z} 1.0"
+MESO_IP3_GENERAL = MESO_IP3.replace("dtcheck no", "dtcheck no kernel general")
+ZERO = "pair_style zero 1.0\npair_coeff * *"
+
+# --- LAMMPS's bench/in.lj melt, for the simplest pair styles -------------------------------
+
+
+def melt(pair_lines, cells=20, steps=None, comm="", dim=3):
+    steps = steps or (100 if QUICK else 400)
+    return f"""units lj
+atom_style atomic
+{comm}
+lattice fcc 0.8442
+region box block 0 {cells} 0 {cells} 0 {cells}
+create_box 1 box
+create_atoms 1 box
+mass 1 1.0
+velocity all create 1.44 87287 loop geom
+{pair_lines}
+neighbor 0.3 bin
+neigh_modify delay 0 every 20 check no
+fix 1 all nve
+run {steps}
+"""
+
+
+def sheet(pair_lines, cells, steps):
+    """The 2d counterpart of the melt: a hexagonal sheet at the same nearest distance."""
+    return f"""units lj
+dimension 2
+atom_style atomic
+comm_modify vel yes
+lattice hex 0.9
+region box block 0 {cells} 0 {cells} -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+mass 1 1.0
+velocity all create 1.44 87287 loop geom
+{pair_lines}
+neighbor 0.3 bin
+neigh_modify delay 0 every 20 check no
+fix 1 all nve
+fix 2 all enforce2d
+run {steps}
+"""
+
+
+def main(outdir):
+    os.makedirs(outdir, exist_ok=True)
+    rows = []
+
+    def record(group, name, result, reference=None, note=""):
+        rate = result["atoms"] * result["steps"] / result["loop"]
+        ratio = result["loop"] / reference["loop"] if reference else float("nan")
+        rows.append(dict(group=group, run=name, loop_s=result["loop"], pair_s=result["pair"],
+                         steps=result["steps"], atoms=result["atoms"], atom_steps_per_s=rate,
+                         neighbors=result["neighbors"], memory_mb=result["memory_mb"],
+                         ratio=ratio, note=note))
+        print(f"{group:14s} {name:52s} loop {result['loop']:8.3f} s  pair {result['pair']:8.3f} s"
+              f"  {rate / 1e6:7.2f} M atom-steps/s  ratio {ratio:6.3f} {note}", flush=True)
+        return result
+
+    # chute
+    history = record("chute", "(a) gran/hooke/history, in.chute", run(chute(GRAN_HISTORY)))
+    ours = record("chute", "(b) meso/visco-elastic IP3, frozen base", run(chute(MESO_IP3, "nve")),
+                  history)
+    record("chute", "(b) with kernel general (all effects compiled)",
+           run(chute(MESO_IP3_GENERAL, "nve")), history)
+    zero_sphere = record("chute", "pair_style zero 1.0, nve/sphere (no pair work)",
+                         run(chute(ZERO)), history)
+    zero = record("chute", "pair_style zero 1.0, nve (no pair work)", run(chute(ZERO, "nve")),
+                  history)
+    pair_ours = ours["loop"] - zero["loop"]
+    pair_history = history["loop"] - zero_sphere["loop"]
+    rows.append(dict(group="chute", run="pair-only cost: (b) - zero over (a) - zero",
+                     ratio=pair_ours / pair_history, loop_s=pair_ours, note=f"{pair_history:.3f} s"))
+    print(f"pair-only ratio {pair_ours / pair_history:.3f}", flush=True)
+    record("chute-ground", "(b) with the base as fix meso/ground",
+           run(chute(MESO_IP3, "nve", base="ground")), history)
+
+    # normal-only granular
+    hooke = record("gran/hooke", "gran/hooke kn 0 gamma_n 0 0 0, nve", run(chute(GRAN_NORMAL, "nve")))
+    record("gran/hooke", "meso/visco-elastic IP3, nve", run(chute(MESO_IP3, "nve")), hooke)
+
+    # the simplest pair styles at the same neighbour lists (LAMMPS's in.lj melt, cutoff 2.5)
+    lj = record("lj/cut", "lj/cut 2.5 (bench/in.lj)",
+                run(melt("pair_style lj/cut 2.5\npair_coeff 1 1 1.0 1.0 2.5")))
+    record("lj/cut", "lj/cut/opt 2.5",
+           run(melt("pair_style lj/cut/opt 2.5\npair_coeff 1 1 1.0 1.0 2.5")), lj)
+    record("lj/cut", "meso/visco-elastic IP1 K=1 De=2.5",
+           run(melt("pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 1.0 2.5 0 0")), lj)
+    record("lj/cut", "meso/visco-elastic IP1, kernel general",
+           run(melt("pair_style meso/visco-elastic dtcheck no kernel general\n"
+                    "pair_coeff 1 1 1.0 2.5 0 0")), lj)
+
+    # pastes: cost per pair as the viscous threshold grows
+    base = None
+    for rs in (1, 2, 3, 4):
+        result = run(melt(f"pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 20 1.0 0.05 {rs * 1.0}",
+                          cells=12, comm="comm_modify vel yes"))
+        per_pair = result["pair"] / (result["steps"] * max(result["neighbors"], 1))
+        if base is None:
+            base = per_pair
+        record("IP5 Rs", f"IP5 De=1 Dv={rs} ({result['neighbors'] / result['atoms']:.0f} neighbours/atom)",
+               result, note=f"{per_pair * 1e9:.2f} ns per pair, {per_pair / base:.2f} x Rs=1")
+
+    # scaling in N, 2d and 3d: time per atom-step and memory per atom
+    ip3 = "pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 20 1.25 2 1.25"
+    sizes = (1_000, 10_000, 100_000) if QUICK else (1_000, 10_000, 100_000, 1_000_000)
+    for n in sizes:
+        cells = round((n / 4) ** (1 / 3))
+        steps = max(20, int(2e7 / n)) if not QUICK else max(10, int(2e6 / n))
+        result = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"))
+        record("scaling 3d", f"{result['atoms']} atoms", result,
+               note=f"{result['loop'] / (result['atoms'] * result['steps']) * 1e9:.1f} ns/atom-step, "
+                    f"{result['memory_mb'] * 1e6 / result['atoms']:.0f} bytes/atom")
+        cells2 = round((n / 2) ** 0.5)
+        result = run(sheet(ip3, cells=cells2, steps=steps))
+        record("scaling 2d", f"{result['atoms']} atoms", result,
+               note=f"{result['loop'] / (result['atoms'] * result['steps']) * 1e9:.1f} ns/atom-step, "
+                    f"{result['memory_mb'] * 1e6 / result['atoms']:.0f} bytes/atom")
+
+    # MPI: 1 rank against 2
+    for n in ((32_000,) if QUICK else (32_000, 256_000)):
+        cells = round((n / 4) ** (1 / 3))
+        steps = max(20, int(4e7 / n)) if not QUICK else 20
+        one = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"))
+        two = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"), nprocs=2)
+        record("MPI", f"{one['atoms']} atoms, 1 rank", one)
+        record("MPI", f"{two['atoms']} atoms, 2 ranks", two, one,
+               note=f"parallel efficiency {one['loop'] / (2 * two['loop']):.2f}")
+
+    write(rows, outdir)
+
+
+def machine_line():
+    cpu = "unknown CPU"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{platform.node()}: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def write(rows, outdir):
+    with open(os.path.join(outdir, "throughput.csv"), "w", newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=sorted({k for r in rows for k in r}))
+        writer.writeheader()
+        writer.writerows(rows)
+    lines = [f"Machine: {machine_line()}", "",
+             "| group | run | loop time (s) | Pair time (s) | M atom-steps/s | ratio | note |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rate = r.get("atom_steps_per_s")
+        lines.append(f"| {r['group']} | {r['run']} | {r.get('loop_s', float('nan')):.3f} | "
+                     f"{r.get('pair_s', float('nan')):.3f} | "
+                     f"{rate / 1e6 if rate else float('nan'):.2f} | {r['ratio']:.3f} | {r.get('note', '')} |")
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(outdir, "throughput.md"), "w") as out:
+        out.write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(args[0] if args else os.path.join(BUILD, "bench", "throughput"))
