@@ -307,8 +307,8 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
           vrel[dir_a] -= ground_velocity[0];
           if (dims == 2) vrel[dir_b] -= ground_velocity[1];
           const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, r, rdot);
-          const double fmag = MesoLuciani::elastic_force<true>(table, p, r) + f_viscous;
+          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, rsq, rdot);
+          const double fmag = MesoLuciani::elastic_force<true>(table, p, r, rsq) + f_viscous;
           const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
           fi[0] += fx;
           fi[1] += fy;
@@ -317,7 +317,7 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
           force_local[1] -= fy;
           force_local[2] -= fz;
           force_local[3] += 1.0;
-          energy_local += MesoLuciani::elastic_energy<true>(table, p, r);
+          energy_local += MesoLuciani::elastic_energy<true>(table, p, r, rsq);
           // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
           if (tally) dissipated_local += f_viscous * rdot * dt;
           if (evflag) {

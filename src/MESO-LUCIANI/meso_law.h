@@ -252,17 +252,24 @@ inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
    knows every pair is four-parameter needs no loop over pieces.
 --------------------------------------------------------------------------- */
 
+// Thresholds are kept squared: whether a piece acts is decided from D^2, before the square
+// root is known, so the branch never waits on it (it is the slowest step of a pair).
 struct PackedPiece {
-  double k, d0, lo, hi;
+  double k, d0, lo, hi, losq, hisq;
 };
 
-// One cache line per type pair: everything the inner loop reads about the pair.
+// One cache line per type pair: everything the four-parameter kernels read about the pair.
 struct alignas(64) PackedPair {
   double cutsq;
-  double coincident_sq; // below this squared distance the direction comes from the IDs
-  double k, de, z, dv;  // four-parameter values (zero for piecewise pairs)
-  int first_elastic, n_elastic;
-  int first_viscous, n_viscous;
+  double coincident_sq;    // below this squared distance the direction comes from the IDs
+  double k, de, desq;      // four-parameter elastic piece (zero for piecewise pairs)
+  double z, dvsq;          // four-parameter viscous piece
+  double unused;
+};
+
+// Where a pair's pieces sit in the flat piece array (elastic first, then viscous).
+struct PieceRange {
+  int first_elastic, n_elastic, first_viscous, n_viscous;
 };
 
 // Below this fraction of the cutoff, (x_i - x_j)/D is round-off; use the ID-based direction.
@@ -270,18 +277,20 @@ constexpr double coincident_fraction = 1.0e-10;
 
 class PackedTable {
  public:
-  int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
+  int stride = 0;    // ntypes + 1, so types index from 1 as in LAMMPS
   bool any_elastic = false;
   bool any_viscous = false;
   bool all_four_parameter = true;
   std::vector<PackedPair> pairs;
+  std::vector<PieceRange> ranges;
   std::vector<PackedPiece> pieces;
 
   // laws[i * (ntypes+1) + j] for 1 <= i, j <= ntypes.
   void build(int ntypes, const std::vector<PairLaw> &laws)
   {
     stride = ntypes + 1;
-    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0});
+    ranges.assign(size_t(stride) * stride, PieceRange{0, 0, 0, 0});
     pieces.clear();
     any_elastic = false;
     any_viscous = false;
@@ -296,75 +305,79 @@ class PackedTable {
         if (law.four_parameter) {
           p.k = law.De > 0.0 ? law.K : 0.0;
           p.de = law.De;
+          p.desq = law.De * law.De;
           p.z = law.Dv > 0.0 ? law.Z : 0.0;
-          p.dv = law.Dv;
+          p.dvsq = law.Dv * law.Dv;
         } else {
           all_four_parameter = false;
         }
         any_elastic = any_elastic || law.has_elastic();
         any_viscous = any_viscous || law.has_viscous();
+        PieceRange &range = ranges[size_t(i) * stride + j];
         for (int pass = 0; pass < 2; ++pass) {
           const PieceKind kind = pass == 0 ? PieceKind::Elastic : PieceKind::Viscous;
-          int &first = pass == 0 ? p.first_elastic : p.first_viscous;
-          int &count = pass == 0 ? p.n_elastic : p.n_viscous;
+          int &first = pass == 0 ? range.first_elastic : range.first_viscous;
+          int &count = pass == 0 ? range.n_elastic : range.n_viscous;
           first = int(pieces.size());
           count = 0;
           for (const Piece &q : law.pieces)
             if (q.kind == kind) {
-              pieces.push_back({q.k, q.d0, q.lo, q.hi});
+              pieces.push_back({q.k, q.d0, q.lo, q.hi, q.lo * q.lo, q.hi * q.hi});
               ++count;
             }
         }
       }
   }
 
-  const PackedPair &pair(int itype, int jtype) const
-  {
-    return pairs[size_t(itype) * stride + jtype];
-  }
+  const PackedPair &pair(int itype, int jtype) const { return pairs[size_t(itype) * stride + jtype]; }
+  const PieceRange &range(const PackedPair &p) const { return ranges[size_t(&p - pairs.data())]; }
 };
 
-// Evaluation.  PIECEWISE=false reads only the four-parameter record, which is
-// exact for four-parameter pairs; PIECEWISE=true walks the pieces and is exact
-// for every pair.
+// Evaluation at distance r = sqrt(rsq).  PIECEWISE=false reads only the four-parameter
+// record, which is exact for four-parameter pairs; PIECEWISE=true walks the pieces and is
+// exact for every pair.  A piece acts while lo^2 <= rsq < hi^2, that is lo <= D < hi.
 
 template <bool PIECEWISE>
-inline double elastic_force(const PackedTable &t, const PackedPair &p, double r)
+inline double elastic_force(const PackedTable &t, const PackedPair &p, double r, double rsq)
 {
-  if (!PIECEWISE) return r < p.de ? p.k * (r - p.de) : 0.0;
+  if (!PIECEWISE) return rsq < p.desq ? p.k * (r - p.de) : 0.0;
+  const PieceRange &range = t.range(p);
+  const PackedPiece *q = t.pieces.data() + range.first_elastic;
   double f = 0.0;
-  const PackedPiece *q = t.pieces.data() + p.first_elastic;
-  for (int m = 0; m < p.n_elastic; ++m)
-    if (r >= q[m].lo && r < q[m].hi) f += q[m].k * (r - q[m].d0);
+  for (int m = 0; m < range.n_elastic; ++m)
+    if (rsq >= q[m].losq && rsq < q[m].hisq) f += q[m].k * (r - q[m].d0);
   return f;
 }
 
 template <bool PIECEWISE>
-inline double viscous_force(const PackedTable &t, const PackedPair &p, double r, double rdot)
+inline double viscous_force(const PackedTable &t, const PackedPair &p, double rsq, double rdot)
 {
-  if (!PIECEWISE) return r < p.dv ? p.z * rdot : 0.0;
+  if (!PIECEWISE) return rsq < p.dvsq ? p.z * rdot : 0.0;
+  const PieceRange &range = t.range(p);
+  const PackedPiece *q = t.pieces.data() + range.first_viscous;
   double zsum = 0.0;
-  const PackedPiece *q = t.pieces.data() + p.first_viscous;
-  for (int m = 0; m < p.n_viscous; ++m)
-    if (r >= q[m].lo && r < q[m].hi) zsum += q[m].k;
+  for (int m = 0; m < range.n_viscous; ++m)
+    if (rsq >= q[m].losq && rsq < q[m].hisq) zsum += q[m].k;
   return zsum * rdot;
 }
 
-// U(D) = -int_D^cut F_elastic: each piece contributes -K/2 [(hi-D0)^2 - (max(D,lo)-D0)^2] below hi.
-// Both forms evaluate the same expression, so the specialised kernel is bit-identical.
+// U(D) = -int_D^cut F_elastic: each piece contributes K/2 [(max(D,lo)-D0)^2 - (hi-D0)^2]
+// below hi.  Both forms evaluate the same expression, so the specialised kernel is
+// bit-identical.
 template <bool PIECEWISE>
-inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r)
+inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r, double rsq)
 {
   if (!PIECEWISE) {
-    if (r >= p.de) return 0.0;
+    if (rsq >= p.desq) return 0.0;
     const double a = r - p.de;
     return 0.5 * p.k * (a * a);
   }
+  const PieceRange &range = t.range(p);
+  const PackedPiece *q = t.pieces.data() + range.first_elastic;
   double u = 0.0;
-  const PackedPiece *q = t.pieces.data() + p.first_elastic;
-  for (int m = 0; m < p.n_elastic; ++m) {
-    if (r >= q[m].hi) continue;
-    const double a = std::max(r, q[m].lo) - q[m].d0;
+  for (int m = 0; m < range.n_elastic; ++m) {
+    if (rsq >= q[m].hisq) continue;
+    const double a = (rsq >= q[m].losq ? r : q[m].lo) - q[m].d0;
     const double b = q[m].hi - q[m].d0;
     u += 0.5 * q[m].k * (a * a - b * b);
   }
