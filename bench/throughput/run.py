@@ -49,10 +49,24 @@ def run(script, nprocs=1):
     pair = re.findall(r"^Pair\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)
     neigh = re.findall(r"Total # of neighbors = (\d+)", log)
     memory = re.findall(r"memory allocation \(min/avg/max\) = \S+ \| (\S+) \| \S+ Mbytes", log)
+    builds = re.findall(r"Neighbor list builds = (\d+)", log)
+    modify = re.findall(r"^Modify\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)
+    neigh_time = re.findall(r"^Neigh\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)
     return dict(loop=float(loop), steps=int(steps), atoms=int(atoms),
                 pair=float(pair[-1]) if pair else float("nan"),
                 neighbors=int(neigh[-1]) if neigh else 0,
-                memory_mb=float(memory[-1]) if memory else float("nan"))
+                memory_mb=float(memory[-1]) if memory else float("nan"),
+                builds=int(builds[-1]) if builds else 0,
+                modify=float(modify[-1]) if modify else float("nan"),
+                neigh=float(neigh_time[-1]) if neigh_time else float("nan"))
+
+
+REPEATS = 1 if QUICK else 3
+
+
+def best(script, nprocs=1):
+    """The fastest of REPEATS runs: the machine is shared, and noise only ever adds time."""
+    return min((run(script, nprocs) for _ in range(REPEATS)), key=lambda r: r["loop"])
 
 
 # --- the chute of LAMMPS's bench/in.chute ---------------------------------------------------
@@ -79,9 +93,9 @@ group active subtract all bottom
 """
     if base == "frozen":
         head += "neigh_modify exclude group bottom bottom\nfix 2 bottom freeze\n"
-    else:    # the base replaced by the virtual ground at the base's mean height, same density
+    else:    # the base replaced by the virtual ground, as dense, just below the lowest grains
         head += ("delete_atoms group bottom\n"
-                 f"fix 2 active meso/ground z 0.568 0.94 {KN} 1.0 {Z} 1.0 dtcheck no\n")
+                 f"fix 2 active meso/ground z 0.1 0.94 {KN} 1.0 {Z} 1.0 dtcheck no\n")
     return head + f"""fix 1 active gravity 1.0 chute 26.0
 fix 3 active {integrator}
 thermo 1000
@@ -138,91 +152,105 @@ run {steps}
 """
 
 
-def main(outdir):
-    os.makedirs(outdir, exist_ok=True)
-    rows = []
-
-    def record(group, name, result, reference=None, note=""):
-        rate = result["atoms"] * result["steps"] / result["loop"]
-        ratio = result["loop"] / reference["loop"] if reference else float("nan")
-        rows.append(dict(group=group, run=name, loop_s=result["loop"], pair_s=result["pair"],
-                         steps=result["steps"], atoms=result["atoms"], atom_steps_per_s=rate,
-                         neighbors=result["neighbors"], memory_mb=result["memory_mb"],
-                         ratio=ratio, note=note))
-        print(f"{group:14s} {name:52s} loop {result['loop']:8.3f} s  pair {result['pair']:8.3f} s"
-              f"  {rate / 1e6:7.2f} M atom-steps/s  ratio {ratio:6.3f} {note}", flush=True)
-        return result
-
-    # chute
-    history = record("chute", "(a) gran/hooke/history, in.chute", run(chute(GRAN_HISTORY)))
-    ours = record("chute", "(b) meso/visco-elastic IP3, frozen base", run(chute(MESO_IP3, "nve")),
-                  history)
-    record("chute", "(b) with kernel general (all effects compiled)",
-           run(chute(MESO_IP3_GENERAL, "nve")), history)
-    zero_sphere = record("chute", "pair_style zero 1.0, nve/sphere (no pair work)",
-                         run(chute(ZERO)), history)
-    zero = record("chute", "pair_style zero 1.0, nve (no pair work)", run(chute(ZERO, "nve")),
-                  history)
-    pair_ours = ours["loop"] - zero["loop"]
-    pair_history = history["loop"] - zero_sphere["loop"]
-    rows.append(dict(group="chute", run="pair-only cost: (b) - zero over (a) - zero",
-                     ratio=pair_ours / pair_history, loop_s=pair_ours, note=f"{pair_history:.3f} s"))
-    print(f"pair-only ratio {pair_ours / pair_history:.3f}", flush=True)
-    record("chute-ground", "(b) with the base as fix meso/ground",
-           run(chute(MESO_IP3, "nve", base="ground")), history)
-
-    # normal-only granular
-    hooke = record("gran/hooke", "gran/hooke kn 0 gamma_n 0 0 0, nve", run(chute(GRAN_NORMAL, "nve")))
-    record("gran/hooke", "meso/visco-elastic IP3, nve", run(chute(MESO_IP3, "nve")), hooke)
-
-    # the simplest pair styles at the same neighbour lists (LAMMPS's in.lj melt, cutoff 2.5)
-    lj = record("lj/cut", "lj/cut 2.5 (bench/in.lj)",
-                run(melt("pair_style lj/cut 2.5\npair_coeff 1 1 1.0 1.0 2.5")))
-    record("lj/cut", "lj/cut/opt 2.5",
-           run(melt("pair_style lj/cut/opt 2.5\npair_coeff 1 1 1.0 1.0 2.5")), lj)
-    record("lj/cut", "meso/visco-elastic IP1 K=1 De=2.5",
-           run(melt("pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 1.0 2.5 0 0")), lj)
-    record("lj/cut", "meso/visco-elastic IP1, kernel general",
-           run(melt("pair_style meso/visco-elastic dtcheck no kernel general\n"
-                    "pair_coeff 1 1 1.0 2.5 0 0")), lj)
-
-    # pastes: cost per pair as the viscous threshold grows
-    base = None
+def plan():
+    """Every run of the benchmark: (group, name, script, ranks, reference name or None)."""
+    runs = [
+        ("chute", "(a) gran/hooke/history, in.chute", chute(GRAN_HISTORY), 1, None),
+        ("chute", "(b) meso/visco-elastic IP3, frozen base", chute(MESO_IP3, "nve"), 1,
+         ("chute", "(a)")),
+        ("chute", "(b) with kernel general (all effects compiled)", chute(MESO_IP3_GENERAL, "nve"),
+         1, ("chute", "(a)")),
+        ("chute", "zero: pair_style zero 1.0, nve/sphere", chute(ZERO), 1, ("chute", "(a)")),
+        ("chute", "zero: pair_style zero 1.0, nve", chute(ZERO, "nve"), 1, ("chute", "(a)")),
+        ("chute-ground", "(b) with the base as fix meso/ground", chute(MESO_IP3, "nve", base="ground"),
+         1, ("chute", "(a)")),
+        ("gran/hooke", "gran/hooke kn 0 gamma_n 0 0 0, nve", chute(GRAN_NORMAL, "nve"), 1, None),
+        ("gran/hooke", "meso/visco-elastic IP3, nve", chute(MESO_IP3, "nve"), 1,
+         ("gran/hooke", "gran/hooke kn")),
+        ("lj/cut", "lj/cut 2.5 (bench/in.lj)", melt("pair_style lj/cut 2.5\npair_coeff 1 1 1.0 1.0 2.5"),
+         1, None),
+        ("lj/cut", "lj/cut/opt 2.5", melt("pair_style lj/cut/opt 2.5\npair_coeff 1 1 1.0 1.0 2.5"), 1,
+         ("lj/cut", "lj/cut 2.5")),
+        ("lj/cut", "meso/visco-elastic IP1 K=1 De=2.5",
+         melt("pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 1.0 2.5 0 0"), 1, ("lj/cut", "lj/cut/opt")),
+        ("lj/cut", "meso/visco-elastic IP1, kernel general",
+         melt("pair_style meso/visco-elastic dtcheck no kernel general\npair_coeff 1 1 1.0 2.5 0 0"), 1,
+         ("lj/cut", "lj/cut/opt")),
+        ("lj/cut", "meso/visco-elastic IP3 (viscous piece in use)",
+         melt("pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 1.0 2.5 0.01 2.5",
+              comm="comm_modify vel yes"), 1, ("lj/cut", "lj/cut/opt")),
+    ]
     for rs in (1, 2, 3, 4):
-        result = run(melt(f"pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 20 1.0 0.05 {rs * 1.0}",
-                          cells=12, comm="comm_modify vel yes"))
-        per_pair = result["pair"] / (result["steps"] * max(result["neighbors"], 1))
-        if base is None:
-            base = per_pair
-        record("IP5 Rs", f"IP5 De=1 Dv={rs} ({result['neighbors'] / result['atoms']:.0f} neighbours/atom)",
-               result, note=f"{per_pair * 1e9:.2f} ns per pair, {per_pair / base:.2f} x Rs=1")
-
-    # scaling in N, 2d and 3d: time per atom-step and memory per atom
+        runs.append(("IP5 Rs", f"IP5 De=1 Dv={rs}",
+                     melt(f"pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 20 1.0 0.05 {rs}",
+                          cells=12, comm="comm_modify vel yes"), 1, None))
     ip3 = "pair_style meso/visco-elastic dtcheck no\npair_coeff 1 1 20 1.25 2 1.25"
     sizes = (1_000, 10_000, 100_000) if QUICK else (1_000, 10_000, 100_000, 1_000_000)
     for n in sizes:
-        cells = round((n / 4) ** (1 / 3))
-        steps = max(20, int(2e7 / n)) if not QUICK else max(10, int(2e6 / n))
-        result = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"))
-        record("scaling 3d", f"{result['atoms']} atoms", result,
-               note=f"{result['loop'] / (result['atoms'] * result['steps']) * 1e9:.1f} ns/atom-step, "
-                    f"{result['memory_mb'] * 1e6 / result['atoms']:.0f} bytes/atom")
-        cells2 = round((n / 2) ** 0.5)
-        result = run(sheet(ip3, cells=cells2, steps=steps))
-        record("scaling 2d", f"{result['atoms']} atoms", result,
-               note=f"{result['loop'] / (result['atoms'] * result['steps']) * 1e9:.1f} ns/atom-step, "
-                    f"{result['memory_mb'] * 1e6 / result['atoms']:.0f} bytes/atom")
-
-    # MPI: 1 rank against 2
+        steps = max(10, int(2e6 / n)) if QUICK else max(20, int(2e7 / n))
+        runs.append(("scaling 3d", f"{n:.0e} atoms", melt(ip3, cells=round((n / 4) ** (1 / 3)),
+                                                         steps=steps, comm="comm_modify vel yes"),
+                     1, None))
+        runs.append(("scaling 2d", f"{n:.0e} atoms", sheet(ip3, cells=round((n / 2) ** 0.5),
+                                                          steps=steps), 1, None))
     for n in ((32_000,) if QUICK else (32_000, 256_000)):
-        cells = round((n / 4) ** (1 / 3))
-        steps = max(20, int(4e7 / n)) if not QUICK else 20
-        one = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"))
-        two = run(melt(ip3, cells=cells, steps=steps, comm="comm_modify vel yes"), nprocs=2)
-        record("MPI", f"{one['atoms']} atoms, 1 rank", one)
-        record("MPI", f"{two['atoms']} atoms, 2 ranks", two, one,
-               note=f"parallel efficiency {one['loop'] / (2 * two['loop']):.2f}")
+        steps = 20 if QUICK else max(20, int(4e7 / n))
+        script = melt(ip3, cells=round((n / 4) ** (1 / 3)), steps=steps, comm="comm_modify vel yes")
+        runs.append(("MPI", f"{n} atoms, 1 rank", script, 1, None))
+        runs.append(("MPI", f"{n} atoms, 2 ranks", script, 2, ("MPI", f"{n} atoms, 1 rank")))
+    return runs
 
+
+def main(outdir):
+    os.makedirs(outdir, exist_ok=True)
+    runs = plan()
+    fastest = {}
+    # Interleaved rounds, keeping each run's fastest: the machine is shared, and noise from
+    # other work only ever adds time, in bursts that interleaving spreads over all runs.
+    for round_ in range(REPEATS):
+        for group, name, script, nprocs, _ in runs:
+            result = run(script, nprocs)
+            key = (group, name)
+            if key not in fastest or result["loop"] < fastest[key]["loop"]:
+                fastest[key] = result
+            print(f"round {round_ + 1}/{REPEATS} {group:12s} {name:48s} loop {result['loop']:8.3f} s",
+                  flush=True)
+
+    rows = []
+    def find(group, prefix):
+        for (g, n), r in fastest.items():
+            if g == group and n.startswith(prefix):
+                return r
+        return None
+
+    base_rs = None
+    for group, name, _, nprocs, reference in runs:
+        r = fastest[(group, name)]
+        ref = find(*reference) if reference else None
+        note = ""
+        if group == "IP5 Rs":
+            per_pair = r["pair"] / (r["steps"] * max(r["neighbors"], 1))
+            base_rs = base_rs or per_pair
+            note = (f"{r['neighbors'] / r['atoms']:.0f} neighbours/atom, {per_pair * 1e9:.2f} ns per "
+                    f"pair, {per_pair / base_rs:.2f} x Rs=1")
+        elif group.startswith("scaling"):
+            note = (f"{r['loop'] / (r['atoms'] * r['steps']) * 1e9:.1f} ns per atom-step, "
+                    f"{r['memory_mb'] * 1e6 / r['atoms']:.0f} bytes per atom")
+        elif group == "MPI" and ref:
+            note = f"parallel efficiency {ref['loop'] / (2 * r['loop']):.2f}"
+        rows.append(dict(group=group, run=name, loop_s=r["loop"], pair_s=r["pair"],
+                         neigh_s=r["neigh"], modify_s=r["modify"], builds=r["builds"],
+                         steps=r["steps"], atoms=r["atoms"],
+                         atom_steps_per_s=r["atoms"] * r["steps"] / r["loop"],
+                         neighbors=r["neighbors"], memory_mb=r["memory_mb"],
+                         ratio=r["loop"] / ref["loop"] if ref else float("nan"), note=note))
+    a = find("chute", "(a)")
+    b = find("chute", "(b) meso")
+    pair_ours = b["loop"] - find("chute", "zero: pair_style zero 1.0, nve")["loop"]
+    pair_history = a["loop"] - find("chute", "zero: pair_style zero 1.0, nve/sphere")["loop"]
+    rows.append(dict(group="chute", run="pair-only: ((b) - zero, nve) / ((a) - zero, nve/sphere)",
+                     loop_s=pair_ours, ratio=pair_ours / pair_history,
+                     note=f"{pair_ours:.3f} s against {pair_history:.3f} s"))
     write(rows, outdir)
 
 
@@ -244,12 +272,14 @@ def write(rows, outdir):
         writer.writeheader()
         writer.writerows(rows)
     lines = [f"Machine: {machine_line()}", "",
-             "| group | run | loop time (s) | Pair time (s) | M atom-steps/s | ratio | note |",
-             "|---|---|---|---|---|---|---|"]
+             "| group | run | loop (s) | Pair (s) | Neigh (s), builds | Modify (s) | M atom-steps/s | ratio | note |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         rate = r.get("atom_steps_per_s")
         lines.append(f"| {r['group']} | {r['run']} | {r.get('loop_s', float('nan')):.3f} | "
                      f"{r.get('pair_s', float('nan')):.3f} | "
+                     f"{r.get('neigh_s', float('nan')):.3f}, {r.get('builds', '')} | "
+                     f"{r.get('modify_s', float('nan')):.3f} | "
                      f"{rate / 1e6 if rate else float('nan'):.2f} | {r['ratio']:.3f} | {r.get('note', '')} |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(outdir, "throughput.md"), "w") as out:

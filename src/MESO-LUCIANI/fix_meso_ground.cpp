@@ -255,10 +255,16 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
     }
   const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
 
+  // An image of the atom matters only if it comes within reach of the box's lattice points.
+  auto needed = [&](int d, double u) {
+    return !domain->periodicity[dir[d]] ||
+           (u + reach >= domain->boxlo[dir[d]] && u - reach < domain->boxhi[dir[d]]);
+  };
   for (int ka = -images[0]; ka <= images[0]; ka++)
     for (int kb = -images[1]; kb <= images[1]; kb++) {
       const double ua = xi[dir_a] + ka * length[0];
       const double ub = dims == 2 ? xi[dir_b] + kb * length[1] : 0.0;
+      if (!needed(0, ua) || (dims == 2 && !needed(1, ub))) continue;
       int jlo = 0, jhi = 0;
       if (dims == 2) {
         jlo = int(std::ceil((ub - anchor[1] - reach) / row));
@@ -307,8 +313,8 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
           vrel[dir_a] -= ground_velocity[0];
           if (dims == 2) vrel[dir_b] -= ground_velocity[1];
           const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, rsq, rdot);
-          const double fmag = MesoLuciani::elastic_force<true>(table, p, r, rsq) + f_viscous;
+          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, r, rdot);
+          const double fmag = MesoLuciani::elastic_force<true>(table, p, r) + f_viscous;
           const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
           fi[0] += fx;
           fi[1] += fy;
@@ -317,7 +323,7 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
           force_local[1] -= fy;
           force_local[2] -= fz;
           force_local[3] += 1.0;
-          energy_local += MesoLuciani::elastic_energy<true>(table, p, r, rsq);
+          energy_local += MesoLuciani::elastic_energy<true>(table, p, r);
           // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
           if (tally) dissipated_local += f_viscous * rdot * dt;
           if (evflag) {

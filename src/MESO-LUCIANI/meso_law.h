@@ -252,19 +252,17 @@ inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
    knows every pair is four-parameter needs no loop over pieces.
 --------------------------------------------------------------------------- */
 
-// Thresholds are kept squared: whether a piece acts is decided from D^2, before the square
-// root is known, so the branch never waits on it (it is the slowest step of a pair).
 struct PackedPiece {
-  double k, d0, lo, hi, losq, hisq;
+  double k, d0, lo, hi;
 };
 
 // One cache line per type pair: everything the four-parameter kernels read about the pair.
 struct alignas(64) PackedPair {
   double cutsq;
-  double coincident_sq;    // below this squared distance the direction comes from the IDs
-  double k, de, desq;      // four-parameter elastic piece (zero for piecewise pairs)
-  double z, dvsq;          // four-parameter viscous piece
-  double unused;
+  double coincident_sq; // below this squared distance the direction comes from the IDs
+  double k, de;         // four-parameter elastic piece (zero for piecewise pairs)
+  double z, dv;         // four-parameter viscous piece
+  double unused[2];
 };
 
 // Where a pair's pieces sit in the flat piece array (elastic first, then viscous).
@@ -277,7 +275,7 @@ constexpr double coincident_fraction = 1.0e-10;
 
 class PackedTable {
  public:
-  int stride = 0;    // ntypes + 1, so types index from 1 as in LAMMPS
+  int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
   bool any_elastic = false;
   bool any_viscous = false;
   bool all_four_parameter = true;
@@ -289,7 +287,7 @@ class PackedTable {
   void build(int ntypes, const std::vector<PairLaw> &laws)
   {
     stride = ntypes + 1;
-    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0});
+    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, {0, 0}});
     ranges.assign(size_t(stride) * stride, PieceRange{0, 0, 0, 0});
     pieces.clear();
     any_elastic = false;
@@ -305,9 +303,8 @@ class PackedTable {
         if (law.four_parameter) {
           p.k = law.De > 0.0 ? law.K : 0.0;
           p.de = law.De;
-          p.desq = law.De * law.De;
           p.z = law.Dv > 0.0 ? law.Z : 0.0;
-          p.dvsq = law.Dv * law.Dv;
+          p.dv = law.Dv;
         } else {
           all_four_parameter = false;
         }
@@ -322,42 +319,45 @@ class PackedTable {
           count = 0;
           for (const Piece &q : law.pieces)
             if (q.kind == kind) {
-              pieces.push_back({q.k, q.d0, q.lo, q.hi, q.lo * q.lo, q.hi * q.hi});
+              pieces.push_back({q.k, q.d0, q.lo, q.hi});
               ++count;
             }
         }
       }
   }
 
-  const PackedPair &pair(int itype, int jtype) const { return pairs[size_t(itype) * stride + jtype]; }
+  const PackedPair &pair(int itype, int jtype) const
+  {
+    return pairs[size_t(itype) * stride + jtype];
+  }
   const PieceRange &range(const PackedPair &p) const { return ranges[size_t(&p - pairs.data())]; }
 };
 
-// Evaluation at distance r = sqrt(rsq).  PIECEWISE=false reads only the four-parameter
-// record, which is exact for four-parameter pairs; PIECEWISE=true walks the pieces and is
-// exact for every pair.  A piece acts while lo^2 <= rsq < hi^2, that is lo <= D < hi.
+// Evaluation at distance r.  PIECEWISE=false reads only the four-parameter record, which is
+// exact for four-parameter pairs; PIECEWISE=true walks the pieces and is exact for every pair.
+// (Testing r rather than r^2 against the thresholds measured faster: doc/performance.md.)
 
 template <bool PIECEWISE>
-inline double elastic_force(const PackedTable &t, const PackedPair &p, double r, double rsq)
+inline double elastic_force(const PackedTable &t, const PackedPair &p, double r)
 {
-  if (!PIECEWISE) return rsq < p.desq ? p.k * (r - p.de) : 0.0;
+  if (!PIECEWISE) return r < p.de ? p.k * (r - p.de) : 0.0;
   const PieceRange &range = t.range(p);
   const PackedPiece *q = t.pieces.data() + range.first_elastic;
   double f = 0.0;
   for (int m = 0; m < range.n_elastic; ++m)
-    if (rsq >= q[m].losq && rsq < q[m].hisq) f += q[m].k * (r - q[m].d0);
+    if (r >= q[m].lo && r < q[m].hi) f += q[m].k * (r - q[m].d0);
   return f;
 }
 
 template <bool PIECEWISE>
-inline double viscous_force(const PackedTable &t, const PackedPair &p, double rsq, double rdot)
+inline double viscous_force(const PackedTable &t, const PackedPair &p, double r, double rdot)
 {
-  if (!PIECEWISE) return rsq < p.dvsq ? p.z * rdot : 0.0;
+  if (!PIECEWISE) return r < p.dv ? p.z * rdot : 0.0;
   const PieceRange &range = t.range(p);
   const PackedPiece *q = t.pieces.data() + range.first_viscous;
   double zsum = 0.0;
   for (int m = 0; m < range.n_viscous; ++m)
-    if (rsq >= q[m].losq && rsq < q[m].hisq) zsum += q[m].k;
+    if (r >= q[m].lo && r < q[m].hi) zsum += q[m].k;
   return zsum * rdot;
 }
 
@@ -365,10 +365,10 @@ inline double viscous_force(const PackedTable &t, const PackedPair &p, double rs
 // below hi.  Both forms evaluate the same expression, so the specialised kernel is
 // bit-identical.
 template <bool PIECEWISE>
-inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r, double rsq)
+inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r)
 {
   if (!PIECEWISE) {
-    if (rsq >= p.desq) return 0.0;
+    if (r >= p.de) return 0.0;
     const double a = r - p.de;
     return 0.5 * p.k * (a * a);
   }
@@ -376,8 +376,8 @@ inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r
   const PackedPiece *q = t.pieces.data() + range.first_elastic;
   double u = 0.0;
   for (int m = 0; m < range.n_elastic; ++m) {
-    if (rsq >= q[m].hisq) continue;
-    const double a = (rsq >= q[m].losq ? r : q[m].lo) - q[m].d0;
+    if (r >= q[m].hi) continue;
+    const double a = std::max(r, q[m].lo) - q[m].d0;
     const double b = q[m].hi - q[m].d0;
     u += 0.5 * q[m].k * (a * a - b * b);
   }

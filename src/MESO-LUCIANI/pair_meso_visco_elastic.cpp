@@ -403,13 +403,13 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
         scale = 1.0;
       }
 
-      double fmag = HAS_ELASTIC ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r, rsq) : 0.0;
+      double fmag = HAS_ELASTIC ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r) : 0.0;
       if (HAS_VISCOUS) {
         const double rdot =
             ((v[3 * i] - v[3 * j]) * dir[0] + (v[3 * i + 1] - v[3 * j + 1]) * dir[1] +
              (v[3 * i + 2] - v[3 * j + 2]) * dir[2]) *
             scale;
-        fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, rsq, rdot);
+        fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, r, rdot);
       }
       if (special) fmag *= special_lj[special];
 
@@ -426,7 +426,7 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
       if (EVFLAG) {
         const double factor_lj = special ? special_lj[special] : 1.0;
         const double evdwl = eflag_either && HAS_ELASTIC
-                                 ? factor_lj * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, r, rsq)
+                                 ? factor_lj * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, r)
                                  : 0.0;
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
       }
@@ -452,8 +452,8 @@ double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, 
   const double r = std::sqrt(rsq);
   // At D = 0 the direction is undefined and del is zero, so no fforce can express the force.
   if (rsq > p.coincident_sq)
-    fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r, rsq) / r;
-  return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r, rsq);
+    fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r) / r;
+  return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r);
 }
 
 void *PairMesoViscoElastic::extract(const char *name, int &dim)

@@ -18,14 +18,14 @@ struct Evaluated {
   const PackedPair &pair() const { return table.pair(1, 1); }
   double force(double r, double rdot = 0.0) const
   {
-    return elastic_force<true>(table, pair(), r, r * r) + viscous_force<true>(table, pair(), r * r, rdot);
+    return elastic_force<true>(table, pair(), r) + viscous_force<true>(table, pair(), r, rdot);
   }
-  double energy(double r) const { return elastic_energy<true>(table, pair(), r, r * r); }
+  double energy(double r) const { return elastic_energy<true>(table, pair(), r); }
   double fast_force(double r, double rdot = 0.0) const
   {
-    return elastic_force<false>(table, pair(), r, r * r) + viscous_force<false>(table, pair(), r * r, rdot);
+    return elastic_force<false>(table, pair(), r) + viscous_force<false>(table, pair(), r, rdot);
   }
-  double fast_energy(double r) const { return elastic_energy<false>(table, pair(), r, r * r); }
+  double fast_energy(double r) const { return elastic_energy<false>(table, pair(), r); }
 };
 
 Evaluated evaluate(const PairLaw &law)
