@@ -7,7 +7,7 @@ set -euo pipefail
 
 cache=${MESO_CACHE:-/var/cache/meso-luciani}
 packages=(lammps liblammps-dev python3-lammps python3-numpy python3-pytest python3-matplotlib
-          openmpi-bin libopenmpi-dev cmake g++ make libgtest-dev dpkg-dev)
+          openmpi-bin libopenmpi-dev cmake g++ make libgtest-dev dpkg-dev valgrind)
 
 missing=()
 for p in "${packages[@]}"; do

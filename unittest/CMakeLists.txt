@@ -33,3 +33,10 @@ foreach(figure force_law ground_dimple)
   set_tests_properties(doc_figure_${figure} PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")
 endforeach()
+
+find_program(VALGRIND valgrind)
+if(VALGRIND)
+  add_test(NAME memcheck_scenes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memcheck.sh $<TARGET_FILE:lmp-meso>)
+  set_tests_properties(memcheck_scenes PROPERTIES TIMEOUT 600)
+endif()

@@ -138,6 +138,8 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = 1;
   force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
 
+  // The lattice sits at `origin` now; a moving ground carries it along from here.
+  time_defined = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   for (int i = 0; i < atom->nlocal; i++)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Every style on a short scene under valgrind memcheck: an uninitialised read or invalid
+# access fails the test (valgrind exits 9), even where the numbers happen to come out right.
+set -euo pipefail
+lmp=$1
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+cat > nve.in <<'IN'
+units lj
+atom_style atomic
+lattice sc 0.5
+region box block 0 4 0 4 0 4
+create_box 1 box
+create_atoms 1 box
+mass 1 1.0
+velocity all create 3.0 9 loop geom
+comm_modify vel yes
+pair_style meso/visco-elastic
+pair_coeff 1 1 200 1.3 5 1.5
+fix move all meso/nve
+run 50
+write_restart state.restart
+IN
+for scene in "$root/examples/demo/in.demo" "$root/examples/ground-slide/in.ground-slide" \
+             "$root/examples/ground-rest/in.ground-rest" nve.in; do
+  valgrind -q --error-exitcode=9 "$lmp" -in "$scene" -var steps 50 -var image no \
+    -log none -screen none
+  echo "memcheck clean: $(basename "$scene")"
+done
