@@ -218,6 +218,9 @@ def main(outdir):
 
     rows = []
     def find(group, prefix):
+        """The run of `group` whose name is `prefix`, or else the first that starts with it."""
+        if (group, prefix) in fastest:
+            return fastest[(group, prefix)]
         for (g, n), r in fastest.items():
             if g == group and n.startswith(prefix):
                 return r
