@@ -7,7 +7,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test figures clean format
+.PHONY: all setup configure build demo test figures clean format plugin-lammps
 
 all: build
 
@@ -36,7 +36,18 @@ figures: build demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
-test: build
+# A LAMMPS built from the same source tree with PLUGIN and exceptions (cached outside the clone,
+# 6-10 minutes the first time), and the plugin built against it, for the `plugin load` tests.
+PLUGIN_LAMMPS_FILE := $(BUILD)/plugin-lammps-dir
+plugin-lammps: setup
+	@LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
+	@test -f $(BUILD)/plugin-lammps/CMakeCache.txt || cmake -S . -B $(BUILD)/plugin-lammps -DBUILD_TESTING=OFF \
+	  -DLAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
+	  "-DLAMMPS_DEFINES=LAMMPS_SMALLBIG;LAMMPS_EXCEPTIONS" > /dev/null
+	cmake --build $(BUILD)/plugin-lammps -j $(JOBS) --target mesolucianiplugin
+
+test: build plugin-lammps
+	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) > /dev/null
 	cd $(BUILD) && ctest --output-on-failure
 
 format:

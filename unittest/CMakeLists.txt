@@ -40,3 +40,15 @@ if(VALGRIND)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memcheck.sh $<TARGET_FILE:lmp-meso>)
   set_tests_properties(memcheck_scenes PROPERTIES TIMEOUT 600)
 endif()
+
+# `plugin load` for real, in the PLUGIN-enabled LAMMPS of cmake/build-lammps.sh (make test
+# builds it and passes its folder here).
+set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
+if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
+  get_filename_component(LAMMPS_TREE "${LAMMPS_SOURCE_DIR}" DIRECTORY)
+  add_test(NAME plugin_load
+           COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
+  set_tests_properties(plugin_load PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python;LD_LIBRARY_PATH=${MESO_PLUGIN_LAMMPS_DIR};MESO_LUCIANI_PLUGIN=${CMAKE_BINARY_DIR}/plugin-lammps/mesolucianiplugin.so;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    TIMEOUT 600)
+endif()
