@@ -5,6 +5,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_meso_ground.h"
+#include "meso_lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -104,7 +105,7 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
     } else if (word == "region") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
       region_id = arg[iarg + 1];
-      if (domain->find_region(region_id) < 0)
+      if (!MesoCompat::find_region(domain, region_id))
         error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
       iarg += 2;
     } else {
@@ -161,9 +162,8 @@ void FixMesoGround::init()
 {
   region = nullptr;
   if (!region_id.empty()) {
-    const int iregion = domain->find_region(region_id);
-    if (iregion < 0) error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
-    region = domain->regions[iregion];
+    region = MesoCompat::find_region(domain, region_id);
+    if (!region) error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
   }
   if (utils::strmatch(update->integrate_style, "^respa")) {
     ilevel_respa = ((Respa *) update->integrate)->nlevels - 1;

@@ -5,6 +5,7 @@
 ------------------------------------------------------------------------- */
 
 #include "pair_meso_visco_elastic.h"
+#include "meso_lammps_compat.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -202,7 +203,7 @@ void PairMesoViscoElastic::init_style()
 {
   if (!atom->tag_enable)
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
-  neighbor->request(this, instance_me);
+  MesoCompat::request_half_list(neighbor, this, instance_me);
   table_stale = true;
 }
 
