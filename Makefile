@@ -7,7 +7,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test figures clean format plugin-lammps
+.PHONY: all setup configure build demo test figures clean format plugin-lammps intree-lammps
 
 all: build
 
@@ -46,8 +46,14 @@ plugin-lammps: setup
 	  "-DLAMMPS_DEFINES=LAMMPS_SMALLBIG;LAMMPS_EXCEPTIONS" > /dev/null
 	cmake --build $(BUILD)/plugin-lammps -j $(JOBS) --target mesolucianiplugin
 
-test: build plugin-lammps
-	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) > /dev/null
+# LAMMPS with this package compiled in, from a copy of the same tree (cached the same way).
+INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dir
+intree-lammps: setup
+	@LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1 > $(INTREE_LAMMPS_FILE)
+
+test: build plugin-lammps intree-lammps
+	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) \
+	  -DMESO_INTREE_LAMMPS_DIR=$$(cat $(INTREE_LAMMPS_FILE)) > /dev/null
 	cd $(BUILD) && ctest --output-on-failure
 
 format:

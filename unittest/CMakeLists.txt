@@ -52,3 +52,13 @@ if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
     ENVIRONMENT "PYTHONPATH=${LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python;LD_LIBRARY_PATH=${MESO_PLUGIN_LAMMPS_DIR};MESO_LUCIANI_PLUGIN=${CMAKE_BINARY_DIR}/plugin-lammps/mesolucianiplugin.so;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
     TIMEOUT 600)
 endif()
+
+# The in-tree build (cmake/build-lammps-intree.sh), against the plugin.
+set(MESO_INTREE_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with MESO-LUCIANI in-tree")
+if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${MESO_INTREE_LAMMPS_DIR}/lmp")
+  add_test(NAME intree_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/intree.sh ${MESO_INTREE_LAMMPS_DIR}
+                   $<TARGET_FILE:lmp-meso>)
+  set_tests_properties(intree_build PROPERTIES TIMEOUT 600
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The in-tree build (cmake/build-lammps-intree.sh) against the plugin: the styles are compiled
+# into its lmp, and a scene gives the same numbers as build/lmp-meso; Install.sh installs and
+# uninstalls the package files in a src/ folder.
+set -euo pipefail
+intree_lmp=$1/lmp
+plugin_lmp=$2
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+help=$("$intree_lmp" -h)
+for style in "meso/visco-elastic" "meso/ground" "meso/nve"; do
+  grep -q "$style" <<<"$help" || { echo "in-tree lmp lacks $style"; exit 1; }
+done
+
+thermo() {    # the last thermo line of the demo scene, 200 steps, with the given lmp
+  "$1" -in "$root/examples/demo/in.demo" -var steps 200 -var image no -log none -nocite |
+    awk '/^ *Step/{on=1; next} /^Loop time/{on=0} on && NF {last=$0} END{print last}'
+}
+a=$(thermo "$intree_lmp")
+b=$(thermo "$plugin_lmp")
+echo "in-tree: $a"
+echo "plugin:  $b"
+python3 - "$a" "$b" <<'PY'
+import sys
+a, b = ([float(w) for w in s.split()] for s in sys.argv[1:3])
+assert len(a) == len(b) and a[0] == b[0] == 200, (a, b)
+for x, y in zip(a[1:], b[1:]):
+    assert abs(x - y) <= 1e-8 * max(1.0, abs(y)), (x, y)
+print("in-tree and plugin agree")
+PY
+
+# Install.sh: mode 1 copies every file up, mode 0 removes them again
+mkdir -p src/MESO-LUCIANI
+cp "$root"/src/MESO-LUCIANI/* src/MESO-LUCIANI/
+(cd src/MESO-LUCIANI && sh Install.sh 1)
+for f in "$root"/src/MESO-LUCIANI/*.cpp "$root"/src/MESO-LUCIANI/*.h; do
+  cmp -s "$f" "src/$(basename "$f")" || { echo "Install.sh did not install $(basename "$f")"; exit 1; }
+done
+(cd src/MESO-LUCIANI && sh Install.sh 0)
+if ls src/*.cpp src/*.h 2>/dev/null | grep -q .; then echo "Install.sh 0 left files"; exit 1; fi
+echo "Install.sh installs and uninstalls"
