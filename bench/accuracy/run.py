@@ -19,19 +19,11 @@ from lammps import lammps
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import meso_luciani
-from meso_luciani.analysis import pile_slope
+from meso_luciani.analysis import critical_timestep, pile_slope
 
 FRACTIONS = [0.8, 0.5, 0.25, 0.125, 1 / 16, 1 / 32, 1 / 64]
 REFERENCE = 1 / 256
 INTEGRATORS = ["nve", "meso/nve"]
-
-
-def critical_timestep(K, Z, mu):
-    """The velocity-Verlet limit (derivation in src/MESO-LUCIANI/meso_law.h)."""
-    if K == 0:
-        return 2 * mu / Z
-    omega, zeta = np.sqrt(K / mu), Z / (2 * np.sqrt(K * mu))
-    return 2 / omega * (np.sqrt(1 + zeta ** 2) - zeta)
 
 
 def open_lammps():

@@ -113,12 +113,22 @@ ZERO = "pair_style zero 1.0\npair_coeff * *"
 
 
 def melt(pair_lines, cells=20, steps=None, comm="", dim=3):
+    """LAMMPS's bench/in.lj melt (fcc at 0.8442), or in 2d its counterpart: a hexagonal sheet
+    at about the same nearest distance."""
     steps = steps or (100 if QUICK else 400)
-    return f"""units lj
-atom_style atomic
+    if dim == 3:
+        lattice = "fcc 0.8442"
+        box = f"region box block 0 {cells} 0 {cells} 0 {cells}"
+        flat = ""
+    else:
+        lattice = "hex 0.9"
+        box = f"region box block 0 {cells} 0 {cells} -0.5 0.5"
+        flat = "fix 2 all enforce2d"
+    header = "units lj\n" + ("dimension 2\n" if dim == 2 else "")
+    return header + f"""atom_style atomic
 {comm}
-lattice fcc 0.8442
-region box block 0 {cells} 0 {cells} 0 {cells}
+lattice {lattice}
+{box}
 create_box 1 box
 create_atoms 1 box
 mass 1 1.0
@@ -127,27 +137,7 @@ velocity all create 1.44 87287 loop geom
 neighbor 0.3 bin
 neigh_modify delay 0 every 20 check no
 fix 1 all nve
-run {steps}
-"""
-
-
-def sheet(pair_lines, cells, steps):
-    """The 2d counterpart of the melt: a hexagonal sheet at the same nearest distance."""
-    return f"""units lj
-dimension 2
-atom_style atomic
-comm_modify vel yes
-lattice hex 0.9
-region box block 0 {cells} 0 {cells} -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
-velocity all create 1.44 87287 loop geom
-{pair_lines}
-neighbor 0.3 bin
-neigh_modify delay 0 every 20 check no
-fix 1 all nve
-fix 2 all enforce2d
+{flat}
 run {steps}
 """
 
@@ -191,8 +181,9 @@ def plan():
         runs.append(("scaling 3d", f"{n:.0e} atoms", melt(ip3, cells=round((n / 4) ** (1 / 3)),
                                                          steps=steps, comm="comm_modify vel yes"),
                      1, None))
-        runs.append(("scaling 2d", f"{n:.0e} atoms", sheet(ip3, cells=round((n / 2) ** 0.5),
-                                                          steps=steps), 1, None))
+        runs.append(("scaling 2d", f"{n:.0e} atoms", melt(ip3, cells=round((n / 2) ** 0.5),
+                                                         steps=steps, comm="comm_modify vel yes",
+                                                         dim=2), 1, None))
     for n in ((32_000,) if QUICK else (32_000, 256_000)):
         steps = 20 if QUICK else max(20, int(4e7 / n))
         script = melt(ip3, cells=round((n / 4) ** (1 / 3)), steps=steps, comm="comm_modify vel yes")

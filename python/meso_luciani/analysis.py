@@ -33,3 +33,13 @@ def pile_slope(x, y, floor=0.0, bin_width=1.0, lower=0.2, upper=0.8):
             slopes.append(abs(np.polyfit(centres[band], heights[band], 1)[0]))
     slope = float(np.mean(slopes)) if slopes else 0.0
     return slope, float(top), float(0.5 * (x.max() - x.min()))
+
+
+def critical_timestep(K, Z, mu):
+    """The velocity-Verlet stability limit of a two-body damped contact, written from its closed
+    form (derived in src/MESO-LUCIANI/meso_law.h and doc/accuracy.md), independently of the C++
+    that prints it: dt_c = (2/omega)(sqrt(1 + zeta^2) - zeta), and 2 mu / Z when K = 0."""
+    if K == 0:
+        return 2 * mu / Z
+    omega, zeta = np.sqrt(K / mu), Z / (2 * np.sqrt(K * mu))
+    return 2 / omega * (np.sqrt(1 + zeta ** 2) - zeta)

@@ -211,13 +211,14 @@ void FixMesoGround::post_force(int vflag)
   energy_local = 0.0;
   force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
   sums_current = false;
+  prepare_step();
   double **f = atom->f;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
     ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
     if (!(mask[i] & groupbit)) continue;
-    visit_contacts(i, ground_force[i], vflag);
+    visit_contacts(i, ground_force[i]);
     f[i][0] += ground_force[i][0];
     f[i][1] += ground_force[i][1];
     f[i][2] += ground_force[i][2];
@@ -231,7 +232,24 @@ void FixMesoGround::post_force(int vflag)
    point is kept only if it lies inside the box.
 ------------------------------------------------------------------------- */
 
-void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
+void FixMesoGround::prepare_step()
+{
+  // A moving ground carries its lattice along: the anchor moves with the ground velocity.
+  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  const int dir[2] = {dir_a, dir_b};
+  for (int d = 0; d < 2; d++) {
+    step.anchor[d] = origin[d] + ground_velocity[d] * (now - time_defined);
+    step.length[d] = 0.0;
+    step.images[d] = 0;
+    if (dir[d] >= 0 && domain->periodicity[dir[d]]) {
+      step.length[d] = domain->prd[dir[d]];
+      step.images[d] = int(std::ceil(cut / step.length[d]));
+    }
+  }
+  step.tally = update->setupflag == 0;
+}
+
+void FixMesoGround::visit_contacts(int i, double *fi)
 {
   const double *xi = atom->x[i];
   const double *vi = atom->v[i];
@@ -239,22 +257,12 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
   if (std::fabs(h) >= cut) return;
   const double reach = std::sqrt(cut * cut - h * h);
   const MesoLuciani::PackedPair &p = table.pair(1, 1);
-  const bool tally = update->setupflag == 0;
   const double dt = update->dt;
-
   const int dims = dir_b < 0 ? 1 : 2;
   const int dir[2] = {dir_a, dir_b};
-  // A moving ground carries its lattice along: the anchor moves with the ground velocity.
-  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
-  const double anchor[2] = {origin[0] + ground_velocity[0] * (now - time_defined),
-                            origin[1] + ground_velocity[1] * (now - time_defined)};
-  int images[2] = {0, 0};
-  double length[2] = {0.0, 0.0};
-  for (int d = 0; d < dims; d++)
-    if (domain->periodicity[dir[d]]) {
-      length[d] = domain->prd[dir[d]];
-      images[d] = int(std::ceil(cut / length[d]));
-    }
+  const double *anchor = step.anchor;
+  const double *length = step.length;
+  const int *images = step.images;
   const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
 
   // An image of the atom matters only if it comes within reach of the box's lattice points.
@@ -327,7 +335,7 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
           force_local[3] += 1.0;
           energy_local += MesoLuciani::elastic_energy<true>(table, p, r);
           // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
-          if (tally) dissipated_local += f_viscous * rdot * dt;
+          if (step.tally) dissipated_local += f_viscous * rdot * dt;
           if (evflag) {
             double v[6] = {del[0] * fx, del[1] * fy, del[2] * fz,
                            del[0] * fy, del[0] * fz, del[1] * fz};
@@ -336,7 +344,6 @@ void FixMesoGround::visit_contacts(int i, double *fi, int vflag)
         }
       }
     }
-  (void) vflag;
 }
 
 void FixMesoGround::gather_sums()

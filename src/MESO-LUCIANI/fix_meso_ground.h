@@ -60,7 +60,15 @@ class FixMesoGround : public Fix {
   double sums[5];
   double **ground_force; // per-atom: force of the ground on each atom
 
-  void visit_contacts(int i, double *fi, int vflag);
+  // What every atom of one force evaluation shares: set once per post_force().
+  struct StepGeometry {
+    double anchor[2]; // where the (possibly moving) lattice is anchored now
+    double length[2]; // box lengths of the periodic in-plane directions, else 0
+    int images[2];    // atom images to try in each in-plane direction
+    bool tally;       // false while setup() evaluates forces: no dissipation is counted
+  } step;
+  void prepare_step();
+  void visit_contacts(int i, double *fi);
   void gather_sums();
 };
 

@@ -2,22 +2,16 @@
 must be, momentum conserved to round-off; each under 1 rank and 2 ranks.
 
 The critical step dt_c quoted in the scenes is the velocity-Verlet limit derived in
-src/MESO-LUCIANI/meso_law.h (doc/accuracy.md), recomputed here independently.
+src/MESO-LUCIANI/meso_law.h (doc/accuracy.md), recomputed in Python, independently of the C++.
 """
 
 import numpy as np
 import pytest
 
 from conftest import run_lmp_meso, thermo_blocks
+from meso_luciani.analysis import critical_timestep
 
 RANKS = [1, 2]
-
-
-def critical_timestep(K, Z, mu):
-    if K == 0:
-        return 2 * mu / Z
-    omega, zeta = np.sqrt(K / mu), Z / (2 * np.sqrt(K * mu))
-    return 2 / omega * (np.sqrt(1 + zeta ** 2) - zeta)
 
 
 MONITOR = """
@@ -50,6 +44,19 @@ def assert_healthy(table, natoms, momentum_atol=1e-9):
     assert np.all(table["Atoms"] == natoms), "atoms were lost"
     for p in ("v_px", "v_py", "v_pz"):
         np.testing.assert_allclose(table[p], table[p][0], atol=momentum_atol, err_msg=p)
+
+
+def plane2d(xhi, yhi, ntypes=1):
+    """The preamble of the 2d scenes: periodic, ghost velocities, atom map."""
+    return f"""units lj
+dimension 2
+atom_style atomic
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block 0 {xhi} 0 {yhi} -0.5 0.5
+create_box {ntypes} box
+"""
 
 
 def box3d(size, boundary="p p p"):
@@ -155,15 +162,7 @@ def test_high_speed_head_on_jets(tmp_path, nprocs):
     """Two 2d jets meet at 80 units/time: v / omega = 1.3 De, far past half the threshold."""
     K, Z = 2000.0, 10.0
     dt = critical_timestep(K, Z, 0.5) / 20
-    script = f"""units lj
-dimension 2
-atom_style atomic
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 60 0 20 -0.5 0.5
-create_box 1 box
-lattice sq 1.0
+    script = plane2d(60, 20) + f"""lattice sq 1.0
 region left block 5 15 5 15 -0.1 0.1 units box
 region right block 35 45 5.5 15.5 -0.1 0.1 units box
 create_atoms 1 region left
@@ -293,15 +292,7 @@ timestep {dt}
 def test_mass_ratio_1000(tmp_path, nprocs):
     K, Z = 2000.0, 10.0
     dt = critical_timestep(K, Z, 0.5) / 10    # the light-light pair is the stiffest
-    script = f"""units lj
-dimension 2
-atom_style atomic
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 30 0 30 -0.5 0.5
-create_box 2 box
-lattice sq 0.8
+    script = plane2d(30, 30, ntypes=2) + f"""lattice sq 0.8
 create_atoms 1 box
 create_atoms 2 single 3.0 15.0 0.0 units box
 mass 1 1.0
