@@ -1,6 +1,10 @@
 # MESO-LUCIANI: `make demo` and `make test` set up a fresh Debian bookworm machine (as root),
 # build, and run.  Both are idempotent: a second run rebuilds only what changed.
 
+# bash with pipefail: a failing build script piped into `tail` must fail the target.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+
 BUILD ?= build
 JOBS ?= 2
 SETUP := cmake/setup-debian.sh
@@ -36,20 +40,26 @@ figures: build demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
-# A LAMMPS built from the same source tree with PLUGIN and exceptions (cached outside the clone,
-# 6-10 minutes the first time), and the plugin built against it, for the `plugin load` tests.
+# The LAMMPS source tree (its src/ folder) the next two targets build from: LAMMPS_SOURCE_DIR
+# when given (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else Debian's.
+TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_SRC_FILE)))
+
+# A LAMMPS built from that tree with PLUGIN and exceptions (cached outside the clone, 6-10
+# minutes the first time), and the plugin built against it, for the `plugin load` tests.
 PLUGIN_LAMMPS_FILE := $(BUILD)/plugin-lammps-dir
 plugin-lammps: setup
-	@LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
-	@test -f $(BUILD)/plugin-lammps/CMakeCache.txt || cmake -S . -B $(BUILD)/plugin-lammps -DBUILD_TESTING=OFF \
-	  -DLAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
+	@LAMMPS_SOURCE_DIR=$(TREE_SRC) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
+	@cmake -S . -B $(BUILD)/plugin-lammps -DBUILD_TESTING=OFF \
+	  -DLAMMPS_SOURCE_DIR=$(TREE_SRC) -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
 	  "-DLAMMPS_DEFINES=LAMMPS_SMALLBIG;LAMMPS_EXCEPTIONS" > /dev/null
 	cmake --build $(BUILD)/plugin-lammps -j $(JOBS) --target mesolucianiplugin
+	@echo "plugin-lammps: $$(cat $(PLUGIN_LAMMPS_FILE))/lmp takes 'plugin load $(abspath $(BUILD))/plugin-lammps/mesolucianiplugin.so'"
 
-# LAMMPS with this package compiled in, from a copy of the same tree (cached the same way).
+# LAMMPS with this package compiled in, from a copy of that tree (cached the same way), with
+# LAMMPS's force-style tester.
 INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dir
 intree-lammps: setup
-	@LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1 > $(INTREE_LAMMPS_FILE)
+	@LAMMPS_SOURCE_DIR=$(TREE_SRC) bash cmake/build-lammps-intree.sh | tail -n 1 > $(INTREE_LAMMPS_FILE)
 
 test: build plugin-lammps intree-lammps
 	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) \

@@ -22,7 +22,7 @@ find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED
 add_test(NAME pytest
          COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
   TIMEOUT 1500)
 
 # The doc figures are made by the styles themselves; keep the scripts working.
@@ -42,15 +42,25 @@ if(VALGRIND)
 endif()
 
 # `plugin load` for real, in the PLUGIN-enabled LAMMPS of cmake/build-lammps.sh (make test
-# builds it and passes its folder here).
+# builds it and passes its folder here): the plugin tests, then the whole suite again with
+# that LAMMPS's Python module, its lmp and `plugin load` (conftest.py, MESO_LUCIANI_TARGET).
 set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
 if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
   get_filename_component(LAMMPS_TREE "${LAMMPS_SOURCE_DIR}" DIRECTORY)
+  set(PLUGIN_TARGET_ENV
+      "PYTHONPATH=${LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python"
+      "LD_LIBRARY_PATH=${MESO_PLUGIN_LAMMPS_DIR}"
+      "MESO_LUCIANI_PLUGIN=${CMAKE_BINARY_DIR}/plugin-lammps/mesolucianiplugin.so"
+      "MESO_LUCIANI_LMP=${MESO_PLUGIN_LAMMPS_DIR}/lmp" "MESO_LUCIANI_TARGET=plugin"
+      "MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}" "MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}"
+      "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+      "OMPI_MCA_rmaps_base_oversubscribe=1")
   add_test(NAME plugin_load
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
-  set_tests_properties(plugin_load PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python;LD_LIBRARY_PATH=${MESO_PLUGIN_LAMMPS_DIR};MESO_LUCIANI_PLUGIN=${CMAKE_BINARY_DIR}/plugin-lammps/mesolucianiplugin.so;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-    TIMEOUT 600)
+  set_tests_properties(plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 600)
+  add_test(NAME pytest_plugin_load
+           COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500)
 endif()
 
 # The in-tree build (cmake/build-lammps-intree.sh), against the plugin.
@@ -61,4 +71,21 @@ if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${MESO_INTREE_LAMMPS_DIR}/lmp")
                    $<TARGET_FILE:lmp-meso>)
   set_tests_properties(intree_build PROPERTIES TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
+
+# LAMMPS's own force-style tester (unittest/force-styles/test_pair_style of the same tree, built
+# with the in-tree LAMMPS) on our YAML cases.  Their reference values are checked against the
+# law independently by python/test_force_style_refs.py.
+set(PAIR_STYLE_TESTER "${MESO_INTREE_LAMMPS_DIR}/unittest/force-styles/test_pair_style")
+if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${PAIR_STYLE_TESTER}")
+  file(GLOB FORCE_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/mol-pair-meso_*.yaml)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/force-styles)
+  foreach(case ${FORCE_STYLE_CASES})
+    get_filename_component(name ${case} NAME_WE)
+    string(REPLACE "mol-pair-" "" name ${name})
+    add_test(NAME force_style_${name} COMMAND ${PAIR_STYLE_TESTER} ${case}
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/force-styles)
+    set_tests_properties(force_style_${name} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
 endif()

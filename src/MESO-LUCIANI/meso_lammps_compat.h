@@ -9,6 +9,7 @@
 #define LMP_MESO_LAMMPS_COMPAT_H
 
 #include "domain.h"
+#include "comm.h"
 #include "neighbor.h"
 #include "region.h"
 
@@ -26,6 +27,16 @@ inline void request_half_list(Neighbor *neighbor, PairType *pair, int instance)
   neighbor->add_request(pair);
 #else
   neighbor->request(pair, instance);
+#endif
+}
+
+// Sum a compute's ghost-atom values into their owners (Compute::pack/unpack_reverse_comm).
+template <class ComputeType> inline void reverse_comm_compute(Comm *comm, ComputeType *compute)
+{
+#if defined(LAMMPS_VERSION_NUMBER) && LAMMPS_VERSION_NUMBER >= 20220324
+  comm->reverse_comm(compute);
+#else
+  comm->reverse_comm_compute(compute);
 #endif
 }
 

@@ -56,6 +56,14 @@ struct PairLaw {
       if (p.kind == kind && p.k != 0.0) return true;
     return false;
   }
+  // Whether a piece of this kind with a non-zero coefficient acts at distance r: an elastic
+  // contact or a viscous link in the sense of the paper's section 5.1.6.
+  bool acts(PieceKind kind, double r) const
+  {
+    for (const Piece &p : pieces)
+      if (p.kind == kind && p.k != 0.0 && p.lo <= r && r < p.hi) return true;
+    return false;
+  }
   bool has_viscous() const { return has(PieceKind::Viscous); }
   bool has_elastic() const { return has(PieceKind::Elastic); }
   // A pair without any non-zero coefficient exerts no force at all and needs no neighbours.

@@ -9,6 +9,7 @@
 #include "modify.h"
 #include "version.h"
 
+#include "compute_meso_contacts.h"
 #include "fix_meso_ground.h"
 #include "fix_meso_nve.h"
 #include "pair_meso_visco_elastic.h"
@@ -32,6 +33,11 @@ Fix *create_fix_meso_ground(LAMMPS *lmp, int narg, char **arg)
 Fix *create_fix_meso_nve(LAMMPS *lmp, int narg, char **arg)
 {
   return new FixMesoNVE(lmp, narg, arg);
+}
+
+Compute *create_compute_meso_contacts(LAMMPS *lmp, int narg, char **arg)
+{
+  return new ComputeMesoContacts(lmp, narg, arg);
 }
 
 const char *const AUTHOR = "MESO-LUCIANI developers";
@@ -84,6 +90,12 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
   plugin.name = "meso/nve";
   plugin.info = "velocity Verlet with a predicted full-step velocity for dashpots";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_nve;
+  (*regfunc)(&plugin, regfunc_arg);
+
+  plugin.style = "compute";
+  plugin.name = "meso/contacts";
+  plugin.info = "per-atom elastic contacts and viscous links of the Luciani law";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_compute_meso_contacts;
   (*regfunc)(&plugin, regfunc_arg);
 }
 

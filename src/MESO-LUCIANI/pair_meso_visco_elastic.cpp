@@ -457,6 +457,12 @@ double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, 
   return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r);
 }
 
+const PairLaw &PairMesoViscoElastic::law_in_force(int itype, int jtype)
+{
+  if (table_stale) refresh_table();
+  return active_law[index(itype, jtype)];
+}
+
 void *PairMesoViscoElastic::extract(const char *name, int &dim)
 {
   dim = 2;

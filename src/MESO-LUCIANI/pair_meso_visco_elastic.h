@@ -41,6 +41,10 @@ class PairMesoViscoElastic : public Pair {
   double single(int, int, int, int, double, double, double, double &) override;
   void *extract(const char *, int &) override;
 
+  // The law in force for a type pair (after mixing and fix adapt), for computes that
+  // classify neighbours by it.
+  const MesoLuciani::PairLaw &law_in_force(int itype, int jtype);
+
  protected:
   // What pair_coeff said, per type pair (i <= j; mirrored).
   std::vector<MesoLuciani::PairLaw> coeff_law;

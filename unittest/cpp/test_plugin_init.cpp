@@ -46,7 +46,7 @@ TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
 
   Recorded rec;
   init(&rec, handle, (void *) &record);
-  ASSERT_EQ(rec.entries.size(), 3u);
+  ASSERT_EQ(rec.entries.size(), 4u);
   EXPECT_EQ(rec.arg_seen, &rec) << "the LAMMPS pointer must reach the registration function";
   const lammpsplugin_t &fix = rec.entries[1];
   EXPECT_STREQ(fix.style, "fix");
@@ -57,6 +57,9 @@ TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
   EXPECT_STREQ(rec.entries[2].style, "fix");
   EXPECT_STREQ(rec.entries[2].name, "meso/nve");
   EXPECT_NE(rec.entries[2].creator.v2, nullptr);
+  EXPECT_STREQ(rec.entries[3].style, "compute");
+  EXPECT_STREQ(rec.entries[3].name, "meso/contacts");
+  EXPECT_NE(rec.entries[3].creator.v2, nullptr);
   const lammpsplugin_t &pair = rec.entries[0];
   EXPECT_STREQ(pair.style, "pair");
   EXPECT_STREQ(pair.name, "meso/visco-elastic");
@@ -75,7 +78,7 @@ TEST(PluginInit, CreatorBuildsAWorkingPairStyle)
   ASSERT_NE(init, nullptr);
   Recorded rec;
   init(&rec, handle, (void *) &record);
-  ASSERT_EQ(rec.entries.size(), 3u);
+  ASSERT_EQ(rec.entries.size(), 4u);
 
   const char *args[] = {"test", "-log", "none", "-screen", "none", "-nocite"};
   auto lmp = new LAMMPS_NS::LAMMPS(6, (char **) args, MPI_COMM_WORLD);

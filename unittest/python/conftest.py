@@ -1,8 +1,15 @@
 """Shared helpers for the LAMMPS-level tests.
 
 Each test opens its own lammps() instance (closed afterwards).  Anything that can end the
-process (a LAMMPS ERROR: Debian's LAMMPS has no C++ exceptions) or needs MPI ranks runs
-build/lmp-meso in a subprocess instead.
+process (a LAMMPS ERROR: Debian's LAMMPS has no C++ exceptions) or needs MPI ranks runs an
+input script in a subprocess instead.
+
+The suite runs against one of two LAMMPS builds (MESO_LUCIANI_TARGET):
+  debian  Debian's packaged LAMMPS (no PLUGIN package): styles registered by meso_luciani.load(),
+          scripts run by build/lmp-meso.  The default.
+  plugin  a LAMMPS built from source with PLUGIN and exceptions (cmake/build-lammps.sh), whose
+          Python module and library come first on PYTHONPATH / LD_LIBRARY_PATH: styles loaded
+          by `plugin load MESO_LUCIANI_PLUGIN`, scripts run by its own MESO_LUCIANI_LMP binary.
 """
 
 import os
@@ -18,13 +25,21 @@ import meso_luciani
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 LMP_MESO = BUILD / "lmp-meso"
+TARGET = os.environ.get("MESO_LUCIANI_TARGET", "debian")
+assert TARGET in ("debian", "plugin"), f"MESO_LUCIANI_TARGET={TARGET}: expected debian or plugin"
+PLUGIN_LMP = os.environ.get("MESO_LUCIANI_LMP", "")
+debian_only = pytest.mark.skipif(TARGET != "debian",
+                                 reason="about build/lmp-meso, the launcher for Debian's LAMMPS")
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
 
 
-def open_lammps():
-    lmp = lammps(cmdargs=["-log", "none", "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"), "-nocite"])
-    meso_luciani.load(lmp)
+def open_lammps(log="none"):
+    lmp = lammps(cmdargs=["-log", str(log), "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"), "-nocite"])
+    if TARGET == "plugin":
+        lmp.command(f"plugin load {meso_luciani.plugin_path()}")
+    else:
+        meso_luciani.load(lmp)
     return lmp
 
 
@@ -67,15 +82,44 @@ def compute_vector(lmp, compute_id, n):
 
 
 def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600):
-    """Run an input script with build/lmp-meso (under mpirun for nprocs > 1)."""
+    """Run an input script with build/lmp-meso, or with the target's lmp after a `plugin load`
+    (under mpirun for nprocs > 1)."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
+    executable = LMP_MESO
+    if TARGET == "plugin":
+        script = f"plugin load {meso_luciani.plugin_path()}\n" + script
+        executable = PLUGIN_LMP
     (workdir / "in.test").write_text(script)
-    cmd = [str(LMP_MESO), "-in", "in.test", "-log", "log.lammps", "-nocite", *args]
+    cmd = [str(executable), "-in", "in.test", "-log", "log.lammps", "-nocite", *args]
     if nprocs > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs), *cmd]
     return subprocess.run(cmd, cwd=workdir, env=MPI_ENV, capture_output=True, text=True,
                           timeout=timeout)
+
+
+def run_failing(script, workdir):
+    """Run a script that must stop with a LAMMPS ERROR: (stopped, its output).
+
+    Debian's LAMMPS has no C++ exceptions, so there the script runs in a subprocess.  With
+    exceptions (the plugin target) it runs in this process through the Python module, whose
+    Exception must come back; LAMMPS also writes the whole ERROR line to the log (the
+    exception's text is cut at 100 characters), so the output is the log."""
+    if TARGET == "debian":
+        result = run_lmp_meso(script, workdir)
+        return result.returncode != 0, result.stdout + result.stderr
+    workdir = pathlib.Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    log = workdir / "log.lammps"
+    lmp = open_lammps(log=log)
+    try:
+        lmp.commands_string(script)
+        stopped = False
+    except Exception as error:    # lammps raises a plain Exception (MPIAbortException on abort)
+        stopped = str(error) != ""
+    finally:
+        lmp.close()
+    return stopped, log.read_text()
 
 
 def read_dump(path):

@@ -5,7 +5,7 @@ Debian's LAMMPS has no C++ exceptions, so each case runs build/lmp-meso in a sub
 
 import pytest
 
-from conftest import run_lmp_meso
+from conftest import run_failing, run_lmp_meso
 
 BASE = """
 units lj
@@ -75,9 +75,8 @@ def test_bad_input_is_a_clear_error(tmp_path, case):
     fields, expected = CASES[case]
     values = dict(comm="comm_modify vel yes", style_args="", coeffs=GOOD, extra="")
     values.update(fields)
-    result = run_lmp_meso(BASE.format(**values), tmp_path)
-    out = result.stdout + result.stderr
-    assert result.returncode != 0, out[-2000:]
+    stopped, out = run_failing(BASE.format(**values), tmp_path)
+    assert stopped, out[-2000:]
     error_lines = [line for line in out.splitlines() if line.startswith("ERROR")]
     assert error_lines, out[-2000:]
     assert expected in error_lines[0], error_lines[0]

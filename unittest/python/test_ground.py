@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
-from conftest import gathered, open_lammps, read_dump, run_lmp_meso, compute_scalar, compute_vector
+from conftest import gathered, open_lammps, read_dump, run_failing, run_lmp_meso, compute_scalar, compute_vector
 
 GRAIN = "2000 1.0 0 0"              # IP1 between grains
 GROUND = "2000 0.75 5.0 0.75"       # IP3 between a grain and a ground point
@@ -167,9 +167,9 @@ BAD_GROUND = {
 @pytest.mark.parametrize("case", sorted(BAD_GROUND))
 def test_ground_bad_input_is_a_clear_error(tmp_path, case):
     args, expected = BAD_GROUND[case]
-    result = run_lmp_meso(BAD_BASE.format(args=args), tmp_path)
-    errors = [line for line in (result.stdout + result.stderr).splitlines() if line.startswith("ERROR")]
-    assert result.returncode != 0 and errors, result.stdout[-1500:]
+    stopped, out = run_failing(BAD_BASE.format(args=args), tmp_path)
+    errors = [line for line in out.splitlines() if line.startswith("ERROR")]
+    assert stopped and errors, out[-1500:]
     assert expected in errors[0], errors[0]
 
 

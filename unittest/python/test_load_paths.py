@@ -1,5 +1,5 @@
-"""The Python and launcher load paths (the plugin path is tested in C++), and the shipped
-scenes in short mode."""
+"""The Python and launcher load paths (`plugin load` is tested in C++ and in unittest/plugin),
+and the shipped scenes in short mode."""
 
 import os
 import pathlib
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import meso_luciani
-from conftest import LMP_MESO, MPI_ENV, ROOT, gathered, open_lammps, run_lmp_meso
+from conftest import LMP_MESO, MPI_ENV, ROOT, TARGET, debian_only, gathered, open_lammps, run_lmp_meso
 
 TWO_ATOMS = """
 units lj
@@ -25,6 +25,17 @@ pair_style meso/visco-elastic
 pair_coeff 1 1 10 1.0 0 0
 run 0
 """
+
+
+def test_the_suite_runs_in_the_lammps_it_was_asked_for(tmp_path, lmp):
+    """debian: Debian's LAMMPS (no PLUGIN, no exceptions); plugin: the one built from source,
+    in process and for scripts, with the styles from `plugin load`."""
+    plugin = TARGET == "plugin"
+    assert ("PLUGIN" in lmp.installed_packages) == plugin
+    assert bool(lmp.has_exceptions) == plugin
+    result = run_lmp_meso(TWO_ATOMS, tmp_path)
+    assert result.returncode == 0, result.stdout[-2000:]
+    assert ("Loading plugin: Luciani thresholded visco-elastic pair style" in result.stdout) == plugin
 
 
 def test_python_load_registers_the_pair_style(lmp):
@@ -58,6 +69,7 @@ def test_load_rejects_a_non_lammps_object():
         meso_luciani.load(object())
 
 
+@debian_only
 def test_launcher_help_lists_the_styles_and_the_clear_caveat():
     result = subprocess.run([str(LMP_MESO), "-h"], capture_output=True, text=True, env=MPI_ENV,
                             timeout=60)

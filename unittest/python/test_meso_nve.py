@@ -4,7 +4,7 @@ half-step velocities travel with migrating atoms."""
 import numpy as np
 import pytest
 
-from conftest import gathered, open_lammps, read_dump, run_lmp_meso
+from conftest import gathered, open_lammps, read_dump, run_failing, run_lmp_meso
 
 K, MU, ZETA, A = 2000.0, 0.5, 0.3, 0.2
 Z = ZETA * 2 * np.sqrt(K * MU)
@@ -107,9 +107,9 @@ mass 1 1.0
 fix move all meso/nve {args}
 run 1
 """
-    result = run_lmp_meso(script, tmp_path)
-    errors = [line for line in result.stdout.splitlines() if line.startswith("ERROR")]
-    assert result.returncode != 0 and errors and expected in errors[0], result.stdout[-1000:]
+    stopped, out = run_failing(script, tmp_path)
+    errors = [line for line in out.splitlines() if line.startswith("ERROR")]
+    assert stopped and errors and expected in errors[0], out[-1000:]
 
 
 def test_respa_is_refused(tmp_path):
@@ -126,5 +126,5 @@ fix move all meso/nve
 run_style respa 2 2
 run 1
 """
-    result = run_lmp_meso(script, tmp_path)
-    assert result.returncode != 0 and "does not support run_style respa" in result.stdout
+    stopped, out = run_failing(script, tmp_path)
+    assert stopped and "does not support run_style respa" in out
