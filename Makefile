@@ -11,7 +11,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test figures clean format plugin-lammps intree-lammps
+.PHONY: all setup configure build demo test figures gallery clean format plugin-lammps intree-lammps
 
 all: build
 
@@ -43,6 +43,10 @@ figures: build demo
 # The LAMMPS source tree (its src/ folder) the next two targets build from: LAMMPS_SOURCE_DIR
 # when given (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else Debian's.
 TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_SRC_FILE)))
+
+# Every lanes scene in full, measured: doc/gallery.md and the scenes' pictures (about a minute).
+gallery: build
+	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 
 # A LAMMPS built from that tree with PLUGIN and exceptions (cached outside the clone, 6-10
 # minutes the first time), and the plugin built against it, for the `plugin load` tests.

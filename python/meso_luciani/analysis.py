@@ -43,3 +43,118 @@ def critical_timestep(K, Z, mu):
         return 2 * mu / Z
     omega, zeta = np.sqrt(K / mu), Z / (2 * np.sqrt(K * mu))
     return 2 / omega * (np.sqrt(1 + zeta ** 2) - zeta)
+
+
+# ---------------------------------------------------------------------------
+# Scenes in lanes (examples/lanes/in.lanes): lane i owns atom types 2i-1 and 2i.
+
+def read_dump(path):
+    """{timestep: {column: numpy array}} from a LAMMPS 'dump custom' text file, rows sorted by
+    atom ID when there is an id column."""
+    frames, lines = {}, open(path).read().splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step, n = int(lines[k + 1]), int(lines[k + 3])
+            columns = lines[k + 8].split()[2:]
+            rows = np.array([[float(w) for w in line.split()] for line in lines[k + 9:k + 9 + n]])
+            rows = rows.reshape(n, len(columns))
+            if "id" in columns:
+                rows = rows[np.argsort(rows[:, columns.index("id")])]
+            frames[step] = {name: rows[:, c] for c, name in enumerate(columns)}
+            k += 9 + n
+        else:
+            k += 1
+    return frames
+
+
+def lane_of(types):
+    """The lane of each atom, from its type (lane i owns types 2i-1 and 2i)."""
+    return (np.asarray(types, int) + 1) // 2
+
+
+def heap_shape(x, y, floor=0.0, grain=1.0):
+    """Height, base width, aspect ratio H/W and centre of a 2d heap of grains of size `grain`.
+
+    W spans the grains between the 0.5 and 99.5 percentiles of x, so that a few grains that
+    were thrown far do not count as the heap; H is the top of the highest grain above the
+    floor in a bin (one grain wide) that holds at least two grains, plus a grain radius."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    lo, hi = np.percentile(x, [0.5, 99.5])
+    width = hi - lo + grain
+    index = np.floor((x - lo) / grain).astype(int)
+    height = 0.0
+    for k in np.unique(index):
+        members = index == k
+        if members.sum() >= 2:
+            height = max(height, y[members].max() + 0.5 * grain - floor)
+    return {"height": height, "width": width, "aspect": height / width,
+            "centre": 0.5 * (lo + hi)}
+
+
+def lane_observables(frame, initial_half_width=None, floor=0.0, grain=1.0):
+    """Per lane (1, 2, ...): heap height, width, aspect ratio, run-out, slope and the mean
+    elastic-contact and viscous-link counts, from one frame of a lanes dump (columns id type
+    x y ... and optionally c_contacts[1] c_contacts[2]).
+
+    run-out = half the base width minus `initial_half_width` (the column's), when given;
+    slope = pile_slope() of the surface (rise over run of both flanks)."""
+    lanes = lane_of(frame["type"])
+    out = {}
+    for lane in np.unique(lanes):
+        members = lanes == lane
+        x, y = frame["x"][members], frame["y"][members]
+        shape = heap_shape(x, y, floor, grain)
+        slope, _, _ = pile_slope(x, y, floor=floor, bin_width=2 * grain)
+        row = dict(shape, slope=slope, grains=int(members.sum()))
+        if initial_half_width is not None:
+            row["runout"] = 0.5 * shape["width"] - initial_half_width
+        for column, name in (("c_contacts[1]", "elastic_contacts"),
+                             ("c_contacts[2]", "viscous_links")):
+            if column in frame:
+                row[name] = float(frame[column][members].mean())
+        out[int(lane)] = row
+    return out
+
+
+def read_local_dump(path):
+    """The last frame of a 'dump local' text file, as a 2d array (one row per entry)."""
+    lines, frame, k = open(path).read().splitlines(), None, 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: NUMBER OF ENTRIES"):
+            n = int(lines[k + 1])
+            start = k + 2
+            while not lines[start].startswith("ITEM: ENTRIES"):
+                start += 1
+            rows = [[float(w) for w in line.split()] for line in lines[start + 1:start + 1 + n]]
+            frame = np.array(rows).reshape(n, -1) if n else np.zeros((0, 0))
+            k = start + 1 + n
+        else:
+            k += 1
+    return frame
+
+
+def contact_force_statistics(force, tail_from=1.0, tail_to=3.0):
+    """How heterogeneous the inner constraints are, from the contact forces of a packing.
+
+    Only repulsive contacts count (force > 0: pair/local's sign).  With f the force over its
+    mean: width = std(f) (0 for a uniform load; about 1 for an exponential distribution);
+    tail_decay = minus the slope of ln P(f > x) against x over [tail_from, tail_to], which is 1
+    for an exponential tail P(f > x) = exp(-x), the signature of granular force chains, and
+    grows quickly with x for a Gaussian; tail_r2 = how straight that log-survival line is."""
+    force = np.asarray(force, float)
+    force = force[force > 1e-12 * max(1.0, np.abs(force).max())]
+    f = force / force.mean()
+    x = np.sort(f)
+    survival = 1.0 - np.arange(len(x)) / len(x)
+    band = (x >= tail_from) & (x <= tail_to)
+    out = {"contacts": int(len(f)), "width": float(f.std()), "tail_decay": float("nan"),
+           "tail_r2": float("nan")}
+    if len(np.unique(x[band])) >= 5:
+        slope, intercept = np.polyfit(x[band], np.log(survival[band]), 1)
+        fit = slope * x[band] + intercept
+        residual = np.log(survival[band]) - fit
+        total = np.log(survival[band]) - np.log(survival[band]).mean()
+        out["tail_decay"] = float(-slope)
+        out["tail_r2"] = float(1.0 - (residual ** 2).sum() / (total ** 2).sum())
+    return out

@@ -1,0 +1,136 @@
+"""Runs every lanes scene in full, measures it, and writes doc/gallery.md with the pictures.
+
+    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; ~1 minute)
+
+Each scene's last frame goes to examples/<scene>/<scene>.png (its README shows it) and to the
+gallery.  The verdict lines are computed from the measured numbers, so they stay true when the
+scenes change.
+"""
+
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+from meso_luciani.analysis import (contact_force_statistics, lane_observables, read_dump,  # noqa
+                                   read_local_dump)
+
+BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+
+SCENES = [
+    ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
+     "Two sizes of dry grains (IP1) from a jet build a pile on a rough ground."),
+    ("fluid-to-granular", "section 5.1.5, Figures 8-9 (fluid spreading to granular piling)",
+     "IP3 columns (De = Dv) collapse; K rises lane by lane, Z with sqrt(K) (same damping ratio)."),
+    ("dry-to-moist", "section 5.1.3, Figure 6 (dry to moist granular matter)",
+     "The pour of granular-pile in four lanes: K falls from 3000 to 100 while Z rises from 0 to 3."),
+    ("granular-to-creamy", "section 5.1.7, Figure 12 (granular to creamy)",
+     "Columns at granular K and Z; Rs = Dv/De rises from 1 to 4."),
+]
+
+
+def run(scene, workdir, *variables):
+    script = ROOT / "examples" / scene / f"in.{scene}"
+    cmd = [str(BUILD / "lmp-meso"), "-in", str(script), "-var", "scenes", str(ROOT / "examples"),
+           "-log", "log.lammps", "-screen", "none", "-nocite", *variables]
+    subprocess.run(cmd, cwd=workdir, check=True)
+    log = (workdir / "log.lammps").read_text()
+    lanes = re.findall(r"^lane (\d+): types \d+ \d+, K = (\S+) Z = (\S+) Rs = (\S+) De = (\S+) Dv = (\S+)",
+                       log, re.M)
+    frames = read_dump(workdir / f"{scene}.dump")
+    return log, lanes, lane_observables(frames[max(frames)])
+
+
+def trend(values, rising):
+    diffs = np.diff(values)
+    if np.all(diffs > 0 if rising else diffs < 0):
+        return "yes, at every step"
+    first_last = values[-1] > values[0] if rising else values[-1] < values[0]
+    return "overall (first to last lane), not at every step" if first_last else "no"
+
+
+def main():
+    figures = ROOT / "doc" / "figures" / "gallery"
+    figures.mkdir(parents=True, exist_ok=True)
+    out = ["# Gallery", "",
+           "Every scene below is an input script in `examples/`, run in full by",
+           "`PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py` (`make gallery`), which also",
+           "wrote this page: the numbers and the verdicts come from that run.  The scenes run their",
+           "parameter sets side by side in lanes that do not interact "
+           "([examples/lanes/in.lanes](../examples/lanes/in.lanes)).",
+           "Grains are coloured by their elastic contacts (`compute meso/contacts`): blue none,",
+           "orange 3, red 6 or more.  The short versions of the same scripts are the trend tests",
+           "of `unittest/python/test_scene_trends.py`.", "",
+           "Observables (`meso_luciani.analysis.lane_observables`): *aspect* = height / base width",
+           "of the heap (`heap_shape`), *slope* = rise over run of its flanks (`pile_slope`),",
+           "*contacts* and *links* = mean elastic contacts and viscous links per grain.", ""]
+    with tempfile.TemporaryDirectory() as tmp:
+        for scene, paper, what in SCENES:
+            work = pathlib.Path(tmp) / scene
+            work.mkdir()
+            log, lanes, obs = run(scene, work)
+            image = work / f"{scene}.png"
+            shutil.copy(image, figures / f"{scene}.png")
+            shutil.copy(image, ROOT / "examples" / scene / f"{scene}.png")
+            out += [f"## {scene}", "", f"Paper: {paper}.  {what}", "",
+                    f"![{scene}](figures/gallery/{scene}.png)", "",
+                    f"`build/lmp-meso -in examples/{scene}/in.{scene}` "
+                    f"(short mode: `-var short 1`)", "",
+                    "| lane | K | Z | Rs | grains | aspect | slope | width | contacts | links |",
+                    "|---|---|---|---|---|---|---|---|---|---|"]
+            for (lane, K, Z, Rs, De, Dv) in lanes:
+                o = obs[int(lane)]
+                out.append(f"| {lane} | {float(K):.4g} | {float(Z):.3g} | {float(Rs):.3g} | "
+                           f"{o['grains']} | {o['aspect']:.3f} | {o['slope']:.3f} | "
+                           f"{o['width']:.1f} | {o['elastic_contacts']:.2f} | "
+                           f"{o['viscous_links']:.2f} |")
+            aspect = np.array([obs[k]["aspect"] for k in sorted(obs)])
+            slope = np.array([obs[k]["slope"] for k in sorted(obs)])
+            width = np.array([obs[k]["width"] for k in sorted(obs)])
+            out.append("")
+            if scene == "fluid-to-granular":
+                out.append(f"Aspect ratio rises with K: {trend(aspect, True)}.")
+            elif scene == "dry-to-moist":
+                contacts = np.array([obs[k]["elastic_contacts"] for k in sorted(obs)])
+                out.append(f"Slope falls from dry to moist: {trend(slope, False)}.  "
+                           f"Base width rises (spreading): {trend(width, True)}.  "
+                           f"Contacts per grain rise (closer packing of the softer grains, so part "
+                           f"of a lower heap is compaction): {trend(contacts, True)}.")
+            elif scene == "granular-to-creamy":
+                out.append(f"Aspect ratio rises with Rs (the cream keeps its shape): "
+                           f"{trend(aspect, True)}.")
+            elif scene == "granular-pile":
+                stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
+                out.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "
+                           f"`compute pair/local`): normalised width {stats['width']:.2f} "
+                           f"(0 for a uniform load, 1 for an exponential distribution); the tail "
+                           f"P(f > x) over 1 < f/<f> < 3 decays as exp(-{stats['tail_decay']:.2f} x) "
+                           f"(straightness r^2 = {stats['tail_r2']:.3f}; an exponential tail, "
+                           f"as in granular force chains, gives 1).")
+            out.append("")
+        # The same collapse at one small Z for every K: the reason the scene scales Z.
+        work = pathlib.Path(tmp) / "fixed-z"
+        work.mkdir()
+        _, _, fixed = run("fluid-to-granular", work, "-var", "short", "1", "-var", "Z_first", "0.1",
+                          "-var", "Z_last", "0.1", "-var", "image", "no")
+        fixed_aspect = [fixed[k]["aspect"] for k in sorted(fixed)]
+    out += ["## Where this differs from the paper", "",
+            "* The model has no tangential friction: heaps stand on the ground's roughness, the",
+            "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",
+            "* fluid-to-granular: with one small Z (0.1) for every K, the stiffest lane is nearly",
+            "  elastic; its grains bounce and spread instead of piling.  Short mode, K = 30, 300,",
+            "  3000, 30000: aspect " + ", ".join(f"{a:.3f}" for a in fixed_aspect) + ".  The scene",
+            "  keeps the contact damping ratio instead (Z grows with sqrt(K)).", ""]
+    (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
+    print("wrote doc/gallery.md and", len(SCENES), "pictures")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,56 @@
+"""meso_luciani.analysis on inputs whose answers are known in closed form."""
+
+import numpy as np
+import pytest
+
+from meso_luciani.analysis import contact_force_statistics, heap_shape, lane_of, pile_slope
+
+
+def triangle(height, half_width, spacing=0.25):
+    """Grains filling a symmetric 2d triangle of the given height and base half-width."""
+    xs, ys = [], []
+    for x in np.arange(-half_width, half_width + 1e-9, spacing):
+        top = height * (1 - abs(x) / half_width)
+        for y in np.arange(0.0, top + 1e-9, spacing):
+            xs.append(x)
+            ys.append(y)
+    return np.array(xs), np.array(ys)
+
+
+def test_heap_shape_and_slope_of_a_triangle():
+    x, y = triangle(height=6.0, half_width=12.0)
+    shape = heap_shape(x, y, grain=0.25)
+    assert shape["height"] == pytest.approx(6.0 + 0.125, abs=0.3)
+    # the percentile cut trims a triangle's thin edges: a little narrower than its base
+    assert 0.9 * 24.0 < shape["width"] < 24.0 + 0.25
+    assert shape["aspect"] == pytest.approx(6.0 / 24.0, rel=0.12)
+    assert shape["centre"] == pytest.approx(0.0, abs=0.2)
+    slope, top, _ = pile_slope(x, y, bin_width=0.5)
+    assert slope == pytest.approx(0.5, rel=0.05)
+
+
+def test_heap_shape_ignores_a_few_thrown_grains():
+    x, y = triangle(height=4.0, half_width=8.0)
+    x_out, y_out = np.append(x, [60.0, -70.0]), np.append(y, [0.0, 0.0])
+    assert heap_shape(x_out, y_out, grain=0.25)["width"] == pytest.approx(
+        heap_shape(x, y, grain=0.25)["width"], rel=0.05)
+
+
+def test_lanes_own_two_types_each():
+    assert list(lane_of([1, 2, 3, 4, 7, 8])) == [1, 1, 2, 2, 4, 4]
+
+
+def test_contact_force_statistics_tell_exponential_from_narrow():
+    rng = np.random.default_rng(3)
+    exponential = contact_force_statistics(rng.exponential(2.5, 20000))
+    assert exponential["width"] == pytest.approx(1.0, abs=0.05)
+    assert exponential["tail_decay"] == pytest.approx(1.0, abs=0.1)
+    assert exponential["tail_r2"] > 0.99
+    narrow = contact_force_statistics(np.abs(rng.normal(5.0, 1.0, 20000)))
+    assert narrow["width"] == pytest.approx(0.2, abs=0.02)
+    assert narrow["tail_decay"] > 4
+    uniform = contact_force_statistics(np.full(100, 3.0))
+    assert uniform["width"] == pytest.approx(0.0, abs=1e-12)
+    # tensile (negative) and zero entries are not contacts
+    mixed = contact_force_statistics(np.concatenate([np.full(50, 2.0), -np.ones(30), np.zeros(20)]))
+    assert mixed["contacts"] == 50

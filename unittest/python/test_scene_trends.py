@@ -1,0 +1,71 @@
+"""The paper's trends, measured on the shipped scenes in short mode (fixed seeds).
+
+Each scene runs its parameter sets side by side in lanes (examples/lanes/in.lanes); the
+observables come from meso_luciani.analysis.  The rough-against-smooth ground trend (a heap
+stands on a coarse ground and spreads on a smooth one) is test_ground.py's
+test_coarse_ground_holds_a_heap_smooth_ground_spreads_it.
+"""
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, run_lmp_meso
+from meso_luciani.analysis import lane_observables, read_dump
+
+
+def run_scene(name, tmp_path, **variables):
+    args = ["-var", "short", "1", "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no"]
+    for key, value in variables.items():
+        args += ["-var", key, str(value)]
+    script = (ROOT / "examples" / name / f"in.{name}").read_text()
+    result = run_lmp_meso(script, tmp_path, args=args)
+    log = (tmp_path / "log.lammps").read_text()
+    assert result.returncode == 0, log[-3000:]
+    assert "ERROR" not in log
+    frames = read_dump(tmp_path / f"{name}.dump")
+    last = frames[max(frames)]
+    assert np.all(np.isfinite(last["x"])) and np.all(np.isfinite(last["y"]))
+    return lane_observables(last), log
+
+
+def series(lanes, key):
+    return np.array([lanes[k][key] for k in sorted(lanes)])
+
+
+def test_fluid_to_granular_aspect_ratio_rises_with_K(tmp_path):
+    lanes, log = run_scene("fluid-to-granular", tmp_path)
+    assert "K = 30 " in log and "K = 30000 " in log
+    aspect = series(lanes, "aspect")
+    assert len(aspect) == 4
+    # the stiffest lane keeps a heap 30% taller for its width than the softest, and every
+    # step up in K keeps or raises it (within 0.005)
+    assert aspect[-1] > 1.3 * aspect[0], aspect
+    assert np.all(np.diff(aspect) > -0.005), aspect
+
+
+def test_dry_to_moist_slope_falls(tmp_path):
+    lanes, log = run_scene("dry-to-moist", tmp_path)
+    slope = series(lanes, "slope")
+    contacts = series(lanes, "elastic_contacts")
+    assert np.all(series(lanes, "grains") == 240)
+    assert np.all(np.diff(slope) < 0), slope
+    assert slope[-1] < 0.95 * slope[0], slope
+    # softer, viscous grains are packed closer: more neighbours inside De
+    assert np.all(np.diff(contacts) > 0), contacts
+
+
+def test_granular_to_creamy_keeps_its_shape_as_Rs_rises(tmp_path):
+    lanes, log = run_scene("granular-to-creamy", tmp_path)
+    assert "Rs = 4 " in log
+    aspect = series(lanes, "aspect")
+    links = series(lanes, "viscous_links")
+    assert np.all(np.diff(aspect) > 0), aspect
+    assert aspect[-1] > 4 * aspect[0], aspect
+    assert np.all(np.diff(links) > 0), links
+
+
+def test_granular_pile_from_the_jet(tmp_path):
+    lanes, log = run_scene("granular-pile", tmp_path)
+    pile = lanes[1]
+    assert pile["grains"] == 240, "every grain of the jet arrived"
+    assert pile["slope"] > 0.1 and pile["aspect"] > 0.1, pile
