@@ -27,6 +27,8 @@ BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
      "Two sizes of dry grains (IP1) from a jet build a pile on a rough ground."),
+    ("granular-column", "the classic granular column collapse (section 5.1.2's collapses)",
+     "Dry columns (IP1) 8 grains wide and 4 to 32 high collapse on a rough ground."),
     ("fluid-to-granular", "section 5.1.5, Figures 8-9 (fluid spreading to granular piling)",
      "IP3 columns (De = Dv) collapse; K rises lane by lane, Z with sqrt(K) (same damping ratio)."),
     ("dry-to-moist", "section 5.1.3, Figure 6 (dry to moist granular matter)",
@@ -42,7 +44,7 @@ def run(scene, workdir, *variables):
            "-log", "log.lammps", "-screen", "none", "-nocite", *variables]
     subprocess.run(cmd, cwd=workdir, check=True)
     log = (workdir / "log.lammps").read_text()
-    lanes = re.findall(r"^lane (\d+): types \d+ \d+, K = (\S+) Z = (\S+) Rs = (\S+) De = (\S+) Dv = (\S+)",
+    lanes = re.findall(r"^lane (\d+): types \d+ \d+, K = (\S+) Z = (\S+) Rs = (\S+) De = (\S+) Dv = (\S+) rows = (\S+)",
                        log, re.M)
     frames = read_dump(workdir / f"{scene}.dump")
     return log, lanes, lane_observables(frames[max(frames)])
@@ -85,7 +87,7 @@ def main():
                     f"(short mode: `-var short 1`)", "",
                     "| lane | K | Z | Rs | grains | aspect | slope | width | contacts | links |",
                     "|---|---|---|---|---|---|---|---|---|---|"]
-            for (lane, K, Z, Rs, De, Dv) in lanes:
+            for (lane, K, Z, Rs, De, Dv, rows) in lanes:
                 o = obs[int(lane)]
                 out.append(f"| {lane} | {float(K):.4g} | {float(Z):.3g} | {float(Rs):.3g} | "
                            f"{o['grains']} | {o['aspect']:.3f} | {o['slope']:.3f} | "
@@ -106,6 +108,24 @@ def main():
             elif scene == "granular-to-creamy":
                 out.append(f"Aspect ratio rises with Rs (the cream keeps its shape): "
                            f"{trend(aspect, True)}.")
+            elif scene == "granular-column":
+                half = 4.0    # L0: the columns are 8 grains wide
+                a = np.array([float(lane[6]) for lane in lanes]) / half
+                runout = np.array([obs[k]["width"] / 2 - half for k in sorted(obs)]) / half
+                p = np.polyfit(np.log(a), np.log(runout), 1)[0]
+                out += ["| a = H0/L0 | " + " | ".join(f"{v:.2f}" for v in a) + " |",
+                        "|---" * (len(a) + 1) + "|",
+                        "| run-out dL/L0 | " + " | ".join(f"{v:.2f}" for v in runout) + " |", "",
+                        f"Run-out rises with a: {trend(runout, True)}; a power-law fit gives "
+                        f"dL/L0 ~ a^{p:.2f}.  Experiments on 2d collapses of real (frictional) "
+                        f"grains find dL/L0 close to proportional to a below a of about 3 and "
+                        f"growing as a^(2/3) above (Lube et al. 2005; Lajeunesse et al. 2005; "
+                        f"Balmforth and Kerswell 2005), with dL/L0 near 1 at a = 1.  These "
+                        f"grains have no tangential friction: at the smallest a they run out "
+                        f"{runout[0]:.2f} L0 ({'further' if runout[0] > 1.2 else 'about as far'}), "
+                        f"and the growth with a is "
+                        f"{'weaker' if p < 0.6 else 'comparable'} (exponent {p:.2f} against "
+                        f"2/3 to 1)."]
             elif scene == "granular-pile":
                 stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
                 out.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "

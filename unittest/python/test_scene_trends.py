@@ -6,6 +6,8 @@ stands on a coarse ground and spreads on a smooth one) is test_ground.py's
 test_coarse_ground_holds_a_heap_smooth_ground_spreads_it.
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -69,3 +71,13 @@ def test_granular_pile_from_the_jet(tmp_path):
     pile = lanes[1]
     assert pile["grains"] == 240, "every grain of the jet arrived"
     assert pile["slope"] > 0.1 and pile["aspect"] > 0.1, pile
+
+
+def test_granular_column_runout_rises_with_the_aspect_ratio(tmp_path):
+    lanes, log = run_scene("granular-column", tmp_path)
+    rows = [int(r) for r in re.findall(r"rows = (\d+)", log)]
+    assert rows == [3, 5, 8, 12]
+    width = series(lanes, "width")
+    runout = width / 2 - 3.0           # the short columns are 6 grains wide: L0 = 3
+    assert np.all(runout > 0)
+    assert np.all(np.diff(runout) > 0), runout
