@@ -19,8 +19,9 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import (contact_force_statistics, lane_observables, read_dump,  # noqa
-                                   read_local_dump)
+from meso_luciani.analysis import (avalanches, contact_force_statistics, fold_count,  # noqa
+                                   lane_observables, read_dump, read_local_dump, spreading_rate,
+                                   thread_gaps)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
@@ -35,6 +36,8 @@ SCENES = [
      "The pour of granular-pile in four lanes: K falls from 3000 to 100 while Z rises from 0 to 3."),
     ("granular-to-creamy", "section 5.1.7, Figure 12 (granular to creamy)",
      "Columns at granular K and Z; Rs = Dv/De rises from 1 to 4."),
+    ("paste-on-ground", "section 5.1.6, Figure 11 (pastes: twist-and-turn oozing, folds)",
+     "An IP5 paste (Rs = 4, K = 3000, Z = 30) extruded from a nozzle onto the ground."),
 ]
 
 
@@ -47,7 +50,10 @@ def run(scene, workdir, *variables):
     lanes = re.findall(r"^lane (\d+): types \d+ \d+, K = (\S+) Z = (\S+) Rs = (\S+) De = (\S+) Dv = (\S+) rows = (\S+)",
                        log, re.M)
     frames = read_dump(workdir / f"{scene}.dump")
-    return log, lanes, lane_observables(frames[max(frames)])
+    last = frames[max(frames)]
+    dt = float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
+    timed = {step * dt: frame for step, frame in frames.items()}
+    return log, lanes, dict(lane_observables(last), frame=last, frames=timed)
 
 
 def trend(values, rising):
@@ -77,7 +83,7 @@ def main():
         for scene, paper, what in SCENES:
             work = pathlib.Path(tmp) / scene
             work.mkdir()
-            log, lanes, obs = run(scene, work)
+            log, lanes, obs = run(scene, work, "-var", "dump_count", "20")
             image = work / f"{scene}.png"
             shutil.copy(image, figures / f"{scene}.png")
             shutil.copy(image, ROOT / "examples" / scene / f"{scene}.png")
@@ -87,12 +93,19 @@ def main():
                     f"(short mode: `-var short 1`)", "",
                     "| lane | K | Z | Rs | grains | aspect | slope | width | contacts | links |",
                     "|---|---|---|---|---|---|---|---|---|---|"]
+            frame = obs.pop("frame")
+            timed = obs.pop("frames")
             for (lane, K, Z, Rs, De, Dv, rows) in lanes:
                 o = obs[int(lane)]
                 out.append(f"| {lane} | {float(K):.4g} | {float(Z):.3g} | {float(Rs):.3g} | "
                            f"{o['grains']} | {o['aspect']:.3f} | {o['slope']:.3f} | "
                            f"{o['width']:.1f} | {o['elastic_contacts']:.2f} | "
                            f"{o['viscous_links']:.2f} |")
+            end = max(timed)
+            rates = [spreading_rate(timed, lane=k, after=0.5 * end)[0] for k in sorted(obs)]
+            out += ["", "Spreading rate over the second half of the run (growth of the half-width "
+                        "per unit time, `spreading_rate`), lane by lane: " +
+                    ", ".join(f"{r:.3f}" for r in rates) + "."]
             aspect = np.array([obs[k]["aspect"] for k in sorted(obs)])
             slope = np.array([obs[k]["slope"] for k in sorted(obs)])
             width = np.array([obs[k]["width"] for k in sorted(obs)])
@@ -126,6 +139,23 @@ def main():
                         f"and the growth with a is "
                         f"{'weaker' if p < 0.6 else 'comparable'} (exponent {p:.2f} against "
                         f"2/3 to 1)."]
+            elif scene == "paste-on-ground":
+                contrast = pathlib.Path(tmp) / "paste-rs1"
+                contrast.mkdir()
+                _, _, thin = run(scene, contrast, "-var", "Rs_first", "1", "-var", "Rs_last", "1",
+                                 "-var", "image", "no")
+                thin_frame = thin.pop("frame")
+                thin.pop("frames")
+                for label, f in (("Rs = 4 (the scene)", frame), ("Rs = 1 (same K, Z)", thin_frame)):
+                    gaps = thread_gaps(f["id"], f["x"], f["y"])
+                    out.append(f"* {label}: {fold_count(f['id'], f['x'])} folds (reversals of the "
+                               f"thread by more than 2 along its extrusion order, `fold_count`); "
+                               f"neighbours in extrusion order are {np.median(gaps):.2f} apart "
+                               f"(median), {np.percentile(gaps, 90):.2f} (90th percentile) "
+                               f"(`thread_gaps`: about 1 for a coherent thread).")
+                out.append("")
+                out.append("A fold count means something only for a coherent thread: at Rs = 1 "
+                           "the stream breaks apart and its ID order jumps about.")
             elif scene == "granular-pile":
                 stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
                 out.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "
@@ -134,13 +164,55 @@ def main():
                            f"P(f > x) over 1 < f/<f> < 3 decays as exp(-{stats['tail_decay']:.2f} x) "
                            f"(straightness r^2 = {stats['tail_r2']:.3f}; an exponential tail, "
                            f"as in granular force chains, gives 1).")
+                series = np.loadtxt(work / f"{scene}.flux")
+                count, sizes, _ = avalanches(series[:, 1], series[:, 2])
+                flowing = series[:, 2]
+                out.append("")
+                out.append(f"Surface flux (grains flowing faster than 0.2 away from the jet, "
+                           f"`{scene}.flux`): median {np.median(flowing):.0f} grains, "
+                           f"{count} bursts above its running median (`avalanches`)" +
+                           (f", sizes {np.min(sizes):.0f} to {np.max(sizes):.0f} grain-time "
+                            f"units (median {np.median(sizes):.0f})" if count else "") +
+                           "." + (("  A tenth of the pile or more is flowing at any time "
+                                   "(no tangential friction): these are bursts on a continuous "
+                                   "surface flow rather than the separate avalanches of a "
+                                   "frictional pile.") if np.median(flowing) > 0.1 * obs[1]["grains"]
+                                  else ""))
             out.append("")
         # The same collapse at one small Z for every K: the reason the scene scales Z.
         work = pathlib.Path(tmp) / "fixed-z"
         work.mkdir()
         _, _, fixed = run("fluid-to-granular", work, "-var", "short", "1", "-var", "Z_first", "0.1",
                           "-var", "Z_last", "0.1", "-var", "image", "no")
+        fixed.pop("frame")
+        fixed.pop("frames")
         fixed_aspect = [fixed[k]["aspect"] for k in sorted(fixed)]
+    bmap = ROOT / "examples" / "behaviour-map" / "behaviour-map.csv"
+    if bmap.exists():
+        import csv
+        cells = list(csv.DictReader(open(bmap)))
+        Rs_values = sorted({float(c["Rs"]) for c in cells})
+        K_values = sorted({float(c["K"]) for c in cells})
+        zone = {(float(c["K"]), float(c["Rs"])): c["zone"] for c in cells}
+        out += ["## behaviour-map", "",
+                "Paper: section 5.1.8, Figure 13 (the plane (K, Rs) at medium viscosity).  Made by "
+                "`examples/behaviour-map/run.py` (not by this page's command; see its README).", "",
+                "![behaviour map](../examples/behaviour-map/behaviour-map.png)", "",
+                "| Rs \\ K | " + " | ".join(f"{k:.0f}" for k in K_values) + " |",
+                "|---" * (len(K_values) + 1) + "|"]
+        for rs in reversed(Rs_values):
+            out.append(f"| {rs:.2f} | " + " | ".join(zone[(k, rs)] for k in K_values) + " |")
+        creamy = {rs: sum(zone[(k, rs)] in ("B1", "B2") for k in K_values) for rs in Rs_values}
+        granular = [(k, rs) for (k, rs), z in zone.items() if z == "A3"]
+        out += ["", f"Creamy cells per row, from Rs = 1 to 4: "
+                    f"{', '.join(str(creamy[rs]) for rs in Rs_values)} (the paper: creamy as Rs "
+                    f"rises).  Granular (A3) cells: {len(granular)}" +
+                (f", at Rs {min(r for _, r in granular):.2f} to {max(r for _, r in granular):.2f}"
+                 if granular else "") +
+                "; the paper puts granular behaviour at high K (and low Rs).  Compressible cells "
+                "(A1, B1) have K up to " +
+                f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
+                " (the paper: compressible at low elasticity).", ""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

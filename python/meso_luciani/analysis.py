@@ -158,3 +158,127 @@ def contact_force_statistics(force, tail_from=1.0, tail_to=3.0):
         out["tail_decay"] = float(-slope)
         out["tail_r2"] = float(1.0 - (residual ** 2).sum() / (total ** 2).sum())
     return out
+
+
+def fold_count(ids, x, amplitude=2.0):
+    """Folds of an extruded thread: the reversals of its horizontal direction along the
+    centreline, which is the particles in ID order (the order they left the nozzle).
+
+    A reversal counts once the thread has come back by more than `amplitude` (distance units)
+    from its last turning point, so the jitter of neighbouring particles does not count."""
+    order = np.argsort(np.asarray(ids))
+    x = np.asarray(x, float)[order]
+    if len(x) == 0:
+        return 0
+    folds, direction, high, low, extreme = 0, 0, x[0], x[0], x[0]
+    for value in x[1:]:
+        if direction == 0:             # until the thread first moves by `amplitude`
+            high, low = max(high, value), min(low, value)
+            if high - low > amplitude:
+                direction, extreme = (1 if value == high else -1), value
+        elif direction > 0:
+            if value > extreme:
+                extreme = value
+            elif value < extreme - amplitude:
+                folds, direction, extreme = folds + 1, -1, value
+        else:
+            if value < extreme:
+                extreme = value
+            elif value > extreme + amplitude:
+                folds, direction, extreme = folds + 1, 1, value
+    return folds
+
+
+def thread_gaps(ids, x, y):
+    """Distances between consecutive particles of an extruded thread (ID order): about one
+    particle size all along for a coherent paste thread, large where it broke apart.  Fold
+    counts mean something only for a coherent thread."""
+    order = np.argsort(np.asarray(ids))
+    points = np.column_stack([np.asarray(x, float)[order], np.asarray(y, float)[order]])
+    return np.linalg.norm(np.diff(points, axis=0), axis=1)
+
+
+def compression(x, y, De):
+    """How much a packing is squeezed: 1 - (median nearest-neighbour distance) / De.  About 0
+    for grains that just touch, larger the more the soft grains overlap (a compressible
+    material under its own weight)."""
+    points = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
+    if len(points) < 2:
+        return 0.0
+    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
+    np.fill_diagonal(d, np.inf)
+    return float(1.0 - np.median(d.min(axis=1)) / De)
+
+
+# The behaviour map's classification (examples/behaviour-map), in one place.  From the
+# observables of one collapsed column (lane_observables plus compression):
+#   creamy (B)   the viscous links bind each grain to many more neighbours than it touches
+#                (links >= CREAMY_LINKS_PER_CONTACT x contacts) and the lump keeps its shape
+#                (aspect >= CREAMY_ASPECT): no granular slip;
+#   granular (A3) otherwise, if the heap keeps a slope (slope >= GRANULAR_SLOPE) and the grains
+#                are barely squeezed (compression < COMPRESSIBLE);
+#   fluid (A)    otherwise: it spreads into a thin layer;
+# and fluids and creams are compressible (A1, B1: foams) when compression >= COMPRESSIBLE,
+# incompressible (A2, B2: doughs) below.  The model has no tangential friction, so "granular"
+# here means a standing slope of incompressible grains, not Coulomb friction.
+THRESHOLDS = {"CREAMY_LINKS_PER_CONTACT": 2.0, "CREAMY_ASPECT": 0.15, "GRANULAR_SLOPE": 0.12,
+              "COMPRESSIBLE": 0.03}
+ZONES = ("A1", "A2", "A3", "B1", "B2")
+
+
+def classify(aspect, slope, contacts, links, squeeze, thresholds=THRESHOLDS):
+    """The zone of Luciani 2000's Figure 13 (A1, A2, A3, B1 or B2) for one run's observables."""
+    t = thresholds
+    compressible = squeeze >= t["COMPRESSIBLE"]
+    if links >= t["CREAMY_LINKS_PER_CONTACT"] * max(contacts, 1e-9) and aspect >= t["CREAMY_ASPECT"]:
+        return "B1" if compressible else "B2"
+    if slope >= t["GRANULAR_SLOPE"] and not compressible:
+        return "A3"
+    return "A1" if compressible else "A2"
+
+
+def avalanches(time, flux, window=41, threshold=4.0):
+    """Avalanche events in a surface-flux time series (the `.flux` file of a lanes scene).
+
+    The baseline is a running median of `window` samples; an event is a run of consecutive
+    samples whose flux exceeds the baseline by more than `threshold` times the series' robust
+    spread (1.4826 x the median absolute deviation from the baseline).  Its size is the
+    excess flux integrated over the event (grain-time units).  Returns (count, sizes,
+    [(start time, end time), ...])."""
+    time, flux = np.asarray(time, float), np.asarray(flux, float)
+    half = window // 2
+    padded = np.pad(flux, half, mode="edge")
+    baseline = np.array([np.median(padded[k:k + window]) for k in range(len(flux))])
+    excess = flux - baseline
+    spread = 1.4826 * np.median(np.abs(excess))
+    above = excess > threshold * max(spread, 1e-12)
+    sizes, spans, k = [], [], 0
+    dt = np.gradient(time) if len(time) > 1 else np.ones_like(time)
+    while k < len(flux):
+        if above[k]:
+            start = k
+            while k < len(flux) and above[k]:
+                k += 1
+            sizes.append(float(np.sum(excess[start:k] * dt[start:k])))
+            spans.append((float(time[start]), float(time[k - 1])))
+        else:
+            k += 1
+    return len(sizes), sizes, spans
+
+
+def spreading_rate(frames, lane=1, grain=1.0, after=0.0):
+    """How fast a lane's heap spreads: the slope of its half-width (heap_shape) against time,
+    fitted over the frames {time: frame} with time >= `after`.  Returns (rate, times,
+    half-widths).  With a lanes dump written every dump_every steps, time = step * dt."""
+    times, half = [], []
+    for time in sorted(frames):
+        if time < after:
+            continue
+        frame = frames[time]
+        members = lane_of(frame["type"]) == lane
+        if members.sum() < 2:
+            continue
+        times.append(time)
+        half.append(0.5 * heap_shape(frame["x"][members], frame["y"][members], grain=grain)["width"])
+    rate = float(np.polyfit(times, half, 1)[0]) if len(times) >= 2 else float("nan")
+    return rate, np.array(times), np.array(half)

@@ -54,3 +54,44 @@ def test_contact_force_statistics_tell_exponential_from_narrow():
     # tensile (negative) and zero entries are not contacts
     mixed = contact_force_statistics(np.concatenate([np.full(50, 2.0), -np.ones(30), np.zeros(20)]))
     assert mixed["contacts"] == 50
+
+
+def test_fold_count_counts_reversals_beyond_the_amplitude():
+    from meso_luciani.analysis import fold_count, thread_gaps
+    t = np.linspace(0, 6 * np.pi, 600)
+    assert fold_count(np.arange(600), 5 * np.sin(t)) == 6          # 3 periods: 6 turning points
+    assert fold_count(np.arange(600)[::-1], 5 * np.sin(t)[::-1]) == 6   # ID order, not file order
+    rng = np.random.default_rng(0)
+    assert fold_count(np.arange(600), 0.2 * rng.normal(size=600)) == 0
+    assert fold_count(np.arange(10), np.arange(10.0)) == 0
+    gaps = thread_gaps([3, 1, 2], [2.0, 0.0, 1.0], [0.0, 0.0, 0.0])
+    np.testing.assert_allclose(gaps, [1.0, 1.0])
+
+
+def test_avalanches_finds_bursts_over_a_noisy_baseline():
+    from meso_luciani.analysis import avalanches
+    rng = np.random.default_rng(5)
+    t = np.arange(2000) * 0.5
+    flux = 20 + 0.1 * t / 10 + rng.normal(0, 1.0, t.size)      # slow drift and noise
+    bursts = [(300, 8, 30.0), (900, 5, 15.0), (1500, 12, 50.0)]  # start, length, height
+    for start, length, height in bursts:
+        flux[start:start + length] += height
+    count, sizes, spans = avalanches(t, flux)
+    assert count == 3
+    for (start, length, height), size, (t0, t1) in zip(bursts, sizes, spans):
+        assert t0 == pytest.approx(t[start]) and t1 == pytest.approx(t[start + length - 1])
+        assert size == pytest.approx(height * length * 0.5, rel=0.1)
+    assert avalanches(t, 20 + rng.normal(0, 1.0, t.size))[0] == 0      # noise alone: none
+
+
+def test_spreading_rate_of_a_widening_layer():
+    from meso_luciani.analysis import spreading_rate
+    frames = {}
+    for t in (0.0, 1.0, 2.0, 3.0):
+        half = 5.0 + 1.5 * t                       # half-width grows at 1.5 per unit time
+        x = np.arange(-half, half + 1e-9, 0.25)
+        frames[t] = {"type": np.ones(2 * len(x)), "x": np.concatenate([x, x]),
+                     "y": np.concatenate([np.zeros_like(x), 0.25 * np.ones_like(x)])}
+    rate, times, halves = spreading_rate(frames, grain=0.25)
+    assert rate == pytest.approx(1.5, rel=0.05)
+    assert list(times) == [0.0, 1.0, 2.0, 3.0]

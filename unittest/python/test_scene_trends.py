@@ -81,3 +81,55 @@ def test_granular_column_runout_rises_with_the_aspect_ratio(tmp_path):
     runout = width / 2 - 3.0           # the short columns are 6 grains wide: L0 = 3
     assert np.all(runout > 0)
     assert np.all(np.diff(runout) > 0), runout
+
+
+def test_paste_thread_holds_together_and_folds(tmp_path):
+    from meso_luciani.analysis import fold_count, thread_gaps
+    gaps, folds = {}, {}
+    for Rs in (1.0, 4.0):
+        work = tmp_path / f"Rs{Rs}"
+        work.mkdir()
+        run_scene("paste-on-ground", work, Rs_first=Rs, Rs_last=Rs)
+        frames = read_dump(work / "paste-on-ground.dump")
+        last = frames[max(frames)]
+        gaps[Rs] = thread_gaps(last["id"], last["x"], last["y"])
+        folds[Rs] = fold_count(last["id"], last["x"])
+    # Rs = 4: one thread, neighbours in extrusion order about one particle apart, folded over
+    assert np.percentile(gaps[4.0], 90) < 2.0, gaps[4.0]
+    assert folds[4.0] >= 4
+    # Rs = 1 (the same K and Z, a short viscous reach): the stream breaks apart
+    assert np.median(gaps[1.0]) > 3.0
+
+
+def test_frames_become_a_movie(tmp_path):
+    from PIL import Image
+    from meso_luciani.movie import make_movie
+    run_scene("paste-on-ground", tmp_path, frames_every=4000)
+    count = make_movie(str(tmp_path / "paste-on-ground.*.png"), str(tmp_path / "paste.gif"), fps=5)
+    assert count >= 4
+    with Image.open(tmp_path / "paste.gif") as gif:
+        assert gif.n_frames == count
+    with pytest.raises(FileNotFoundError):
+        make_movie(str(tmp_path / "nothing.*.png"), str(tmp_path / "x.gif"))
+    with pytest.raises(ValueError):
+        make_movie(str(tmp_path / "paste-on-ground.*.png"), str(tmp_path / "x.avi"))
+
+
+def test_granular_pile_writes_its_surface_flux(tmp_path):
+    from meso_luciani.analysis import avalanches
+    run_scene("granular-pile", tmp_path)
+    series = np.loadtxt(tmp_path / "granular-pile.flux")
+    assert series.shape[1] == 3 and series[-1, 1] == pytest.approx(60.0, abs=0.1)
+    assert series[:, 2].max() > 10, "grains flow on the growing pile"
+    count, sizes, spans = avalanches(series[:, 1], series[:, 2])
+    assert count == len(sizes) == len(spans)
+
+
+@pytest.mark.parametrize("scene,grains", [("fluid-to-granular", 4 * 8 * 16 * 4), ("granular-pile", 240)])
+def test_scenes_run_in_3d(tmp_path, scene, grains):
+    """The same scripts with -var dim 3 (periodic in z, `depth` lattice planes): every grain
+    stays (no blow-up; the jet delivers them all) and the heaps are finite."""
+    lanes, log = run_scene(scene, tmp_path, dim=3, depth=4)
+    assert "dimension       3" in log
+    assert sum(lane["grains"] for lane in lanes.values()) == grains
+    assert all(0 < lane["height"] < 20 for lane in lanes.values())

@@ -1,0 +1,113 @@
+"""The behaviour map of Luciani 2000, Figure 13: the (K, Rs) plane at medium Z, classified.
+
+    PYTHONPATH=python /usr/bin/python3 examples/behaviour-map/run.py [--short] [--out DIR] [--jobs N]
+
+Runs in.behaviour-map at six Rs from 1 to 4 (each run holds six K lanes, 30 to 30000), in
+parallel over the cores, and writes behaviour-map.csv (every observable of every cell) and
+behaviour-map.png (the classified map) to DIR (default: this folder).  The classification
+and its thresholds are meso_luciani.analysis.classify / THRESHOLDS.  --short runs the small,
+short columns of the tests.
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+from meso_luciani.analysis import ZONES, classify, compression, lane_of, lane_observables, read_dump  # noqa
+
+BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+RS = np.geomspace(1.0, 4.0, 6)
+COLOURS = {"A1": "#9ecae1", "A2": "#3182bd", "A3": "#e6550d", "B1": "#c7e9c0", "B2": "#31a354"}
+MEANING = {"A1": "fluid, compressible", "A2": "fluid, incompressible", "A3": "granular",
+           "B1": "creamy, compressible (foam)", "B2": "creamy, incompressible (dough)"}
+
+
+def run_row(Rs, short, workdir):
+    workdir.mkdir(parents=True, exist_ok=True)
+    cmd = [str(BUILD / "lmp-meso"), "-in", str(HERE / "in.behaviour-map"), "-var", "row_Rs", repr(Rs),
+           "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no",
+           "-var", "short", "1" if short else "0", "-log", "log.lammps", "-screen", "none",
+           "-nocite"]
+    subprocess.run(cmd, cwd=workdir, check=True)
+    log = (workdir / "log.lammps").read_text()
+    K = [float(k) for k in re.findall(r"^lane \d+: types \d+ \d+, K = (\S+)", log, re.M)]
+    frames = read_dump(workdir / "behaviour-map.dump")
+    last = frames[max(frames)]
+    obs = lane_observables(last)
+    lanes = lane_of(last["type"])
+    rows = []
+    for lane, k in zip(sorted(obs), K):
+        o = obs[lane]
+        members = lanes == lane
+        squeeze = compression(last["x"][members], last["y"][members], 1.0)
+        zone = classify(o["aspect"], o["slope"], o["elastic_contacts"], o["viscous_links"], squeeze)
+        rows.append(dict(K=k, Rs=Rs, aspect=o["aspect"], slope=o["slope"], width=o["width"],
+                         contacts=o["elastic_contacts"], links=o["viscous_links"],
+                         compression=squeeze, zone=zone))
+    return rows
+
+
+def draw(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+    Ks = sorted({r["K"] for r in rows})
+    Rss = sorted({r["Rs"] for r in rows})
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for r in rows:
+        i, j = Ks.index(r["K"]), Rss.index(r["Rs"])
+        ax.add_patch(plt.Rectangle((i - 0.5, j - 0.5), 1, 1, color=COLOURS[r["zone"]]))
+        ax.text(i, j, r["zone"], ha="center", va="center", fontsize=10)
+    ax.set_xlim(-0.5, len(Ks) - 0.5)
+    ax.set_ylim(-0.5, len(Rss) - 0.5)
+    ax.set_xticks(range(len(Ks)), [f"{k:.0f}" for k in Ks])
+    ax.set_yticks(range(len(Rss)), [f"{r:.2f}" for r in Rss])
+    ax.set_xlabel("K (elasticity)")
+    ax.set_ylabel("Rs = Dv / De")
+    ax.set_title("Behaviour map at Z = 3 (collapsed IP3-IP5 columns)")
+    ax.legend(handles=[Patch(color=COLOURS[z], label=f"{z}: {MEANING[z]}") for z in ZONES],
+              loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--short", action="store_true")
+    parser.add_argument("--out", default=str(HERE))
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp, \
+            concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = {pool.submit(run_row, Rs, args.short, pathlib.Path(tmp) / f"rs{n}"): Rs
+                   for n, Rs in enumerate(RS)}
+        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+            rows += future.result()
+            print(f"behaviour-map: {done}/{len(RS)} rows done (Rs = {futures[future]:.2f})",
+                  flush=True)
+    rows.sort(key=lambda r: (r["Rs"], r["K"]))
+    with open(out / "behaviour-map.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    draw(rows, out / "behaviour-map.png")
+    print(f"behaviour-map: wrote {out / 'behaviour-map.csv'} and {out / 'behaviour-map.png'}")
+
+
+if __name__ == "__main__":
+    main()
