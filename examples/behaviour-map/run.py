@@ -24,7 +24,8 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import ZONES, classify, compression, lane_of, lane_observables, read_dump  # noqa
+from meso_luciani.analysis import (ZONES, classify, compression, hexatic_order, lane_of,  # noqa
+                                   lane_observables, read_dump)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 RS = np.geomspace(1.0, 4.0, 6)
@@ -51,10 +52,12 @@ def run_row(Rs, short, workdir):
         o = obs[lane]
         members = lanes == lane
         squeeze = compression(last["x"][members], last["y"][members], 1.0)
-        zone = classify(o["aspect"], o["slope"], o["elastic_contacts"], o["viscous_links"], squeeze)
+        order = hexatic_order(last["x"][members], last["y"][members], 1.0)
+        zone = classify(o["aspect"], o["slope"], o["elastic_contacts"], o["viscous_links"], squeeze,
+                        order)
         rows.append(dict(K=k, Rs=Rs, aspect=o["aspect"], slope=o["slope"], width=o["width"],
                          contacts=o["elastic_contacts"], links=o["viscous_links"],
-                         compression=squeeze, zone=zone))
+                         compression=squeeze, order=order, zone=zone))
     return rows
 
 

@@ -215,24 +215,26 @@ def compression(x, y, De):
 #   creamy (B)   the viscous links bind each grain to many more neighbours than it touches
 #                (links >= CREAMY_LINKS_PER_CONTACT x contacts) and the lump keeps its shape
 #                (aspect >= CREAMY_ASPECT): no granular slip;
-#   granular (A3) otherwise, if the heap keeps a slope (slope >= GRANULAR_SLOPE) and the grains
-#                are barely squeezed (compression < COMPRESSIBLE);
+#   granular (A3) otherwise, if the heap keeps a slope (slope >= GRANULAR_SLOPE), is made of
+#                crystalline sub-piles between straight shear lines (hexatic_order >=
+#                GRANULAR_ORDER) and its grains are barely squeezed (compression < COMPRESSIBLE);
 #   fluid (A)    otherwise: it spreads into a thin layer;
 # and fluids and creams are compressible (A1, B1: foams) when compression >= COMPRESSIBLE,
 # incompressible (A2, B2: doughs) below.  The model has no tangential friction, so "granular"
 # here means a standing slope of incompressible grains, not Coulomb friction.
 THRESHOLDS = {"CREAMY_LINKS_PER_CONTACT": 2.0, "CREAMY_ASPECT": 0.15, "GRANULAR_SLOPE": 0.12,
-              "COMPRESSIBLE": 0.03}
+              "GRANULAR_ORDER": 0.7, "COMPRESSIBLE": 0.03}
 ZONES = ("A1", "A2", "A3", "B1", "B2")
 
 
-def classify(aspect, slope, contacts, links, squeeze, thresholds=THRESHOLDS):
-    """The zone of Luciani 2000's Figure 13 (A1, A2, A3, B1 or B2) for one run's observables."""
+def classify(aspect, slope, contacts, links, squeeze, order, thresholds=THRESHOLDS):
+    """The zone of Luciani 2000's Figure 13 (A1, A2, A3, B1 or B2) for one run's observables
+    (order: hexatic_order of the 2d heap)."""
     t = thresholds
     compressible = squeeze >= t["COMPRESSIBLE"]
     if links >= t["CREAMY_LINKS_PER_CONTACT"] * max(contacts, 1e-9) and aspect >= t["CREAMY_ASPECT"]:
         return "B1" if compressible else "B2"
-    if slope >= t["GRANULAR_SLOPE"] and not compressible:
+    if slope >= t["GRANULAR_SLOPE"] and order >= t["GRANULAR_ORDER"] and not compressible:
         return "A3"
     return "A1" if compressible else "A2"
 
@@ -282,3 +284,20 @@ def spreading_rate(frames, lane=1, grain=1.0, after=0.0):
         half.append(0.5 * heap_shape(frame["x"][members], frame["y"][members], grain=grain)["width"])
     rate = float(np.polyfit(times, half, 1)[0]) if len(times) >= 2 else float("nan")
     return rate, np.array(times), np.array(half)
+
+
+def hexatic_order(x, y, De, reach=1.2):
+    """Crystalline order of a 2d packing: the mean over grains of |psi6|, psi6 = the average of
+    exp(6 i theta) over the neighbours within reach x De (theta: the bond angle).  1 for a
+    perfect triangular packing, about 0.2 to 0.4 for a disordered one; grains with fewer than
+    two neighbours are left out.  Crystalline sub-piles separated by straight shear lines, the
+    look of an ordered granular heap, give a high value; fluids and creams a low one."""
+    points = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
+    d = points[None, :, :] - points[:, None, :]
+    r = np.linalg.norm(d, axis=2)
+    near = (r > 0) & (r < reach * De)
+    theta = np.arctan2(d[..., 1], d[..., 0])
+    counts = near.sum(axis=1)
+    psi = np.where(near, np.exp(6j * theta), 0).sum(axis=1)
+    keep = counts >= 2
+    return float(np.mean(np.abs(psi[keep] / counts[keep]))) if keep.any() else 0.0

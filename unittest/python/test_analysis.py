@@ -95,3 +95,15 @@ def test_spreading_rate_of_a_widening_layer():
     rate, times, halves = spreading_rate(frames, grain=0.25)
     assert rate == pytest.approx(1.5, rel=0.05)
     assert list(times) == [0.0, 1.0, 2.0, 3.0]
+
+
+def test_hexatic_order_of_a_triangular_and_a_random_packing():
+    from meso_luciani.analysis import hexatic_order
+    rows = [(i + 0.5 * (j % 2), j * np.sqrt(3) / 2) for i in range(20) for j in range(20)]
+    x, y = np.array(rows).T
+    assert hexatic_order(x, y, 1.0) > 0.95
+    rng = np.random.default_rng(2)
+    gas = rng.uniform(0, 20, size=(400, 2))
+    assert hexatic_order(gas[:, 0], gas[:, 1], 1.0) < 0.6
+    square = np.array([(i, j) for i in range(20) for j in range(20)], float)
+    assert hexatic_order(square[:, 0], square[:, 1], 1.0, reach=1.1) < 0.2   # 4-fold: cancels

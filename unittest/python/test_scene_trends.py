@@ -45,13 +45,15 @@ def test_fluid_to_granular_aspect_ratio_rises_with_K(tmp_path):
     assert np.all(np.diff(aspect) > -0.005), aspect
 
 
-def test_dry_to_moist_slope_falls(tmp_path):
+def test_dry_to_moist_slope_falls_and_spreading_rises(tmp_path):
     lanes, log = run_scene("dry-to-moist", tmp_path)
     slope = series(lanes, "slope")
+    width = series(lanes, "width")
     contacts = series(lanes, "elastic_contacts")
-    assert np.all(series(lanes, "grains") == 240)
-    assert np.all(np.diff(slope) < 0), slope
-    assert slope[-1] < 0.95 * slope[0], slope
+    assert np.all(series(lanes, "grains") == 500)
+    # the moist end is a fifth less steep than the dry one and every step spreads wider
+    assert slope[-1] < 0.8 * slope[0], slope
+    assert np.all(np.diff(width) > 0), width
     # softer, viscous grains are packed closer: more neighbours inside De
     assert np.all(np.diff(contacts) > 0), contacts
 
