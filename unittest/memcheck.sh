@@ -20,6 +20,8 @@ comm_modify vel yes
 pair_style meso/visco-elastic
 pair_coeff 1 1 200 1.3 5 1.5
 fix move all meso/nve
+compute cnt all meso/contacts
+dump counts all custom 25 counts.dump id c_cnt[1] c_cnt[2]
 run 50
 write_restart state.restart
 IN
@@ -29,3 +31,8 @@ for scene in "$root/examples/demo/in.demo" "$root/examples/ground-slide/in.groun
     -log none -screen none
   echo "memcheck clean: $(basename "$scene")"
 done
+# A lanes scene: fix deposit into two lanes, compute meso/contacts, pair/local, the flux.
+valgrind -q --error-exitcode=9 "$lmp" -in "$root/examples/granular-pile/in.granular-pile" \
+  -var short 1 -var time 1.5 -var lanes 2 -var jet_every 10 -var image no \
+  -var scenes "$root/examples" -log none -screen none
+echo "memcheck clean: in.granular-pile"

@@ -123,19 +123,11 @@ def run_failing(script, workdir):
 
 
 def read_dump(path):
-    """{timestep: array of rows sorted by id} from a 'dump custom' text file."""
-    frames, lines = {}, pathlib.Path(path).read_text().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k].startswith("ITEM: TIMESTEP"):
-            step = int(lines[k + 1])
-            n = int(lines[k + 3])
-            rows = np.array([[float(w) for w in line.split()] for line in lines[k + 9:k + 9 + n]])
-            frames[step] = rows[np.argsort(rows[:, 0])]
-            k += 9 + n
-        else:
-            k += 1
-    return frames
+    """{timestep: array of rows sorted by id, columns in dump order} from a 'dump custom' text
+    file (meso_luciani.analysis.read_dump, as rows)."""
+    from meso_luciani.analysis import read_dump as read_columns
+    return {step: np.column_stack(list(columns.values()))
+            for step, columns in read_columns(path).items()}
 
 
 # ---------------------------------------------------------------------------
