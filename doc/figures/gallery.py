@@ -19,9 +19,10 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import (avalanches, contact_force_statistics, fold_count,  # noqa
-                                   lane_observables, read_dump, read_local_dump, spreading_rate,
-                                   thread_gaps)
+from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
+                                   fold_count, growth_rate, interface_height, lane_observables,
+                                   marker_mixing, read_dump, read_local_dump, spreading_rate,
+                                   thread_gaps, velocity_field, vorticity)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
@@ -62,6 +63,95 @@ def trend(values, rising):
         return "yes, at every step"
     first_last = values[-1] > values[0] if rising else values[-1] < values[0]
     return "overall (first to last lane), not at every step" if first_last else "no"
+
+
+def kelvin_helmholtz(tmp, figures):
+    """The three laws of examples/kelvin-helmholtz in full: pictures, a time-series plot and a
+    table of the measured numbers."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+    Lx, Ly, U = 160.0, 80.0, 1.0
+    laws = [("ip1", "IP1, collisions only (K 5, De 1.2): the no-viscosity control"),
+            ("ip4", "IP4, K 5, De 1.2 > Dv 0.8, Z 0.3"),
+            ("ip2", "IP2, pure thresholded viscosity (Z 0.3, Dv 1.5)")]
+    rows, series, images = [], {}, []
+    for law, label in laws:
+        work = pathlib.Path(tmp) / f"kh-{law}"
+        work.mkdir()
+        script = ROOT / "examples" / "kelvin-helmholtz" / "in.kelvin-helmholtz"
+        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "law", law,
+                        "-var", "name", f"kh-{law}", "-log", "log.lammps", "-screen", "none",
+                        "-nocite"], cwd=work, check=True)
+        log = (work / "log.lammps").read_text()
+        dt = float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
+        frames = read_dump(work / f"kh-{law}.dump")
+        times, mix, amp = [], [], []
+        for step in sorted(frames):
+            f = frames[step]
+            times.append(step * dt)
+            mix.append(marker_mixing(f["type"], f["y"], Ly))
+            h = interface_height(f["type"], f["x"], f["y"], Lx, Ly, 32)
+            amp.append(np.abs(np.fft.rfft(h - h.mean()))[2] / 32 * 2)
+        last = frames[max(frames)]
+        u, v, _ = velocity_field(last["x"], last["y"], last["vx"], last["vy"], Lx, Ly, 4.0)
+        omega = vorticity(u, v, Lx, Ly)
+        times, amp = np.array(times), np.array(amp)
+        early = (times > 0) & (times <= 0.5 * times[-1])
+        rows.append((label, mix[-1], amp[-1], growth_rate(times[early], amp[early]),
+                     count_eddies(omega, 0.6, 5)))
+        series[law] = (times, mix, amp, label)
+        images.append(Image.open(work / f"kh-{law}.png").convert("RGB"))
+        if law == "ip2":      # the paper's case heads the scene's README
+            shutil.copy(work / f"kh-{law}.png",
+                        ROOT / "examples" / "kelvin-helmholtz" / "kelvin-helmholtz.png")
+    w, h = images[0].size
+    stack = Image.new("RGB", (w, h * len(images)), "white")
+    for k, im in enumerate(images):
+        stack.paste(im, (0, k * h))
+    stack.resize((w // 2, h * len(images) // 2)).save(figures / "kelvin-helmholtz.png")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for law, (t, mix, amp, label) in series.items():
+        axes[0].plot(t, mix, label=law.upper())
+        axes[1].plot(t, amp, label=law.upper())
+    axes[0].set_xlabel("time")
+    axes[0].set_ylabel("marker mixing thickness")
+    axes[1].set_xlabel("time")
+    axes[1].set_ylabel("interface wave, mode 2 (amplitude)")
+    axes[0].legend()
+    fig.tight_layout()
+    fig.savefig(figures / "kelvin-helmholtz-series.png", dpi=110)
+    out = ["## kelvin-helmholtz", "",
+           "Paper: section 5.1.4, Figure 7 top (a Kelvin-Helmholtz eddy from pure thresholded "
+           "viscosity, IP2).  Two opposite streams (+1 / -1) in a periodic 160 x 80 box at "
+           "density 1, both shear layers perturbed at wavelength 80; particles coloured by the "
+           "stream they started in (a passive marker).  Top to bottom: IP1, IP4, IP2 at t = 160.",
+           "", "![kelvin-helmholtz](figures/gallery/kelvin-helmholtz.png)", "",
+           "![mixing and interface waves against time](figures/gallery/kelvin-helmholtz-series.png)",
+           "", "`build/lmp-meso -in examples/kelvin-helmholtz/in.kelvin-helmholtz -var law ip2` "
+           "(ip1, ip4; short mode: `-var short 1`)", "",
+           "| law | mixing thickness at t = 160 | interface mode 2 at t = 160 | its growth rate, first half | vorticity extrema |",
+           "|---|---|---|---|---|"]
+    for label, mix, amp, rate, eddies in rows:
+        out.append(f"| {label} | {mix:.2f} | {amp:.2f} | {rate:.3f} | {eddies} |")
+    ip1, ip4, ip2 = rows
+    verdict = ("does not roll up" if ip2[2] < 0.5 * min(ip1[2], ip4[2]) else "rolls up")
+    out += ["", f"With pure thresholded viscosity (IP2) the layer {verdict} here: its marker "
+                f"mixing ({ip2[1]:.1f}) and its interface wave ({ip2[2]:.2f}) stay below the "
+                f"no-viscosity control's ({ip1[1]:.1f}, {ip1[2]:.2f}).  The particles clump into "
+                "filaments with holes between them: there is no pressure to keep the density "
+                "even.  With collisions (IP1, IP4) the interface waves grow and the streams "
+                "interpenetrate in tongues.  So the paper's sentence that IP2 alone is enough "
+                "for Kelvin-Helmholtz eddies does not hold in a periodic shear layer at density "
+                "1; whether jets, an enclosure or another density make it hold is not tested "
+                "yet.  The smallest extension that could make IP2 roll up is a repulsive (elastic) "
+                "core, which is IP4; the model itself is unchanged." +
+                ("  The count of vorticity extrema (`count_eddies` on 4 x 4 cells) is about the "
+                 "same for all three laws: at this coarse-graining it counts thermal "
+                 "fluctuations, not billows." if max(r[4] for r in rows) - min(r[4] for r in rows) <= 2
+                 else ""), ""]
+    return out
 
 
 def main():
@@ -213,6 +303,8 @@ def main():
                 "(A1, B1) have K up to " +
                 f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
                 " (the paper: compressible at low elasticity).", ""]
+    with tempfile.TemporaryDirectory() as tmp:
+        out += kelvin_helmholtz(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

@@ -301,3 +301,110 @@ def hexatic_order(x, y, De, reach=1.2):
     psi = np.where(near, np.exp(6j * theta), 0).sum(axis=1)
     keep = counts >= 2
     return float(np.mean(np.abs(psi[keep] / counts[keep]))) if keep.any() else 0.0
+
+
+# ---------------------------------------------------------------------------
+# Flows in a periodic 2d box (examples/kelvin-helmholtz).
+
+def velocity_field(x, y, vx, vy, Lx, Ly, cell=2.0):
+    """Coarse-grained velocity on a periodic grid of cells about `cell` wide: the mean vx, vy
+    of the particles in each cell (zero in an empty cell).  Returns (vx, vy, counts) arrays of
+    shape (ny, nx), row j at y = (j + 1/2) Ly / ny."""
+    nx, ny = max(1, int(round(Lx / cell))), max(1, int(round(Ly / cell)))
+    i = np.floor(np.mod(x, Lx) / Lx * nx).astype(int) % nx
+    j = np.floor(np.mod(y, Ly) / Ly * ny).astype(int) % ny
+    counts = np.zeros((ny, nx))
+    u = np.zeros((ny, nx))
+    v = np.zeros((ny, nx))
+    np.add.at(counts, (j, i), 1.0)
+    np.add.at(u, (j, i), vx)
+    np.add.at(v, (j, i), vy)
+    filled = counts > 0
+    u[filled] /= counts[filled]
+    v[filled] /= counts[filled]
+    return u, v, counts
+
+
+def vorticity(u, v, Lx, Ly):
+    """omega = dv/dx - du/dy of a periodic grid field (central differences)."""
+    ny, nx = u.shape
+    dx, dy = Lx / nx, Ly / ny
+    dvdx = (np.roll(v, -1, axis=1) - np.roll(v, 1, axis=1)) / (2 * dx)
+    dudy = (np.roll(u, -1, axis=0) - np.roll(u, 1, axis=0)) / (2 * dy)
+    return dvdx - dudy
+
+
+def mixing_thickness(u, Ly, U):
+    """Momentum thickness of the two shear layers of a periodic stream +U / -U, per layer:
+    the integral of (1 - (ubar/U)^2) / 4 over y, ubar the x-average of u, divided by 2.  A
+    sharp layer has 0; a tanh profile of half-width d has d / 2; it grows as the layers mix."""
+    ubar = u.mean(axis=1)
+    dy = Ly / len(ubar)
+    return float(np.sum(0.25 * (1 - np.clip(ubar / U, -1, 1) ** 2)) * dy / 2)
+
+
+def mode_amplitude(v, mode, rows=None):
+    """|Fourier coefficient| of the transverse velocity v(x) at wavenumber `mode` (cycles per
+    box length), averaged over the grid rows given (default: all): the perturbation's size."""
+    v = np.asarray(v)
+    if rows is not None:
+        v = v[rows]
+    spectrum = np.abs(np.fft.rfft(v, axis=1)) / v.shape[1] * 2
+    return float(spectrum[:, mode].mean())
+
+
+def growth_rate(times, amplitudes):
+    """Exponential growth rate of a positive series: slope of ln(amplitude) against time."""
+    times, amplitudes = np.asarray(times, float), np.asarray(amplitudes, float)
+    keep = amplitudes > 0
+    return float(np.polyfit(times[keep], np.log(amplitudes[keep]), 1)[0])
+
+
+def count_eddies(omega, threshold=0.5, min_separation=3):
+    """Eddies as local extrema of the vorticity: cells whose |omega| is the largest within
+    `min_separation` cells (periodic) and above `threshold` times the largest |omega|."""
+    w = np.abs(np.asarray(omega))
+    peak = w.max()
+    if peak == 0:
+        return 0
+    is_max = w >= threshold * peak
+    for dj in range(-min_separation, min_separation + 1):
+        for di in range(-min_separation, min_separation + 1):
+            if dj or di:
+                is_max &= w >= np.roll(np.roll(w, dj, axis=0), di, axis=1)
+    return int(is_max.sum())
+
+
+def marker_mixing(types, y, Ly, marker=2, bins=40):
+    """How far two streams have interpenetrated, from a passive marker (the type of the
+    particles that started in the band Ly/4 < y < 3Ly/4): the integral over y of 4 c (1 - c),
+    c the marker fraction per horizontal slab, halved for the two shear layers.  0 while the
+    interfaces are sharp; it grows as they mix and roll up."""
+    edges = np.linspace(0.0, Ly, bins + 1)
+    index = np.clip(np.digitize(np.mod(y, Ly), edges) - 1, 0, bins - 1)
+    total = np.bincount(index, minlength=bins).astype(float)
+    marked = np.bincount(index, weights=(np.asarray(types) == marker).astype(float), minlength=bins)
+    c = np.divide(marked, total, out=np.zeros(bins), where=total > 0)
+    return float(np.sum(4 * c * (1 - c)) * (Ly / bins) / 2)
+
+
+def interface_height(types, x, y, Lx, Ly, columns=32, marker=2, lower=True):
+    """The height of one marker interface (lower: near Ly/4, else near 3Ly/4) in each of
+    `columns` vertical strips: walking from the middle of the box (inside the marked band)
+    down (lower) or up (upper), the first slab where the marker fraction falls below 1/2.
+    Its Fourier modes (numpy.fft.rfft of the heights) are the interface's waves."""
+    types, x, y = np.asarray(types), np.mod(np.asarray(x, float), Lx), np.mod(np.asarray(y, float), Ly)
+    heights = np.zeros(columns)
+    rows = 4 * columns
+    for k in range(columns):
+        strip = (x >= k * Lx / columns) & (x < (k + 1) * Lx / columns)
+        edges = np.linspace(0.0, Ly, rows + 1)
+        index = np.clip(np.digitize(y[strip], edges) - 1, 0, rows - 1)
+        total = np.bincount(index, minlength=rows).astype(float)
+        marked = np.bincount(index, weights=(types[strip] == marker).astype(float), minlength=rows)
+        c = np.divide(marked, total, out=np.full(rows, np.nan), where=total > 0)
+        centres = 0.5 * (edges[1:] + edges[:-1])
+        order = range(rows // 2, -1, -1) if lower else range(rows // 2, rows)
+        heights[k] = next((centres[j] for j in order if not np.isnan(c[j]) and c[j] < 0.5),
+                          centres[0] if lower else centres[-1])
+    return heights

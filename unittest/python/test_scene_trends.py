@@ -135,3 +135,33 @@ def test_scenes_run_in_3d(tmp_path, scene, grains):
     assert "dimension       3" in log
     assert sum(lane["grains"] for lane in lanes.values()) == grains
     assert all(0 < lane["height"] < 20 for lane in lanes.values())
+
+
+def kelvin_helmholtz(tmp_path, law):
+    from meso_luciani.analysis import interface_height, marker_mixing
+    work = tmp_path / law
+    work.mkdir()
+    script = (ROOT / "examples" / "kelvin-helmholtz" / "in.kelvin-helmholtz").read_text()
+    result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "law", law,
+                                              "-var", "image", "no"))
+    assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+    frames = read_dump(work / "kelvin-helmholtz.dump")
+    mixing, waves = [], []
+    for step in sorted(frames):
+        f = frames[step]
+        mixing.append(marker_mixing(f["type"], f["y"], 40.0))
+        h = interface_height(f["type"], f["x"], f["y"], 80.0, 40.0, 16)
+        waves.append(np.abs(np.fft.rfft(h - h.mean()))[2] / 16 * 2)
+    return np.array(mixing), np.array(waves)
+
+
+def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
+    """Measured, not the paper's claim: with pure thresholded viscosity (IP2) a periodic shear
+    layer mixes least and its interface does not wave; with collisions (IP1, IP4) it does."""
+    runs = {law: kelvin_helmholtz(tmp_path, law) for law in ("ip1", "ip4", "ip2")}
+    for law, (mixing, waves) in runs.items():
+        assert np.all(np.diff(mixing) > 0), (law, mixing)          # the layers thicken in time
+    final_mix = {law: mixing[-1] for law, (mixing, _) in runs.items()}
+    late_waves = {law: waves[-4:].mean() for law, (_, waves) in runs.items()}
+    assert final_mix["ip1"] > 2 * final_mix["ip2"] and final_mix["ip4"] > 2 * final_mix["ip2"]
+    assert late_waves["ip1"] > 2 * late_waves["ip2"] and late_waves["ip4"] > 2 * late_waves["ip2"]
