@@ -408,3 +408,21 @@ def interface_height(types, x, y, Lx, Ly, columns=32, marker=2, lower=True):
         heights[k] = next((centres[j] for j in order if not np.isnan(c[j]) and c[j] < 0.5),
                           centres[0] if lower else centres[-1])
     return heights
+
+
+def effective_viscosity(stress_path, profile_path, Lx, H, after=0.5):
+    """The viscosity the model's matter shows in examples/viscometer (plane Couette flow):
+    eta = -<F_x on the top wall> / Lx / (dvx/dy), the force averaged over the part of the run
+    after `after` of its length, the shear rate a straight fit to vx(y) over the middle half of
+    the gap (away from the walls).  Returns (eta, shear rate, shear stress)."""
+    series = np.loadtxt(stress_path)
+    times, drag = series[:, 1], series[:, 2]
+    stress = -float(drag[times >= after * times[-1]].mean()) / Lx
+    lines = [l.split() for l in open(profile_path) if l.strip() and not l.startswith("#")]
+    # the last block: a header line (timestep, chunks, count), then one line per chunk
+    start = max(k for k, words in enumerate(lines) if len(words) == 3)
+    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
+    y, count, vx = rows[:, 1], rows[:, 2], rows[:, 3]
+    middle = (count > 0) & (y > 0.25 * H) & (y < 0.75 * H)
+    rate = float(np.polyfit(y[middle], vx[middle], 1)[0])
+    return stress / rate, rate, stress

@@ -165,3 +165,19 @@ def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
     late_waves = {law: waves[-4:].mean() for law, (_, waves) in runs.items()}
     assert final_mix["ip1"] > 2 * final_mix["ip2"] and final_mix["ip4"] > 2 * final_mix["ip2"]
     assert late_waves["ip1"] > 2 * late_waves["ip2"] and late_waves["ip4"] > 2 * late_waves["ip2"]
+
+
+def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
+    from meso_luciani.analysis import effective_viscosity
+    script = (ROOT / "examples" / "viscometer" / "in.viscometer").read_text()
+    eta = {}
+    for Z, Dv in ((0.3, 0.8), (0.6, 0.8), (0.3, 0.9)):
+        work = tmp_path / f"z{Z}-dv{Dv}"
+        result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "Z", str(Z),
+                                                  "-var", "Dv", str(Dv)))
+        assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+        eta[(Z, Dv)], rate, stress = effective_viscosity(work / "viscometer.stress",
+                                                         work / "viscometer.profile", 24, 12)
+        assert rate > 0 and stress > 0       # the top wall drags the matter forward
+    assert eta[(0.6, 0.8)] > 1.3 * eta[(0.3, 0.8)], eta
+    assert eta[(0.3, 0.9)] > 1.3 * eta[(0.3, 0.8)], eta
