@@ -21,7 +21,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
                                    fold_count, growth_rate, interface_height, lane_observables,
-                                   marker_mixing, read_dump, read_local_dump, spreading_rate,
+                                   marker_mixing, maxwell_ks, read_dump, read_local_dump,
+                                   spreading_rate,
                                    thread_gaps, velocity_field, vorticity)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
@@ -152,6 +153,72 @@ def kelvin_helmholtz(tmp, figures):
                  "fluctuations, not billows." if max(r[4] for r in rows) - min(r[4] for r in rows) <= 2
                  else ""), ""]
     return out
+
+
+def gas_jets(tmp, figures):
+    """examples/gas-jets in full at its time step and at half of it: the picture, the KS
+    statistic against time, and the closed box's energy drift."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    script = ROOT / "examples" / "gas-jets" / "in.gas-jets"
+    results = {}
+    for dt in (0.002, 0.001):
+        work = pathlib.Path(tmp) / f"gas-{dt}"
+        work.mkdir()
+        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "dt", str(dt),
+                        "-log", "log.lammps", "-screen", "none", "-nocite"], cwd=work, check=True)
+        frames = read_dump(work / "gas-jets.dump")
+        times, ks_all, ks_middle = [], [], []
+        for step in sorted(frames):
+            f = frames[step]
+            if len(f["x"]) < 20:
+                continue
+            middle = np.abs(f["x"] - 40.0) < 20.0
+            times.append(step * dt)
+            ks_all.append(maxwell_ks(f["vx"], f["vy"])[0])
+            ks_middle.append(maxwell_ks(f["vx"][middle], f["vy"][middle])[0])
+        energy = np.loadtxt(work / "gas-jets.energy")
+        closed = energy[energy[:, 1] > 120.0 + 1e-6]
+        drift = (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
+        results[dt] = (times, ks_all, ks_middle, drift, int(closed[0, 4]),
+                       int(np.abs(frames[max(frames)]["x"] - 40.0).__lt__(20.0).sum()))
+        if dt == 0.002:
+            shutil.copy(work / "gas-jets.png", figures / "gas-jets.png")
+            shutil.copy(work / "gas-jets.png", ROOT / "examples" / "gas-jets" / "gas-jets.png")
+    times, ks_all, ks_middle, drift, atoms, middle_count = results[0.002]
+    fig, ax = plt.subplots(figsize=(6, 3.4))
+    ax.plot(times, ks_all, "o-", label="all particles")
+    ax.plot(times, ks_middle, "s-", label="|x - Lx/2| < 20")
+    ax.axhline(1.63 / np.sqrt(middle_count), color="gray", ls="--",
+               label="KS 1% critical value (middle)")
+    ax.axvline(120.0, color="k", lw=0.8)
+    ax.set_xlabel("time (jets stop at 120)")
+    ax.set_ylabel("KS statistic against Maxwell-Boltzmann")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(figures / "gas-jets-ks.png", dpi=110)
+    return ["## gas-jets", "",
+            "Paper: section 5.1.1, Figure 4 (two laminar jets of pure kinetic gas, IP1, collide "
+            "and become chaotic).  Jets at speed 3 from the left (blue) and right (orange) "
+            "walls of a closed 80 x 40 box, outlets in the top and bottom walls; at t = 120 the "
+            "jets and outlets stop and the box runs closed for 40.", "",
+            "![gas-jets](figures/gallery/gas-jets.png)", "",
+            "![KS statistic against time](figures/gallery/gas-jets-ks.png)", "",
+            "`build/lmp-meso -in examples/gas-jets/in.gas-jets` (short mode: `-var short 1`)", "",
+            f"The jets arrive at one speed (KS statistic {ks_all[0]:.2f} against the 2d "
+            f"Maxwell-Boltzmann distribution at the measured temperature); after they collide "
+            f"and the box closes, the gas in the middle has KS {ks_middle[-1]:.3f} "
+            f"({middle_count} particles; the 1% critical value is "
+            f"{1.63 / np.sqrt(middle_count):.3f}): it has thermalised "
+            f"(`maxwell_ks`).  Closed, with {atoms} particles, its total energy varies by "
+            f"{drift:.1e} of its kinetic energy at dt = 0.002 and {results[0.001][3]:.1e} at "
+            f"dt = 0.001" + (": the error shrinks with the time step." if results[0.001][3] < 0.5 * drift
+                             else ": it does not shrink with the time step, so the integrator "
+                                  "is not what sets it; the likely source (not yet tested) is "
+                                  "fix wall/reflect, which mirrors positions and so jumps the "
+                                  "spring energy of a particle that touches another at a wall."),
+            ""]
 
 
 def main():
@@ -304,6 +371,7 @@ def main():
                 f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
                 " (the paper: compressible at low elasticity).", ""]
     with tempfile.TemporaryDirectory() as tmp:
+        out += gas_jets(tmp, figures)
         out += kelvin_helmholtz(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",

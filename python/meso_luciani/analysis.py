@@ -426,3 +426,20 @@ def effective_viscosity(stress_path, profile_path, Lx, H, after=0.5):
     middle = (count > 0) & (y > 0.25 * H) & (y < 0.75 * H)
     rate = float(np.polyfit(y[middle], vx[middle], 1)[0])
     return stress / rate, rate, stress
+
+
+def maxwell_ks(vx, vy, mass=1.0):
+    """How far a 2d gas is from equilibrium: the Kolmogorov-Smirnov statistic of its speeds
+    (relative to the mean velocity) against the 2d Maxwell-Boltzmann distribution at the
+    measured temperature, F(s) = 1 - exp(-m s^2 / (2 kT)) with kT = m <|v - <v>|^2> / 2.
+    0 for a perfect match; a jet of one speed gives about 0.6.  Returns (ks, kT)."""
+    vx, vy = np.asarray(vx, float), np.asarray(vy, float)
+    ux, uy = vx - vx.mean(), vy - vy.mean()
+    speeds = np.sort(np.sqrt(ux ** 2 + uy ** 2))
+    kT = mass * np.mean(ux ** 2 + uy ** 2) / 2
+    model = 1.0 - np.exp(-mass * speeds ** 2 / (2 * kT))
+    n = len(speeds)
+    empirical_hi = np.arange(1, n + 1) / n
+    empirical_lo = np.arange(0, n) / n
+    ks = float(max(np.max(empirical_hi - model), np.max(model - empirical_lo)))
+    return ks, float(kT)

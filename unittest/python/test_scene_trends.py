@@ -181,3 +181,28 @@ def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
         assert rate > 0 and stress > 0       # the top wall drags the matter forward
     assert eta[(0.6, 0.8)] > 1.3 * eta[(0.3, 0.8)], eta
     assert eta[(0.3, 0.9)] > 1.3 * eta[(0.3, 0.8)], eta
+
+
+def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
+    from meso_luciani.analysis import maxwell_ks
+    script = (ROOT / "examples" / "gas-jets" / "in.gas-jets").read_text()
+    result = run_lmp_meso(script, tmp_path, args=("-var", "short", "1", "-var", "image", "no"))
+    assert result.returncode == 0, (tmp_path / "log.lammps").read_text()[-2000:]
+    frames = read_dump(tmp_path / "gas-jets.dump")
+    steps = sorted(s for s in frames if len(frames[s]["x"]) >= 20)
+    first, last = frames[steps[0]], frames[steps[-1]]
+    # the jets come in at one speed: far from Maxwell-Boltzmann ...
+    assert maxwell_ks(first["vx"], first["vy"])[0] > 0.5
+    # ... and after they collide the gas in the middle is Maxwellian within the KS test's
+    # 1% critical value for its sample size
+    middle = np.abs(last["x"] - 40.0) < 20.0
+    ks, kT = maxwell_ks(last["vx"][middle], last["vy"][middle])
+    assert ks < 1.63 / np.sqrt(middle.sum()), (ks, middle.sum())
+    assert kT > 1.0
+    # closed (no jets, no outlets): the total energy holds to 0.1% of the kinetic energy
+    # (what sets the 3e-4 left is not the time step: see doc/gallery.md)
+    energy = np.loadtxt(tmp_path / "gas-jets.energy")
+    closed = energy[energy[:, 1] > 30.0 + 1e-6]
+    assert len(closed) > 10 and np.all(closed[:, 4] == closed[0, 4])
+    drift = (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
+    assert drift < 1e-3, drift
