@@ -21,8 +21,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
                                    fold_count, growth_rate, interface_height, lane_observables,
-                                   marker_mixing, maxwell_ks, read_dump, read_local_dump,
-                                   spreading_rate,
+                                   effective_viscosity, marker_mixing, maxwell_ks, read_dump,
+                                   read_local_dump, shedding_spectrum, spreading_rate,
                                    thread_gaps, velocity_field, vorticity)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
@@ -221,6 +221,53 @@ def gas_jets(tmp, figures):
             ""]
 
 
+def von_karman(tmp, figures):
+    """examples/von-karman in full with its obstacle and without (the control), and the
+    viscometer at the same law for the Reynolds number."""
+    script = ROOT / "examples" / "von-karman" / "in.von-karman"
+    spectra = {}
+    for d in (10, 0):
+        work = pathlib.Path(tmp) / f"vk-{d}"
+        work.mkdir()
+        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "d", str(d),
+                        "-log", "log.lammps", "-screen", "none", "-nocite"], cwd=work, check=True)
+        probe = np.loadtxt(work / "von-karman.probe")
+        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=100.0)
+        if d:
+            shutil.copy(work / "von-karman.png", figures / "von-karman.png")
+            shutil.copy(work / "von-karman.png", ROOT / "examples" / "von-karman" / "von-karman.png")
+    f, _, freqs, power = spectra[10]
+    control = spectra[0][3]
+    peak = int(np.argmax(power))
+    work = pathlib.Path(tmp) / "viscometer"
+    work.mkdir()
+    subprocess.run([str(BUILD / "lmp-meso"), "-in", str(ROOT / "examples" / "viscometer" /
+                                                         "in.viscometer"),
+                    "-var", "Z", "0.05", "-log", "log.lammps", "-screen", "none", "-nocite"],
+                   cwd=work, check=True)
+    eta, _, _ = effective_viscosity(work / "viscometer.stress", work / "viscometer.profile", 40, 24)
+    U, d = 1.5, 10.0
+    return ["## von-karman", "",
+            "Paper: section 5.1.4, Figure 7 bottom (IP4: von Karman paths behind an object in a "
+            "jet).  An IP4 stream (K 5, De 1.2 > Dv 0.8, Z 0.05) at U = 1.5 past a disk of "
+            "frozen particles (d = 10) in a 160 x 60 channel, coloured by the transverse "
+            "velocity.", "", "![von-karman](figures/gallery/von-karman.png)", "",
+            "`build/lmp-meso -in examples/von-karman/in.von-karman` (the control: `-var d 0`; "
+            "short mode: `-var short 1`)", "",
+            f"The transverse velocity 1.5-2.5 d behind the disk has its strongest frequency at "
+            f"f = {f:.3f} (Welch spectrum after t = 100, `shedding_spectrum`), with "
+            f"{power[peak] / control[peak]:.0f} times the power the same probe sees without the "
+            f"disk: Strouhal number St = f d / U = {f * d / U:.2f}.  The peak stands "
+            f"{spectra[10][1]:.1f} times above the median of the nearby frequencies" +
+            (", a broad hump rather than a line: the shedding is irregular." if spectra[10][1] < 10
+             else ": a clear line.") +
+            f"  The viscometer at the same law "
+            f"gives an effective viscosity {eta:.2f} (rough: see its README), so the Reynolds "
+            f"number is about U d / eta = {U * d / eta:.0f}.  That is below the about 47 at which "
+            f"a cylinder in an incompressible fluid starts to shed, and this soft particle "
+            f"fluid is compressible, so the comparison with cylinder wakes is loose.", ""]
+
+
 def main():
     figures = ROOT / "doc" / "figures" / "gallery"
     figures.mkdir(parents=True, exist_ok=True)
@@ -373,6 +420,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out += gas_jets(tmp, figures)
         out += kelvin_helmholtz(tmp, figures)
+        out += von_karman(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

@@ -443,3 +443,28 @@ def maxwell_ks(vx, vy, mass=1.0):
     empirical_lo = np.arange(0, n) / n
     ks = float(max(np.max(empirical_hi - model), np.max(model - empirical_lo)))
     return ks, float(kT)
+
+
+def shedding_spectrum(times, signal, after=0.0, segments=6):
+    """The dominant frequency of a probe's signal (the transverse velocity behind an obstacle)
+    and how clearly it stands out.  The mean-free signal after `after` is cut into `segments`
+    half-overlapping pieces whose Hann-windowed periodograms are averaged (Welch's method).
+    The prominence is the peak's power over the median power of the other frequencies within
+    a factor of 3 of it (its own and the two neighbouring bins left out).  Compare it with the
+    same probe without an obstacle: noise alone also has a largest bin.  Returns (frequency,
+    prominence, frequencies, power)."""
+    times, signal = np.asarray(times, float), np.asarray(signal, float)
+    keep = times >= after
+    t, s = times[keep], signal[keep] - signal[keep].mean()
+    dt = float(np.median(np.diff(t)))
+    length = max(8, 2 * len(s) // (segments + 1))
+    starts = range(0, len(s) - length + 1, max(1, length // 2))
+    window = np.hanning(length)
+    power = np.mean([np.abs(np.fft.rfft(s[k:k + length] * window)) ** 2 for k in starts], axis=0)
+    freqs = np.fft.rfftfreq(length, dt)
+    power, freqs = power[1:], freqs[1:]
+    peak = int(np.argmax(power))
+    near = (freqs >= freqs[peak] / 3) & (freqs <= 3 * freqs[peak])
+    near[max(0, peak - 1):peak + 2] = False
+    baseline = np.median(power[near]) if near.any() else np.median(power)
+    return float(freqs[peak]), float(power[peak] / baseline), freqs, power

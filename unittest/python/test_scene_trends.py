@@ -206,3 +206,26 @@ def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
     assert len(closed) > 10 and np.all(closed[:, 4] == closed[0, 4])
     drift = (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
     assert drift < 1e-3, drift
+
+
+def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
+    from meso_luciani.analysis import shedding_spectrum
+    script = (ROOT / "examples" / "von-karman" / "in.von-karman").read_text()
+    spectra = {}
+    for d in (6, 0):
+        work = tmp_path / f"d{d}"
+        result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "d", str(d),
+                                                  "-var", "image", "no"))
+        assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+        probe = np.loadtxt(work / "von-karman.probe")
+        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=50.0) + (probe,)
+    f, _, freqs, power, probe = spectra[6]
+    _, _, control_freqs, control_power, control_probe = spectra[0]
+    assert np.allclose(freqs, control_freqs)
+    peak = int(np.argmax(power))
+    # behind the obstacle the transverse velocity has a dominant frequency whose power is at
+    # least 3 times what the same probe sees in the same channel without the obstacle
+    assert power[peak] > 3 * control_power[peak], (power[peak], control_power[peak])
+    assert 0.02 < f < 0.5
+    late = probe[:, 1] > 50.0
+    assert probe[late, 2].std() > 2 * control_probe[late, 2].std()
