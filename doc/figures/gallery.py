@@ -77,7 +77,7 @@ def kelvin_helmholtz(tmp, figures):
     laws = [("ip1", "IP1, collisions only (K 5, De 1.2): the no-viscosity control"),
             ("ip4", "IP4, K 5, De 1.2 > Dv 0.8, Z 0.3"),
             ("ip2", "IP2, pure thresholded viscosity (Z 0.3, Dv 1.5)")]
-    rows, series, images = [], {}, []
+    rows, series, images, fields = [], {}, [], {}
     for law, label in laws:
         work = pathlib.Path(tmp) / f"kh-{law}"
         work.mkdir()
@@ -102,6 +102,7 @@ def kelvin_helmholtz(tmp, figures):
         early = (times > 0) & (times <= 0.5 * times[-1])
         rows.append((label, mix[-1], amp[-1], growth_rate(times[early], amp[early]),
                      count_eddies(omega, 0.6, 5)))
+        fields[law] = (u, v, omega)
         series[law] = (times, mix, amp, label)
         images.append(Image.open(work / f"kh-{law}.png").convert("RGB"))
         if law == "ip2":      # the paper's case heads the scene's README
@@ -123,6 +124,22 @@ def kelvin_helmholtz(tmp, figures):
     axes[0].legend()
     fig.tight_layout()
     fig.savefig(figures / "kelvin-helmholtz-series.png", dpi=110)
+    # the coarse-grained flow at t = 160: vorticity and streamlines
+    fig, axes = plt.subplots(len(fields), 1, figsize=(8, 3.2 * len(fields)))
+    for ax, (law, (u, v, omega)) in zip(axes, fields.items()):
+        ny, nx = u.shape
+        gx = (np.arange(nx) + 0.5) * Lx / nx
+        gy = (np.arange(ny) + 0.5) * Ly / ny
+        limit = np.abs(omega).max()
+        ax.imshow(omega, origin="lower", extent=(0, Lx, 0, Ly), cmap="RdBu_r", vmin=-limit,
+                  vmax=limit, aspect="equal")
+        ax.streamplot(gx, gy, u, v, color="k", density=1.2, linewidth=0.6, arrowsize=0.6)
+        ax.set_title(f"{law.upper()}: vorticity (colour) and streamlines of the 4 x 4 cell "
+                     f"velocity", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(figures / "kelvin-helmholtz-flow.png", dpi=100)
     out = ["## kelvin-helmholtz", "",
            "Paper: section 5.1.4, Figure 7 top (a Kelvin-Helmholtz eddy from pure thresholded "
            "viscosity, IP2).  Two opposite streams (+1 / -1) in a periodic 160 x 80 box at "
@@ -130,6 +147,7 @@ def kelvin_helmholtz(tmp, figures):
            "stream they started in (a passive marker).  Top to bottom: IP1, IP4, IP2 at t = 160.",
            "", "![kelvin-helmholtz](figures/gallery/kelvin-helmholtz.png)", "",
            "![mixing and interface waves against time](figures/gallery/kelvin-helmholtz-series.png)",
+           "", "![vorticity and streamlines at t = 160](figures/gallery/kelvin-helmholtz-flow.png)",
            "", "`build/lmp-meso -in examples/kelvin-helmholtz/in.kelvin-helmholtz -var law ip2` "
            "(ip1, ip4; short mode: `-var short 1`)", "",
            "| law | mixing thickness at t = 160 | interface mode 2 at t = 160 | its growth rate, first half | vorticity extrema |",
