@@ -44,7 +44,7 @@ figures: build demo
 # when given (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else Debian's.
 TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_SRC_FILE)))
 
-# Every lanes scene in full, measured: doc/gallery.md and the scenes' pictures (about a minute).
+# Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 4 minutes).
 gallery: build
 	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 

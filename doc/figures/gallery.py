@@ -1,6 +1,6 @@
-"""Runs every lanes scene in full, measures it, and writes doc/gallery.md with the pictures.
+"""Runs every scene in full, measures it, and writes doc/gallery.md with the pictures.
 
-    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; ~1 minute)
+    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 4 minutes on 2 cores)
 
 Each scene's last frame goes to examples/<scene>/<scene>.png (its README shows it) and to the
 gallery.  The verdict lines are computed from the measured numbers, so they stay true when the
@@ -21,7 +21,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
                                    fold_count, growth_rate, interface_height, lane_observables,
-                                   effective_viscosity, marker_mixing, maxwell_ks, read_dump,
+                                   effective_viscosity, marker_mixing, maxwell_ks, mode_amplitude,
+                                   read_dump,
                                    read_local_dump, shedding_spectrum, spreading_rate,
                                    thread_gaps, velocity_field, vorticity)
 
@@ -43,17 +44,27 @@ SCENES = [
 ]
 
 
-def run(scene, workdir, *variables):
+def run_example(scene, workdir, *variables):
+    """Run examples/<scene>/in.<scene> in `workdir` (made if needed) with -var NAME VALUE
+    pairs; returns (log text, its time step)."""
+    workdir = pathlib.Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
     script = ROOT / "examples" / scene / f"in.{scene}"
     cmd = [str(BUILD / "lmp-meso"), "-in", str(script), "-var", "scenes", str(ROOT / "examples"),
            "-log", "log.lammps", "-screen", "none", "-nocite", *variables]
     subprocess.run(cmd, cwd=workdir, check=True)
     log = (workdir / "log.lammps").read_text()
+    return log, float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
+
+
+def run(scene, workdir, *variables):
+    """A lanes scene: (log, the lane lines, lane_observables of the last frame plus the frame
+    and every frame by time)."""
+    log, dt = run_example(scene, workdir, *variables)
     lanes = re.findall(r"^lane (\d+): types \d+ \d+, K = (\S+) Z = (\S+) Rs = (\S+) De = (\S+) Dv = (\S+) rows = (\S+)",
                        log, re.M)
-    frames = read_dump(workdir / f"{scene}.dump")
+    frames = read_dump(pathlib.Path(workdir) / f"{scene}.dump")
     last = frames[max(frames)]
-    dt = float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
     timed = {step * dt: frame for step, frame in frames.items()}
     return log, lanes, dict(lane_observables(last), frame=last, frames=timed)
 
@@ -73,20 +84,14 @@ def kelvin_helmholtz(tmp, figures):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from PIL import Image
-    Lx, Ly, U = 160.0, 80.0, 1.0
+    Lx, Ly = 160.0, 80.0
     laws = [("ip1", "IP1, collisions only (K 5, De 1.2): the no-viscosity control"),
             ("ip4", "IP4, K 5, De 1.2 > Dv 0.8, Z 0.3"),
             ("ip2", "IP2, pure thresholded viscosity (Z 0.3, Dv 1.5)")]
     rows, series, images, fields = [], {}, [], {}
     for law, label in laws:
         work = pathlib.Path(tmp) / f"kh-{law}"
-        work.mkdir()
-        script = ROOT / "examples" / "kelvin-helmholtz" / "in.kelvin-helmholtz"
-        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "law", law,
-                        "-var", "name", f"kh-{law}", "-log", "log.lammps", "-screen", "none",
-                        "-nocite"], cwd=work, check=True)
-        log = (work / "log.lammps").read_text()
-        dt = float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
+        _, dt = run_example("kelvin-helmholtz", work, "-var", "law", law, "-var", "name", f"kh-{law}")
         frames = read_dump(work / f"kh-{law}.dump")
         times, mix, amp = [], [], []
         for step in sorted(frames):
@@ -94,7 +99,7 @@ def kelvin_helmholtz(tmp, figures):
             times.append(step * dt)
             mix.append(marker_mixing(f["type"], f["y"], Ly))
             h = interface_height(f["type"], f["x"], f["y"], Lx, Ly, 32)
-            amp.append(np.abs(np.fft.rfft(h - h.mean()))[2] / 32 * 2)
+            amp.append(mode_amplitude(h, 2))
         last = frames[max(frames)]
         u, v, _ = velocity_field(last["x"], last["y"], last["vx"], last["vy"], Lx, Ly, 4.0)
         omega = vorticity(u, v, Lx, Ly)
@@ -179,13 +184,10 @@ def gas_jets(tmp, figures):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    script = ROOT / "examples" / "gas-jets" / "in.gas-jets"
     results = {}
     for dt in (0.002, 0.001):
         work = pathlib.Path(tmp) / f"gas-{dt}"
-        work.mkdir()
-        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "dt", str(dt),
-                        "-log", "log.lammps", "-screen", "none", "-nocite"], cwd=work, check=True)
+        run_example("gas-jets", work, "-var", "dt", str(dt))
         frames = read_dump(work / "gas-jets.dump")
         times, ks_all, ks_middle = [], [], []
         for step in sorted(frames):
@@ -242,13 +244,10 @@ def gas_jets(tmp, figures):
 def von_karman(tmp, figures):
     """examples/von-karman in full with its obstacle and without (the control), and the
     viscometer at the same law for the Reynolds number."""
-    script = ROOT / "examples" / "von-karman" / "in.von-karman"
     spectra = {}
     for d in (10, 0):
         work = pathlib.Path(tmp) / f"vk-{d}"
-        work.mkdir()
-        subprocess.run([str(BUILD / "lmp-meso"), "-in", str(script), "-var", "d", str(d),
-                        "-log", "log.lammps", "-screen", "none", "-nocite"], cwd=work, check=True)
+        run_example("von-karman", work, "-var", "d", str(d))
         probe = np.loadtxt(work / "von-karman.probe")
         spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=100.0)
         if d:
@@ -258,11 +257,7 @@ def von_karman(tmp, figures):
     control = spectra[0][3]
     peak = int(np.argmax(power))
     work = pathlib.Path(tmp) / "viscometer"
-    work.mkdir()
-    subprocess.run([str(BUILD / "lmp-meso"), "-in", str(ROOT / "examples" / "viscometer" /
-                                                         "in.viscometer"),
-                    "-var", "Z", "0.05", "-log", "log.lammps", "-screen", "none", "-nocite"],
-                   cwd=work, check=True)
+    run_example("viscometer", work, "-var", "Z", "0.05")
     eta, _, _ = effective_viscosity(work / "viscometer.stress", work / "viscometer.profile", 40, 24)
     U, d = 1.5, 10.0
     return ["## von-karman", "",
@@ -292,10 +287,10 @@ def main():
     out = ["# Gallery", "",
            "Every scene below is an input script in `examples/`, run in full by",
            "`PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py` (`make gallery`), which also",
-           "wrote this page: the numbers and the verdicts come from that run.  The scenes run their",
-           "parameter sets side by side in lanes that do not interact "
-           "([examples/lanes/in.lanes](../examples/lanes/in.lanes)).",
-           "Grains are coloured by their elastic contacts (`compute meso/contacts`): blue none,",
+           "wrote this page: the numbers and the verdicts come from that run.  The granular and",
+           "paste scenes run their parameter sets side by side in lanes that do not interact "
+           "([examples/lanes/in.lanes](../examples/lanes/in.lanes));",
+           "their grains are coloured by elastic contacts (`compute meso/contacts`): blue none,",
            "orange 3, red 6 or more.  The short versions of the same scripts are the trend tests",
            "of `unittest/python/test_scene_trends.py`.", "",
            "Observables (`meso_luciani.analysis.lane_observables`): *aspect* = height / base width",
@@ -304,7 +299,6 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for scene, paper, what in SCENES:
             work = pathlib.Path(tmp) / scene
-            work.mkdir()
             log, lanes, obs = run(scene, work, "-var", "dump_count", "20")
             image = work / f"{scene}.png"
             shutil.copy(image, figures / f"{scene}.png")
@@ -363,7 +357,6 @@ def main():
                         f"2/3 to 1)."]
             elif scene == "paste-on-ground":
                 contrast = pathlib.Path(tmp) / "paste-rs1"
-                contrast.mkdir()
                 _, _, thin = run(scene, contrast, "-var", "Rs_first", "1", "-var", "Rs_last", "1",
                                  "-var", "image", "no")
                 thin_frame = thin.pop("frame")
@@ -403,7 +396,6 @@ def main():
             out.append("")
         # The same collapse at one small Z for every K: the reason the scene scales Z.
         work = pathlib.Path(tmp) / "fixed-z"
-        work.mkdir()
         _, _, fixed = run("fluid-to-granular", work, "-var", "short", "1", "-var", "Z_first", "0.1",
                           "-var", "Z_last", "0.1", "-var", "image", "no")
         fixed.pop("frame")

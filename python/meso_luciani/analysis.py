@@ -334,21 +334,14 @@ def vorticity(u, v, Lx, Ly):
     return dvdx - dudy
 
 
-def mixing_thickness(u, Ly, U):
-    """Momentum thickness of the two shear layers of a periodic stream +U / -U, per layer:
-    the integral of (1 - (ubar/U)^2) / 4 over y, ubar the x-average of u, divided by 2.  A
-    sharp layer has 0; a tanh profile of half-width d has d / 2; it grows as the layers mix."""
-    ubar = u.mean(axis=1)
-    dy = Ly / len(ubar)
-    return float(np.sum(0.25 * (1 - np.clip(ubar / U, -1, 1) ** 2)) * dy / 2)
-
-
 def mode_amplitude(v, mode, rows=None):
-    """|Fourier coefficient| of the transverse velocity v(x) at wavenumber `mode` (cycles per
-    box length), averaged over the grid rows given (default: all): the perturbation's size."""
-    v = np.asarray(v)
+    """Amplitude of the Fourier mode `mode` (cycles per box length) of a periodic signal along
+    x: of a 1-d series (an interface's heights), or of each row of a grid field (the
+    transverse velocity), averaged over the rows given (default: all)."""
+    v = np.atleast_2d(np.asarray(v, float))
     if rows is not None:
         v = v[rows]
+    v = v - v.mean(axis=1, keepdims=True)
     spectrum = np.abs(np.fft.rfft(v, axis=1)) / v.shape[1] * 2
     return float(spectrum[:, mode].mean())
 

@@ -20,24 +20,16 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-Pair *create_pair_meso_visco_elastic(LAMMPS *lmp)
+// The factories LAMMPS's style maps hold: pair styles take only LAMMPS*, fixes and computes
+// also their arguments.
+template <class Style> Pair *create_pair(LAMMPS *lmp)
 {
-  return new PairMesoViscoElastic(lmp);
+  return new Style(lmp);
 }
 
-Fix *create_fix_meso_ground(LAMMPS *lmp, int narg, char **arg)
+template <class Style, class Base> Base *create_with_args(LAMMPS *lmp, int narg, char **arg)
 {
-  return new FixMesoGround(lmp, narg, arg);
-}
-
-Fix *create_fix_meso_nve(LAMMPS *lmp, int narg, char **arg)
-{
-  return new FixMesoNVE(lmp, narg, arg);
-}
-
-Compute *create_compute_meso_contacts(LAMMPS *lmp, int narg, char **arg)
-{
-  return new ComputeMesoContacts(lmp, narg, arg);
+  return new Style(lmp, narg, arg);
 }
 
 const char *const AUTHOR = "MESO-LUCIANI developers";
@@ -75,28 +67,21 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
   plugin.author = AUTHOR;
   plugin.handle = handle;
 
-  plugin.style = "pair";
-  plugin.name = "meso/visco-elastic";
-  plugin.info = "Luciani thresholded visco-elastic pair style";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair_meso_visco_elastic;
-  (*regfunc)(&plugin, regfunc_arg);
-
-  plugin.style = "fix";
-  plugin.name = "meso/ground";
-  plugin.info = "Luciani ground of virtual particles (friction from coarseness)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_ground;
-  (*regfunc)(&plugin, regfunc_arg);
-
-  plugin.name = "meso/nve";
-  plugin.info = "velocity Verlet with a predicted full-step velocity for dashpots";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_fix_meso_nve;
-  (*regfunc)(&plugin, regfunc_arg);
-
-  plugin.style = "compute";
-  plugin.name = "meso/contacts";
-  plugin.info = "per-atom elastic contacts and viscous links of the Luciani law";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_compute_meso_contacts;
-  (*regfunc)(&plugin, regfunc_arg);
+  // Each entry: its creator first, then kind, name and description.
+  auto add = [&](const char *style, const char *name, const char *info) {
+    plugin.style = style;
+    plugin.name = name;
+    plugin.info = info;
+    (*regfunc)(&plugin, regfunc_arg);
+  };
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair<PairMesoViscoElastic>;
+  add("pair", "meso/visco-elastic", "Luciani thresholded visco-elastic pair style");
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoGround, Fix>;
+  add("fix", "meso/ground", "Luciani ground of virtual particles (friction from coarseness)");
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoNVE, Fix>;
+  add("fix", "meso/nve", "velocity Verlet with a predicted full-step velocity for dashpots");
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<ComputeMesoContacts, Compute>;
+  add("compute", "meso/contacts", "per-atom elastic contacts and viscous links of the Luciani law");
 }
 
 void lammpsplugin_init(void *lmp, void *handle, void *regfunc)

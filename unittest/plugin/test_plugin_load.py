@@ -5,7 +5,6 @@ against it."""
 
 import os
 
-import numpy as np
 import pytest
 from lammps import lammps
 

@@ -111,7 +111,7 @@ def test_hexatic_order_of_a_triangular_and_a_random_packing():
 
 def test_flow_fields_of_known_flows():
     from meso_luciani.analysis import (count_eddies, growth_rate, interface_height, marker_mixing,
-                                       mixing_thickness, mode_amplitude, velocity_field, vorticity)
+                                       mode_amplitude, velocity_field, vorticity)
     Lx, Ly = 40.0, 20.0
     gx, gy = np.meshgrid(np.arange(0, Lx, 0.25) + 0.125, np.arange(0, Ly, 0.25) + 0.125)
     x, y = gx.ravel(), gy.ravel()
@@ -120,10 +120,7 @@ def test_flow_fields_of_known_flows():
     assert counts.min() == 64
     omega = vorticity(u, v, Lx, Ly)
     np.testing.assert_allclose(omega[2:-2], -0.3, rtol=1e-9)
-    # two sharp layers: thickness 0
     band = ((y > Ly / 4) & (y < 3 * Ly / 4))
-    sharp, _, _ = velocity_field(x, y, np.where(band, 1.0, -1.0), 0 * y, Lx, Ly, cell=1.0)
-    assert mixing_thickness(sharp, Ly, 1.0) == pytest.approx(0.0, abs=1e-12)
     # mode amplitude of v = 0.2 sin(2 pi 3 x / Lx)
     _, wave, _ = velocity_field(x, y, 0 * x, 0.2 * np.sin(2 * np.pi * 3 * x / Lx), Lx, Ly, cell=1.0)
     assert mode_amplitude(wave, 3) == pytest.approx(0.2, rel=0.02)
@@ -136,7 +133,8 @@ def test_flow_fields_of_known_flows():
         pytest.approx(Ly / 2, rel=0.05)            # fully mixed: 4 c (1 - c) = 1 everywhere
     wavy = np.where((y > Ly / 4 + 2 * np.sin(2 * np.pi * 2 * x / Lx)) & (y < 3 * Ly / 4), 2, 1)
     h = interface_height(wavy, x, y, Lx, Ly, columns=16)
-    assert np.abs(np.fft.rfft(h - h.mean()))[2] / 16 * 2 == pytest.approx(2.0, rel=0.15)
+    assert mode_amplitude(h, 2) == pytest.approx(2.0, rel=0.15)
+    assert mode_amplitude(h + 7.0, 2) == pytest.approx(mode_amplitude(h, 2))   # mean-free
     # eddies: two separated vortices in a quiet field
     field = np.zeros((20, 40))
     field[5, 10], field[15, 30] = 1.0, -0.8

@@ -54,7 +54,7 @@ def scene(dim, lattice, spacing, frozen, width=7.3, n=60, seed=1):
     bound = "p f p" if dim == 2 else "p p f"
     zlo, zhi = (-0.5, 0.5) if dim == 2 else (-1.0, 8.0)
     ylo, yhi = (-1.0, 14.0) if dim == 2 else (0.0, width)
-    lines = [f"units lj", f"dimension {dim}", "atom_style atomic", "atom_modify map array",
+    lines = ["units lj", f"dimension {dim}", "atom_style atomic", "atom_modify map array",
              f"boundary {bound}", "comm_modify vel yes",
              f"region box block 0 {width} {ylo} {yhi} {zlo} {zhi}", "create_box 2 box"]
     for p in grains(dim, n, seed, width):

@@ -2,15 +2,13 @@
 and the shipped scenes in short mode."""
 
 import os
-import pathlib
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 import meso_luciani
-from conftest import LMP_MESO, MPI_ENV, ROOT, TARGET, debian_only, gathered, open_lammps, run_lmp_meso
+from conftest import LMP_MESO, MPI_ENV, ROOT, TARGET, debian_only, gathered, run_lmp_meso
 
 TWO_ATOMS = """
 units lj
@@ -99,7 +97,7 @@ def test_shipped_scenes_run_in_short_mode(tmp_path, scene, steps, outputs):
     log = (tmp_path / "log.lammps").read_text()
     assert result.returncode == 0, log[-3000:]
     assert "ERROR" not in log and "Dangerous builds = 0" in log
-    assert f"Loop time of" in log and f"for {steps} steps" in log
+    assert "Loop time of" in log and f"for {steps} steps" in log
     for name in outputs:
         path = tmp_path / name
         assert path.exists(), name

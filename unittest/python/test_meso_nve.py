@@ -91,19 +91,23 @@ def test_two_ranks_match_one_rank_across_migrations(tmp_path):
     assert np.abs(one - cluster_trajectory(tmp_path, "nve", 1)).max() > 1e-6
 
 
-@pytest.mark.parametrize("args,expected", [
-    ("lambda 1.5", "lambda must be in [0, 1]"),
-    ("lambda x", "'lambda' needs a number, got 'x'"),
-    ("tau 1", "unknown keyword 'tau'"),
-])
-def test_bad_input(tmp_path, args, expected):
-    script = f"""
+ONE_ATOM = """
 units lj
 atom_style atomic
 region box block 0 4 0 4 0 4
 create_box 1 box
 create_atoms 1 single 1 1 1
 mass 1 1.0
+"""
+
+
+@pytest.mark.parametrize("args,expected", [
+    ("lambda 1.5", "lambda must be in [0, 1]"),
+    ("lambda x", "'lambda' needs a number, got 'x'"),
+    ("tau 1", "unknown keyword 'tau'"),
+])
+def test_bad_input(tmp_path, args, expected):
+    script = ONE_ATOM + f"""
 fix move all meso/nve {args}
 run 1
 """
@@ -113,13 +117,7 @@ run 1
 
 
 def test_respa_is_refused(tmp_path):
-    script = """
-units lj
-atom_style atomic
-region box block 0 4 0 4 0 4
-create_box 1 box
-create_atoms 1 single 1 1 1
-mass 1 1.0
+    script = ONE_ATOM + """
 pair_style meso/visco-elastic
 pair_coeff 1 1 10 1 0 0
 fix move all meso/nve

@@ -6,6 +6,7 @@ stands on a coarse ground and spreads on a smooth one) is test_ground.py's
 test_coarse_ground_holds_a_heap_smooth_ground_spreads_it.
 """
 
+import pathlib
 import re
 
 import numpy as np
@@ -15,15 +16,23 @@ from conftest import ROOT, run_lmp_meso
 from meso_luciani.analysis import lane_observables, read_dump
 
 
-def run_scene(name, tmp_path, **variables):
+def run_example(name, workdir, **variables):
+    """examples/<name>/in.<name> in short mode, without pictures, with -var NAME VALUE for
+    each keyword; must finish without an ERROR.  Returns the log."""
     args = ["-var", "short", "1", "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no"]
     for key, value in variables.items():
         args += ["-var", key, str(value)]
     script = (ROOT / "examples" / name / f"in.{name}").read_text()
-    result = run_lmp_meso(script, tmp_path, args=args)
-    log = (tmp_path / "log.lammps").read_text()
+    result = run_lmp_meso(script, workdir, args=args)
+    log = (pathlib.Path(workdir) / "log.lammps").read_text()
     assert result.returncode == 0, log[-3000:]
     assert "ERROR" not in log
+    return log
+
+
+def run_scene(name, tmp_path, **variables):
+    """A lanes scene: lane_observables of its last frame, and the log."""
+    log = run_example(name, tmp_path, **variables)
     frames = read_dump(tmp_path / f"{name}.dump")
     last = frames[max(frames)]
     assert np.all(np.isfinite(last["x"])) and np.all(np.isfinite(last["y"]))
@@ -138,20 +147,16 @@ def test_scenes_run_in_3d(tmp_path, scene, grains):
 
 
 def kelvin_helmholtz(tmp_path, law):
-    from meso_luciani.analysis import interface_height, marker_mixing
+    from meso_luciani.analysis import interface_height, marker_mixing, mode_amplitude
     work = tmp_path / law
-    work.mkdir()
-    script = (ROOT / "examples" / "kelvin-helmholtz" / "in.kelvin-helmholtz").read_text()
-    result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "law", law,
-                                              "-var", "image", "no"))
-    assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+    run_example("kelvin-helmholtz", work, law=law)
     frames = read_dump(work / "kelvin-helmholtz.dump")
     mixing, waves = [], []
     for step in sorted(frames):
         f = frames[step]
         mixing.append(marker_mixing(f["type"], f["y"], 40.0))
         h = interface_height(f["type"], f["x"], f["y"], 80.0, 40.0, 16)
-        waves.append(np.abs(np.fft.rfft(h - h.mean()))[2] / 16 * 2)
+        waves.append(mode_amplitude(h, 2))
     return np.array(mixing), np.array(waves)
 
 
@@ -169,13 +174,10 @@ def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
 
 def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
     from meso_luciani.analysis import effective_viscosity
-    script = (ROOT / "examples" / "viscometer" / "in.viscometer").read_text()
     eta = {}
     for Z, Dv in ((0.3, 0.8), (0.6, 0.8), (0.3, 0.9)):
         work = tmp_path / f"z{Z}-dv{Dv}"
-        result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "Z", str(Z),
-                                                  "-var", "Dv", str(Dv)))
-        assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+        run_example("viscometer", work, Z=Z, Dv=Dv)
         eta[(Z, Dv)], rate, stress = effective_viscosity(work / "viscometer.stress",
                                                          work / "viscometer.profile", 24, 12)
         assert rate > 0 and stress > 0       # the top wall drags the matter forward
@@ -185,9 +187,7 @@ def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
 
 def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
     from meso_luciani.analysis import maxwell_ks
-    script = (ROOT / "examples" / "gas-jets" / "in.gas-jets").read_text()
-    result = run_lmp_meso(script, tmp_path, args=("-var", "short", "1", "-var", "image", "no"))
-    assert result.returncode == 0, (tmp_path / "log.lammps").read_text()[-2000:]
+    run_example("gas-jets", tmp_path)
     frames = read_dump(tmp_path / "gas-jets.dump")
     steps = sorted(s for s in frames if len(frames[s]["x"]) >= 20)
     first, last = frames[steps[0]], frames[steps[-1]]
@@ -210,13 +210,10 @@ def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
 
 def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
     from meso_luciani.analysis import shedding_spectrum
-    script = (ROOT / "examples" / "von-karman" / "in.von-karman").read_text()
     spectra = {}
     for d in (6, 0):
         work = tmp_path / f"d{d}"
-        result = run_lmp_meso(script, work, args=("-var", "short", "1", "-var", "d", str(d),
-                                                  "-var", "image", "no"))
-        assert result.returncode == 0, (work / "log.lammps").read_text()[-2000:]
+        run_example("von-karman", work, d=d)
         probe = np.loadtxt(work / "von-karman.probe")
         spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=50.0) + (probe,)
     f, _, freqs, power, probe = spectra[6]

@@ -239,7 +239,7 @@ timestep 0.002
 @pytest.mark.parametrize("nprocs", RANKS)
 @pytest.mark.parametrize("policy", ["error", "warn", "ignore"])
 def test_atoms_leaving_a_non_periodic_box(tmp_path, nprocs, policy):
-    script = box3d(6.0, "f f f") + f"""
+    script = box3d(6.0, "f f f") + """
 create_atoms 1 single 1.0 3.0 3.0 units box
 create_atoms 1 single 3.0 3.0 3.0 units box
 create_atoms 1 single 5.0 3.0 3.0 units box
