@@ -22,8 +22,8 @@ sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
                                    fold_count, growth_rate, interface_height, lane_observables,
                                    effective_viscosity, marker_mixing, maxwell_ks, mode_amplitude,
-                                   read_dump,
-                                   read_local_dump, shedding_spectrum, spreading_rate,
+                                   jet_front, read_chunk_profile, read_dump, read_local_dump, rotational_area,
+                                   shear_layer_fluctuation, shedding_spectrum, spreading_rate,
                                    thread_gaps, velocity_field, vorticity)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
@@ -44,12 +44,12 @@ SCENES = [
 ]
 
 
-def run_example(scene, workdir, *variables):
-    """Run examples/<scene>/in.<scene> in `workdir` (made if needed) with -var NAME VALUE
-    pairs; returns (log text, its time step)."""
+def run_example(scene, workdir, *variables, script=None):
+    """Run examples/<scene>/in.<scene> (or the named script there) in `workdir` (made if
+    needed) with -var NAME VALUE pairs; returns (log text, its time step)."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    script = ROOT / "examples" / scene / f"in.{scene}"
+    script = ROOT / "examples" / scene / (script or f"in.{scene}")
     cmd = [str(BUILD / "lmp-meso"), "-in", str(script), "-var", "scenes", str(ROOT / "examples"),
            "-log", "log.lammps", "-screen", "none", "-nocite", *variables]
     subprocess.run(cmd, cwd=workdir, check=True)
@@ -168,9 +168,11 @@ def kelvin_helmholtz(tmp, figures):
                 "even.  With collisions (IP1, IP4) the interface waves grow and the streams "
                 "interpenetrate in tongues.  So the paper's sentence that IP2 alone is enough "
                 "for Kelvin-Helmholtz eddies does not hold in a periodic shear layer at density "
-                "1; whether jets, an enclosure or another density make it hold is not tested "
-                "yet.  The smallest extension that could make IP2 roll up is a repulsive (elastic) "
-                "core, which is IP4; the model itself is unchanged." +
+                "1; the next section tries the paper's own set-up (jets), walls and a higher "
+                "density.  What IP2 lacks is pressure, not viscosity.  The smallest change that "
+                "makes the layer roll up needs no new term: a weak elastic repulsion reaching "
+                "beyond the viscous threshold (K small, De > Dv), which is IP4.  A tangential "
+                "viscous piece would not help, because it adds no pressure either." +
                 ("  The count of vorticity extrema (`count_eddies` on 4 x 4 cells) is about the "
                  "same for all three laws: at this coarse-graining it counts thermal "
                  "fluctuations, not billows." if max(r[4] for r in rows) - min(r[4] for r in rows) <= 2
@@ -185,27 +187,30 @@ def gas_jets(tmp, figures):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     results = {}
-    for dt in (0.002, 0.001):
-        work = pathlib.Path(tmp) / f"gas-{dt}"
-        run_example("gas-jets", work, "-var", "dt", str(dt))
-        frames = read_dump(work / "gas-jets.dump")
-        times, ks_all, ks_middle = [], [], []
-        for step in sorted(frames):
-            f = frames[step]
-            if len(f["x"]) < 20:
-                continue
-            middle = np.abs(f["x"] - 40.0) < 20.0
-            times.append(step * dt)
-            ks_all.append(maxwell_ks(f["vx"], f["vy"])[0])
-            ks_middle.append(maxwell_ks(f["vx"][middle], f["vy"][middle])[0])
-        energy = np.loadtxt(work / "gas-jets.energy")
-        closed = energy[energy[:, 1] > 120.0 + 1e-6]
-        drift = (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
-        results[dt] = (times, ks_all, ks_middle, drift, int(closed[0, 4]),
-                       int(np.abs(frames[max(frames)]["x"] - 40.0).__lt__(20.0).sum()))
-        if dt == 0.002:
-            shutil.copy(work / "gas-jets.png", figures / "gas-jets.png")
-            shutil.copy(work / "gas-jets.png", ROOT / "examples" / "gas-jets" / "gas-jets.png")
+    for closed in ("walls", "periodic"):
+        for dt in (0.002, 0.001):
+            work = pathlib.Path(tmp) / f"gas-{closed}-{dt}"
+            run_example("gas-jets", work, "-var", "dt", str(dt), "-var", "closed", closed)
+            frames = read_dump(work / "gas-jets.dump")
+            times, ks_all, ks_middle = [], [], []
+            for step in sorted(frames):
+                f = frames[step]
+                if len(f["x"]) < 20:
+                    continue
+                middle = np.abs(f["x"] - 40.0) < 20.0
+                times.append(step * dt)
+                ks_all.append(maxwell_ks(f["vx"], f["vy"])[0])
+                ks_middle.append(maxwell_ks(f["vx"][middle], f["vy"][middle])[0])
+            energy = np.loadtxt(work / "gas-jets.energy")
+            closed_part = energy[energy[:, 1] > 120.0 + 1e-6]
+            drift = (closed_part[:, 2].max() - closed_part[:, 2].min()) / closed_part[:, 3].mean()
+            results[closed, dt] = (times, ks_all, ks_middle, drift, int(closed_part[0, 4]),
+                                   int((np.abs(frames[max(frames)]["x"] - 40.0) < 20.0).sum()))
+            if (closed, dt) == ("walls", 0.002):
+                shutil.copy(work / "gas-jets.png", figures / "gas-jets.png")
+                shutil.copy(work / "gas-jets.png", ROOT / "examples" / "gas-jets" / "gas-jets.png")
+    periodic = (results["periodic", 0.002][3], results["periodic", 0.001][3])
+    results = {dt: results["walls", dt] for dt in (0.002, 0.001)}
     times, ks_all, ks_middle, drift, atoms, middle_count = results[0.002]
     fig, ax = plt.subplots(figsize=(6, 3.4))
     ax.plot(times, ks_all, "o-", label="all particles")
@@ -233,12 +238,221 @@ def gas_jets(tmp, figures):
             f"{1.63 / np.sqrt(middle_count):.3f}): it has thermalised "
             f"(`maxwell_ks`).  Closed, with {atoms} particles, its total energy varies by "
             f"{drift:.1e} of its kinetic energy at dt = 0.002 and {results[0.001][3]:.1e} at "
-            f"dt = 0.001" + (": the error shrinks with the time step." if results[0.001][3] < 0.5 * drift
-                             else ": it does not shrink with the time step, so the integrator "
-                                  "is not what sets it; the likely source (not yet tested) is "
-                                  "fix wall/reflect, which mirrors positions and so jumps the "
-                                  "spring energy of a particle that touches another at a wall."),
+            f"dt = 0.001: " + ("it shrinks with the time step" if results[0.001][3] < 0.5 * drift
+                               else "it does not shrink with the time step") +
+            ".  Made periodic instead "
+            f"for its closed part (`-var closed periodic`), the same box varies by "
+            f"{periodic[0]:.1e} at dt = 0.002 and {periodic[1]:.1e} at dt = 0.001, "
+            f"so halving dt makes it {periodic[0] / periodic[1]:.1f} times smaller" +
+            (" (dt^2 would give 4; the two runs follow different trajectories, so only the "
+             "order counts).  So the integrator conserves energy to "
+             "the accuracy of its time step, and the walls set the rest: fix wall/reflect "
+             "mirrors the position of a particle that crosses a wall, which jumps the spring "
+             "energy of any contact it has there." if periodic[0] > 2.5 * periodic[1] else
+             ": the error does not scale as dt^2 even without walls."),
             ""]
+
+
+def flow_panel(ax, frame, Lx, Ly, cell, title):
+    """Coarse-grained vorticity (colour) and streamlines of one frame of a channel scene."""
+    u, v, _ = velocity_field(frame["x"], frame["y"] + 0.5, frame["vx"], frame["vy"], Lx, Ly, cell)
+    omega = vorticity(u, v, Lx, Ly)
+    omega[0] = omega[-1] = 0.0          # the walls are not periodic: no difference across them
+    ny, nx = u.shape
+    limit = np.abs(omega).max() or 1.0
+    ax.imshow(omega, origin="lower", extent=(0, Lx, 0, Ly), cmap="RdBu_r", vmin=-limit,
+              vmax=limit, aspect="equal")
+    ax.streamplot((np.arange(nx) + 0.5) * Lx / nx, (np.arange(ny) + 0.5) * Ly / ny, u, v,
+                  color="k", density=1.2, linewidth=0.6, arrowsize=0.6)
+    ax.set_title(title, fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def stack_images(paths, target, scale=2):
+    from PIL import Image
+    images = [Image.open(p).convert("RGB") for p in paths]
+    w, h = images[0].size
+    stack = Image.new("RGB", (w, h * len(images)), "white")
+    for k, im in enumerate(images):
+        stack.paste(im.resize((w, h)), (0, k * h))
+    stack.resize((w // scale, h * len(images) // scale)).save(target)
+
+
+def kelvin_helmholtz_jets(tmp, figures):
+    """examples/kelvin-helmholtz/in.kelvin-helmholtz-jets: the paper's own set-up (opposite
+    jets, here in an enclosed channel) for the three laws, and IP2 at twice the density."""
+    runs = [("ip1", "IP1, collisions only (K 5, De 1.2)", (), 160.0, 80.0),
+            ("ip4", "IP4, K 5, De 1.2 > Dv 0.8, Z 0.3", (), 160.0, 80.0),
+            ("ip2", "IP2, Z 0.3, Dv 1.5", (), 160.0, 80.0),
+            ("ip2-dense", "IP2, Z 0.3, Dv 1.5, density 2 (120 x 60, dt 0.004)",
+             ("-var", "density", "2", "-var", "Lx", "120", "-var", "Ly", "60", "-var", "time",
+              "120", "-var", "dt", "0.004", "-var", "dump_count", "12"), 120.0, 60.0)]
+    rows, pictures = [], []
+    for key, label, extra, Lx, Ly in runs:
+        work = pathlib.Path(tmp) / f"khj-{key}"
+        run_example("kelvin-helmholtz", work, "-var", "law", key.split("-")[0], *extra,
+                    script="in.kelvin-helmholtz-jets")
+        frames = read_dump(work / "kelvin-helmholtz-jets.dump")
+        layer, bulk = shear_layer_fluctuation(frames, Lx, Ly, 0.5 * Ly)
+        rows.append((key, label, layer, bulk))
+        pictures.append(work / "kelvin-helmholtz-jets.png")
+    stack_images(pictures, figures / "kelvin-helmholtz-jets.png")
+    out = ["### Kelvin-Helmholtz from two opposite jets in an enclosed channel", "",
+           "The paper's own set-up: `examples/kelvin-helmholtz/in.kelvin-helmholtz-jets` (the "
+           "channel of `examples/channel`: reflecting walls, an inlet zone that drives the upper "
+           "half at +1 and the lower half at -1, so each stream enters at its own end).  No "
+           "perturbation is imposed.  Coloured by vx; top to bottom: " +
+           "; ".join(label for _, label, _, _ in rows) + "; each at its last frame.", "",
+           "![kelvin-helmholtz-jets](figures/gallery/kelvin-helmholtz-jets.png)", "",
+           "`build/lmp-meso -in examples/kelvin-helmholtz/in.kelvin-helmholtz-jets -var law ip2` "
+           "(ip1, ip4; `-var density 2`; short mode: `-var short 1`)", "",
+           "| law | rms transverse velocity within 4 of the shear layer | in the bulk | ratio |",
+           "|---|---|---|---|"]
+    for _, label, layer, bulk in rows:
+        out.append(f"| {label} | {layer:.3f} | {bulk:.3f} | {layer / bulk:.1f} |")
+    by = {key: (layer, bulk) for key, _, layer, bulk in rows}
+    ip2_quiet = max(by["ip2"][0], by["ip2-dense"][0]) < 0.5 * min(by["ip1"][0], by["ip4"][0])
+    out += ["", ("With jets and walls the answer is the same as in the periodic layer: the "
+                 "IP2 shear layer stays flat and nearly still (rms transverse velocity "
+                 f"{by['ip2'][0]:.3f}, and {by['ip2-dense'][0]:.3f} at twice the density) while "
+                 f"with collisions it waves ({by['ip1'][0]:.3f} for IP1, {by['ip4'][0]:.3f} for "
+                 "IP4).  The IP2 streams pull apart and leave a thin gap between them.  So neither "
+                 "jets, nor an enclosure, nor a higher density make pure thresholded viscosity "
+                 "roll up here." if ip2_quiet else
+                 "With jets and walls the IP2 layer waves about as much as the layers with "
+                 "collisions: the set-up, not the law, decided the periodic result."), ""]
+    return out
+
+
+def jet_into_medium(tmp, figures):
+    """examples/jet-into-medium with its jet and without (the control): the picture, the
+    vorticity and streamlines, and how the turning region and the jet front grow."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    Lx, Ly, inlet, U, cell = 160.0, 80.0, 12.0, 3.0, 4.0
+    fields = {}
+    for key, extra in (("jet", ()), ("control", ("-var", "U", "0", "-var", "image", "no"))):
+        work = pathlib.Path(tmp) / f"jim-{key}"
+        _, dt = run_example("jet-into-medium", work, *extra)
+        frames = read_dump(work / "jet-into-medium.dump")
+        fields[key] = {}
+        for step, f in sorted(frames.items()):
+            u, v, _ = velocity_field(f["x"], f["y"] + 0.5, f["vx"], f["vy"], Lx, Ly, cell)
+            x = (np.arange(u.shape[1]) + 0.5) * Lx / u.shape[1]
+            inside = (x > inlet) & (x < Lx - inlet)
+            ny = u.shape[0]
+            fields[key][step * dt] = (vorticity(u, v, Lx, Ly)[1:-1][:, inside],
+                                      u[ny // 2 - 1:ny // 2 + 1].mean(axis=0))
+        if key == "jet":
+            last = frames[max(frames)]
+            shutil.copy(work / "jet-into-medium.png", figures / "jet-into-medium.png")
+            shutil.copy(work / "jet-into-medium.png",
+                        ROOT / "examples" / "jet-into-medium" / "jet-into-medium.png")
+    noise = np.sqrt(np.mean([(w ** 2).mean() for w, _ in fields["control"].values()]))
+    times = np.array(sorted(fields["jet"]))
+    area = np.array([rotational_area(fields["jet"][t][0], noise, cell * cell) for t in times])
+    control_area = np.array([rotational_area(fields["control"][t][0], noise, cell * cell)
+                             for t in times])
+    front = np.array([jet_front(fields["jet"][t][1], Lx, inlet, U / 3) for t in times])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.4), gridspec_kw={"width_ratios": [1, 1.4]})
+    axes[0].plot(times, area, "o-", label="with the jet")
+    axes[0].plot(times, control_area, "s-", label="control (no jet)")
+    axes[0].set_xlabel("time")
+    axes[0].set_ylabel("area with |vorticity| > 3 x control rms")
+    axes[0].legend(fontsize=8)
+    flow_panel(axes[1], last, Lx, Ly, cell, f"t = {times[-1]:.0f}: vorticity (colour) and "
+               "streamlines of the 4 x 4 cell velocity")
+    fig.tight_layout()
+    fig.savefig(figures / "jet-into-medium-flow.png", dpi=100)
+    growing = area[-1] > 3 * area[1] and np.all(np.diff(area[1:]) > -0.25 * area[1:-1])
+    return ["## jet-into-medium", "",
+            "Paper: section 5.1.4, Figure 7 bottom (\"turbulences and their propagation in an "
+            "interacting jet-medium object\", IP4).  A jet 12 wide at U = 3 enters a resting, "
+            "warm (temperature 0.1) IP4 medium (K 5, De 1.2 > Dv 0.8, Z 0.05) in a 160 x 80 "
+            "channel; coloured by vx.", "",
+            "![jet-into-medium](figures/gallery/jet-into-medium.png)", "",
+            "![turning area against time; vorticity and streamlines](figures/gallery/jet-into-medium-flow.png)",
+            "", "`build/lmp-meso -in examples/jet-into-medium/in.jet-into-medium` (the control: "
+            "`-var U 0`; short mode: `-var short 1`)", "",
+            "| time | " + " | ".join(f"{t:.0f}" for t in times) + " |",
+            "|---" * (len(times) + 1) + "|",
+            "| area turning (|omega| > 3 x control rms) | " +
+            " | ".join(f"{a:.0f}" for a in area) + " |",
+            "| the same in the control | " + " | ".join(f"{a:.0f}" for a in control_area) + " |",
+            "| jet front (centreline vx > U/3), beyond the inlet | " +
+            " | ".join(f"{x:.0f}" for x in front) + " |", "",
+            ("The region where the medium turns grows steadily as the jet goes in "
+             if growing else "The turning region does not grow steadily ") +
+            f"({area[1]:.0f} at t = {times[1]:.0f}, {area[-1]:.0f} at t = {times[-1]:.0f}, "
+            f"against at most {control_area.max():.0f} in the control): eddies form beside the "
+            f"jet, and the return flow makes a counter-rotating pair at its sides.  The jet "
+            f"itself penetrates slowly: its front (where the centreline speed falls below U/3) "
+            f"is {front[-1]:.0f} beyond the inlet at t = {times[-1]:.0f}, an average "
+            f"{front[-1] / times[-1]:.2f} per unit time, a tenth of U.  It pushes the medium "
+            f"ahead of it, which must flow aside.  A cold medium (temperature 0.01) is a "
+            f"compressed crystal at this density and stops the jet within about 15 units.", ""]
+
+
+def viscometer(tmp, figures):
+    """examples/viscometer at the laws the flow scenes use."""
+    laws = [("5", "1.2", "0.05", "0.8", "von-karman, jet-into-medium"),
+            ("5", "1.2", "0.3", "0.8", "kelvin-helmholtz IP4"),
+            ("5", "1.2", "3.0", "0.8", "ten times that Z"),
+            ("5", "1.2", "0.3", "0.85", "a longer Dv"),
+            ("5", "1.2", "0.3", "1.2", "IP3: Dv = De, beyond the spacing"),
+            ("0", "0", "0.3", "1.5", "kelvin-helmholtz IP2")]
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = []
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    for K, De, Z, Dv, used in laws:
+        work = pathlib.Path(tmp) / f"visc-{Z}-{Dv}-{K}"
+        run_example("viscometer", work, "-var", "K", K, "-var", "De", De, "-var", "Z", Z,
+                    "-var", "Dv", Dv)
+        eta, rate, stress = effective_viscosity(work / "viscometer.stress",
+                                                work / "viscometer.profile", 40, 24)
+        y, count, vx = read_chunk_profile(work / "viscometer.profile")
+        filled = count > 0
+        ax.plot(vx[filled], y[filled], ".-", label=f"K {K} De {De} Z {Z} Dv {Dv}")
+        rows.append((K, De, Z, Dv, used, eta, rate))
+    ax.set_xlabel("vx (time average, second half)")
+    ax.set_ylabel("y (walls at 0-1.5 and 22.5-24)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figures / "viscometer.png", dpi=110)
+    out = ["## viscometer", "",
+           "Not a figure of the paper: a tool.  Plane Couette flow of a warm liquid (temperature "
+           "0.1, a thermostat on vy takes the viscous heat away) between two walls of frozen "
+           "particles sliding at -0.5 and +0.5, 24 apart (`examples/viscometer`); the effective "
+           "viscosity is the wall shear stress over the bulk shear rate "
+           "(`effective_viscosity`), one seed each here.  The velocity profiles:", "",
+           "![viscometer](figures/gallery/viscometer.png)", "",
+           "`build/lmp-meso -in examples/viscometer/in.viscometer -var Z 0.3 -var Dv 0.8` "
+           "(about 2 s)", "",
+           "| K | De | Z | Dv | used by | effective viscosity | bulk shear rate (2U/H = 0.042) |",
+           "|---|---|---|---|---|---|---|"]
+    for K, De, Z, Dv, used, eta, rate in rows:
+        shown = f"{eta:.2f}" if rate > 0.1 * 2 * 0.5 / 24 else "none: the bulk does not shear"
+        out.append(f"| {K} | {De} | {Z} | {Dv} | {used} | {shown} | {rate:.4f} |")
+    eta = {(r[2], r[3], r[0]): r[5] for r in rows}
+    rate = {(r[2], r[3], r[0]): r[6] for r in rows}
+    ip4 = eta[("0.3", "0.8", "5")]
+    out += ["", f"The viscosity grows with Z ({eta[('0.05', '0.8', '5')]:.2f}, {ip4:.2f}, "
+                f"{eta[('3.0', '0.8', '5')]:.2f} at Z = 0.05, 0.3, 3), but slowly: at De = 1.2 > "
+                "Dv = 0.8 most pairs are in contact without being linked, so most of the "
+                "momentum goes through collisions.  It grows faster with Dv "
+                f"({ip4:.2f} to {eta[('0.3', '0.85', '5')]:.2f} for Dv 0.8 to 0.85).  Once Dv "
+                f"reaches the particle spacing (IP3, Dv = 1.2) the bulk barely shears (rate "
+                f"{rate[('0.3', '1.2', '5')]:.4f}): neighbours are linked into a solid that slips "
+                "at the walls, and a viscosity means nothing there.  Reynolds numbers of the "
+                "Kelvin-Helmholtz layers, U lambda / eta with U = 1 and the perturbation's "
+                f"wavelength lambda = 80: {80 / ip4:.0f} for IP4 and "
+                f"{80 / eta[('0.3', '1.5', '0')]:.0f} for IP2.  So the IP2 layer is the less "
+                "viscous of the two and still does not roll up: viscosity is not what stops it.", ""]
+    return out
 
 
 def von_karman(tmp, figures):
@@ -249,7 +463,7 @@ def von_karman(tmp, figures):
         work = pathlib.Path(tmp) / f"vk-{d}"
         run_example("von-karman", work, "-var", "d", str(d))
         probe = np.loadtxt(work / "von-karman.probe")
-        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=100.0)
+        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 3], after=100.0)
         if d:
             shutil.copy(work / "von-karman.png", figures / "von-karman.png")
             shutil.copy(work / "von-karman.png", ROOT / "examples" / "von-karman" / "von-karman.png")
@@ -430,7 +644,10 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         out += gas_jets(tmp, figures)
         out += kelvin_helmholtz(tmp, figures)
+        out += kelvin_helmholtz_jets(tmp, figures)
         out += von_karman(tmp, figures)
+        out += jet_into_medium(tmp, figures)
+        out += viscometer(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

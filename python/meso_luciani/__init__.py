@@ -12,7 +12,7 @@ LAMMPS 29Sep2021 rebuilds its style tables on ``clear``; call ``load(lmp)`` agai
 import ctypes
 import os
 
-__all__ = ["load", "plugin_path", "run_scene", "styles", "SCENES"]
+__all__ = ["bond_solid", "load", "plugin_path", "run_scene", "solid_commands", "styles", "SCENES"]
 
 _library = None
 
@@ -80,3 +80,26 @@ def run_scene(lmp, scene, **variables):
         lmp.command(f"variable {name} index {value}")
     lmp.file(os.path.normpath(path))
     return lmp
+
+
+def solid_commands(group, bond_type, rmax, rmin=0.0, special=(1.0, 1.0, 1.0)):
+    """The input lines that turn the atoms of `group` into a solid: a bond of `bond_type` between
+    every pair of them between rmin and rmax apart (create_bonds many, which needs the 1-2
+    special weight 0 while it runs), then the special_bonds lj weights `special` (the default
+    1 1 1 keeps the pair style's contact repulsion between bonded atoms and lets the atoms of a
+    broken bond collide).  The box needs room for the bonds (create_box ...
+    extra/bond/per/atom N extra/special/per/atom M), bond_style and bond_coeff must be set, and
+    the pair cutoff plus skin must reach rmax."""
+    if not rmax > rmin >= 0.0:
+        raise ValueError(f"bond_solid needs 0 <= rmin < rmax, got rmin={rmin} rmax={rmax}")
+    return ["special_bonds lj 0 1 1",
+            f"create_bonds many {group} {group} {bond_type} {rmin!r} {rmax!r}",
+            "special_bonds lj {} {} {}".format(*special)]
+
+
+def bond_solid(lmp, group, bond_type, rmax, rmin=0.0, special=(1.0, 1.0, 1.0)):
+    """Bond every neighbour pair of `group` in the lammps instance `lmp` (solid_commands), and
+    return how many bonds the system has then."""
+    for line in solid_commands(group, bond_type, rmax, rmin, special):
+        lmp.command(line)
+    return int(lmp.extract_global("nbonds"))

@@ -117,21 +117,31 @@ def lane_observables(frame, initial_half_width=None, floor=0.0, grain=1.0):
     return out
 
 
-def read_local_dump(path):
-    """The last frame of a 'dump local' text file, as a 2d array (one row per entry)."""
-    lines, frame, k = open(path).read().splitlines(), None, 0
+def read_local_frames(path):
+    """Every frame of a 'dump local' text file: {timestep: 2d array, one row per entry}."""
+    lines, frames, k = open(path).read().splitlines(), {}, 0
+    step = None
     while k < len(lines):
-        if lines[k].startswith("ITEM: NUMBER OF ENTRIES"):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step = int(lines[k + 1])
+            k += 2
+        elif lines[k].startswith("ITEM: NUMBER OF ENTRIES"):
             n = int(lines[k + 1])
             start = k + 2
             while not lines[start].startswith("ITEM: ENTRIES"):
                 start += 1
             rows = [[float(w) for w in line.split()] for line in lines[start + 1:start + 1 + n]]
-            frame = np.array(rows).reshape(n, -1) if n else np.zeros((0, 0))
+            frames[step] = np.array(rows).reshape(n, -1) if n else np.zeros((0, 0))
             k = start + 1 + n
         else:
             k += 1
-    return frame
+    return frames
+
+
+def read_local_dump(path):
+    """The last frame of a 'dump local' text file, as a 2d array (one row per entry)."""
+    frames = read_local_frames(path)
+    return frames[max(frames)] if frames else None
 
 
 def contact_force_statistics(force, tail_from=1.0, tail_to=3.0):
@@ -368,6 +378,41 @@ def count_eddies(omega, threshold=0.5, min_separation=3):
     return int(is_max.sum())
 
 
+def jet_front(centreline, Lx, start, speed):
+    """How far a jet reaches: the distance from `start` (where the jet enters) to the first
+    cell downstream whose centreline speed (a row of a velocity_field, cells across Lx) has
+    fallen below `speed`.  A jet that keeps `speed` through the whole row reaches Lx - start."""
+    centreline = np.asarray(centreline, dtype=float)
+    x = (np.arange(len(centreline)) + 0.5) * Lx / len(centreline)
+    slow = np.nonzero((x > start) & (centreline < speed))[0]
+    return (x[slow[0]] if len(slow) else Lx) - start
+
+
+def rotational_area(omega, noise, cell_area, factor=3.0):
+    """The area over which the flow turns: cells whose |omega| exceeds `factor` times the
+    `noise` level of the vorticity (its rms in a control run), times the area of one cell."""
+    return float((np.abs(np.asarray(omega)) > factor * noise).sum() * cell_area)
+
+
+def shear_layer_fluctuation(frames, Lx, Ly, layer_y, half_width=4.0, cell=2.0, y_offset=0.5):
+    """How much a shear layer waves: the rms coarse-grained transverse velocity (velocity_field
+    cells about `cell` wide) within `half_width` of the layer at y = layer_y, and in the bulk
+    away from it and from the wall rows, over the second half of `frames` (read_dump).  Returns
+    (layer rms, bulk rms).  `y_offset` shifts y into [0, Ly) for a box that starts at -0.5."""
+    steps = sorted(frames)
+    v = []
+    for step in steps[len(steps) // 2:]:
+        f = frames[step]
+        v.append(velocity_field(f["x"], f["y"] + y_offset, f["vx"], f["vy"], Lx, Ly, cell)[1])
+    v = np.array(v)
+    ny = v.shape[1]
+    y = (np.arange(ny) + 0.5) * Ly / ny
+    layer = np.abs(y - layer_y) < half_width
+    bulk = ~layer
+    bulk[:2] = bulk[-2:] = False
+    return float(np.sqrt((v[:, layer] ** 2).mean())), float(np.sqrt((v[:, bulk] ** 2).mean()))
+
+
 def marker_mixing(types, y, Ly, marker=2, bins=40):
     """How far two streams have interpenetrated, from a passive marker (the type of the
     particles that started in the band Ly/4 < y < 3Ly/4): the integral over y of 4 c (1 - c),
@@ -403,6 +448,16 @@ def interface_height(types, x, y, Lx, Ly, columns=32, marker=2, lower=True):
     return heights
 
 
+def read_chunk_profile(path):
+    """The last block of a `fix ave/chunk` file of 1d bins with one value: (coordinate, count,
+    value) arrays, one entry per bin."""
+    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
+    # each block: a header line (timestep, chunks, count), then one line per chunk
+    start = max(k for k, words in enumerate(lines) if len(words) == 3)
+    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
+    return rows[:, 1], rows[:, 2], rows[:, 3]
+
+
 def effective_viscosity(stress_path, profile_path, Lx, H, after=0.5):
     """The viscosity the model's matter shows in examples/viscometer (plane Couette flow):
     eta = -<F_x on the top wall> / Lx / (dvx/dy), the force averaged over the part of the run
@@ -411,11 +466,7 @@ def effective_viscosity(stress_path, profile_path, Lx, H, after=0.5):
     series = np.loadtxt(stress_path)
     times, drag = series[:, 1], series[:, 2]
     stress = -float(drag[times >= after * times[-1]].mean()) / Lx
-    lines = [l.split() for l in open(profile_path) if l.strip() and not l.startswith("#")]
-    # the last block: a header line (timestep, chunks, count), then one line per chunk
-    start = max(k for k, words in enumerate(lines) if len(words) == 3)
-    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
-    y, count, vx = rows[:, 1], rows[:, 2], rows[:, 3]
+    y, count, vx = read_chunk_profile(profile_path)
     middle = (count > 0) & (y > 0.25 * H) & (y < 0.75 * H)
     rate = float(np.polyfit(y[middle], vx[middle], 1)[0])
     return stress / rate, rate, stress
@@ -461,3 +512,26 @@ def shedding_spectrum(times, signal, after=0.0, segments=6):
     near[max(0, peak - 1):peak + 2] = False
     baseline = np.median(power[near]) if near.any() else np.median(power)
     return float(freqs[peak]), float(power[peak] / baseline), freqs, power
+
+
+def fragments(ids, bonds):
+    """The pieces a bonded solid is in: the connected components of the graph whose nodes are
+    the atom IDs `ids` and whose edges are the ID pairs `bonds` (read_local_dump of a
+    batom1 batom2 dump).  Returns {atom ID: fragment label} and the fragment sizes, largest
+    first."""
+    ids = [int(i) for i in ids]
+    parent = {i: i for i in ids}
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for a, b in np.asarray(bonds, dtype=int).reshape(-1, 2):
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            parent[max(ra, rb)] = min(ra, rb)
+    label = {i: root(i) for i in ids}
+    _, sizes = np.unique(list(label.values()), return_counts=True)
+    return label, np.sort(sizes)[::-1]

@@ -188,15 +188,22 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
   return true;
 }
 
+// The shortest decimal text that reads back as exactly `value` (0.05, not 0.050000000000000003).
+inline std::string exact_text(double value)
+{
+  char buf[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
 // The arguments that make parse_law() rebuild `law` exactly (for write_data).
 inline std::string format_law(const PairLaw &law)
 {
-  char buf[128];
   std::string out;
-  auto add = [&](double v) {
-    std::snprintf(buf, sizeof(buf), " %.17g", v);
-    out += buf;
-  };
+  auto add = [&](double v) { out += " " + exact_text(v); };
   if (law.four_parameter) {
     add(law.K);
     add(law.De);
@@ -251,6 +258,92 @@ inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
         {q[0] == 0.0 ? PieceKind::Elastic : PieceKind::Viscous, q[1], q[2], q[3], q[4]});
   }
   return true;
+}
+
+/* ---------------------------------------------------------------------------
+   Permanent links (bond_style meso/visco-elastic, the paper's section 4.1):
+   F = K (D - D0) + Z Ddot at every length, with the same sign convention as the
+   pair law (the force on i is -F n).  A breakable link breaks for good once D
+   exceeds Dbreak.  A plastic link's rest length creeps toward D at `rate` (per
+   unit time) while |D - D0| exceeds Dyield: dD0/dt = rate (D - D0), integrated
+   exactly over one step at fixed D.
+--------------------------------------------------------------------------- */
+
+struct BondCoeff {
+  double K = 0.0, D0 = 0.0, Z = 0.0;
+  double Dbreak = INFINITY; // no break
+  double Dyield = INFINITY; // no plasticity
+  double rate = 0.0;
+  bool breakable() const { return std::isfinite(Dbreak); }
+  bool plastic() const { return std::isfinite(Dyield) && rate > 0.0; }
+};
+
+inline double bond_force(double K, double rest, double Z, double D, double Ddot)
+{
+  return K * (D - rest) + Z * Ddot;
+}
+
+inline double bond_energy(double K, double rest, double D)
+{
+  const double stretch = D - rest;
+  return 0.5 * K * stretch * stretch;
+}
+
+inline double crept_rest_length(double rest, double D, double Dyield, double rate, double dt)
+{
+  if (!(std::fabs(D - rest) > Dyield)) return rest;
+  return D - (D - rest) * std::exp(-rate * dt);
+}
+
+// bond_coeff N K D0 Z [break Dbreak] [plastic Dyield rate]  (args without N)
+inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
+                             const ErrorSink &error)
+{
+  auto fail = [&](const std::string &msg) {
+    error(msg);
+    return false;
+  };
+  auto number = [&](size_t i, const char *name, double &value) {
+    if (i >= args.size()) return fail(std::string("missing value for ") + name);
+    if (!parse_number(args[i], value))
+      return fail(std::string("expected a number for ") + name + ", got '" + args[i] + "'");
+    return true;
+  };
+  c = BondCoeff();
+  if (args.size() < 3)
+    return fail("expected 'K D0 Z [break Dbreak] [plastic Dyield rate]', got " +
+                std::to_string(args.size()) + " values");
+  if (!number(0, "K", c.K) || !number(1, "D0", c.D0) || !number(2, "Z", c.Z)) return false;
+  if (c.K < 0.0) return fail("K must be >= 0, got " + args[0]);
+  if (c.D0 < 0.0) return fail("rest length D0 must be >= 0, got " + args[1]);
+  if (c.Z < 0.0) return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
+  size_t i = 3;
+  while (i < args.size()) {
+    if (args[i] == "break") {
+      if (!number(i + 1, "break Dbreak", c.Dbreak)) return false;
+      if (!(c.Dbreak > c.D0))
+        return fail("break needs Dbreak > D0, got Dbreak=" + args[i + 1] + " D0=" + args[1]);
+      i += 2;
+    } else if (args[i] == "plastic") {
+      if (!number(i + 1, "plastic Dyield", c.Dyield) || !number(i + 2, "plastic rate", c.rate))
+        return false;
+      if (c.Dyield < 0.0) return fail("plastic Dyield must be >= 0, got " + args[i + 1]);
+      if (!(c.rate > 0.0)) return fail("plastic rate must be > 0, got " + args[i + 2]);
+      i += 3;
+    } else {
+      return fail("unknown keyword '" + args[i] + "', expected 'break' or 'plastic'");
+    }
+  }
+  return true;
+}
+
+// The arguments that make parse_bond_coeff() rebuild `c` exactly (for write_data).
+inline std::string format_bond_coeff(const BondCoeff &c)
+{
+  std::string out = exact_text(c.K) + " " + exact_text(c.D0) + " " + exact_text(c.Z);
+  if (c.breakable()) out += " break " + exact_text(c.Dbreak);
+  if (c.plastic()) out += " plastic " + exact_text(c.Dyield) + " " + exact_text(c.rate);
+  return out;
 }
 
 /* ---------------------------------------------------------------------------

@@ -9,7 +9,9 @@
 #include "modify.h"
 #include "version.h"
 
+#include "bond_meso_visco_elastic.h"
 #include "compute_meso_contacts.h"
+#include "fix_meso_bond_state.h"
 #include "fix_meso_ground.h"
 #include "fix_meso_nve.h"
 #include "pair_meso_visco_elastic.h"
@@ -20,9 +22,9 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-// The factories LAMMPS's style maps hold: pair styles take only LAMMPS*, fixes and computes
-// also their arguments.
-template <class Style> Pair *create_pair(LAMMPS *lmp)
+// The factories LAMMPS's style maps hold: pair and bond styles take only LAMMPS*, fixes and
+// computes also their arguments.
+template <class Style, class Base> Base *create_plain(LAMMPS *lmp)
 {
   return new Style(lmp);
 }
@@ -74,12 +76,16 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
     plugin.info = info;
     (*regfunc)(&plugin, regfunc_arg);
   };
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_pair<PairMesoViscoElastic>;
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_plain<PairMesoViscoElastic, Pair>;
   add("pair", "meso/visco-elastic", "Luciani thresholded visco-elastic pair style");
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_plain<BondMesoViscoElastic, Bond>;
+  add("bond", "meso/visco-elastic", "Luciani visco-(plasto-)elastic breakable permanent links");
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoGround, Fix>;
   add("fix", "meso/ground", "Luciani ground of virtual particles (friction from coarseness)");
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoNVE, Fix>;
   add("fix", "meso/nve", "velocity Verlet with a predicted full-step velocity for dashpots");
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoBondState, Fix>;
+  add("fix", "MESO_BOND_STATE", "internal: per-bond state of bond_style meso/visco-elastic");
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<ComputeMesoContacts, Compute>;
   add("compute", "meso/contacts", "per-atom elastic contacts and viscous links of the Luciani law");
 }

@@ -367,3 +367,87 @@ TEST(Timestep, StiffestSumsOverlappingPieces)
   EXPECT_DOUBLE_EQ(Z, 3.0);
   EXPECT_DOUBLE_EQ(reduced_mass(1.0, 1000.0), 1000.0 / 1001.0);
 }
+
+// ---------------------------------------------------------------------------
+// Permanent links (bond_style meso/visco-elastic)
+
+namespace {
+
+BondCoeff parse_bond_or_throw(const std::vector<std::string> &args)
+{
+  BondCoeff c;
+  parse_bond_coeff(args, c, [](const std::string &msg) { throw std::runtime_error(msg); });
+  return c;
+}
+
+std::string bond_parse_error(const std::vector<std::string> &args)
+{
+  BondCoeff c;
+  std::string seen;
+  EXPECT_FALSE(parse_bond_coeff(args, c, [&](const std::string &msg) { seen = msg; }));
+  return seen;
+}
+
+} // namespace
+
+TEST(BondLaw, ForceIsSpringPlusDashpotAndEnergyItsIntegral)
+{
+  const double K = 7.0, D0 = 1.3, Z = 0.4;
+  EXPECT_DOUBLE_EQ(bond_force(K, D0, Z, 1.5, 0.0), 7.0 * 0.2);
+  EXPECT_DOUBLE_EQ(bond_force(K, D0, Z, 1.1, -2.0), 7.0 * -0.2 + 0.4 * -2.0);
+  // dU/dD is the elastic force, by central differences at several lengths
+  for (double D : {0.2, 1.0, 1.3, 1.7, 3.0}) {
+    const double h = 1e-6;
+    const double slope = (bond_energy(K, D0, D + h) - bond_energy(K, D0, D - h)) / (2 * h);
+    EXPECT_NEAR(slope, bond_force(K, D0, 0.0, D, 0.0), 1e-7);
+  }
+  EXPECT_DOUBLE_EQ(bond_energy(K, D0, D0), 0.0);
+}
+
+TEST(BondLaw, CreepFollowsTheExponentialAndStopsAtYield)
+{
+  // at fixed D, n steps of dt creep like one step of n dt while beyond yield
+  const double D = 2.0, rate = 0.3, dt = 0.01;
+  double rest = 1.0;
+  for (int n = 0; n < 100; ++n) rest = crept_rest_length(rest, D, 0.1, rate, dt);
+  EXPECT_NEAR(rest, D - 1.0 * std::exp(-rate * 100 * dt), 1e-12);
+  // within yield nothing moves, in tension or compression
+  EXPECT_EQ(crept_rest_length(1.0, 1.05, 0.1, rate, dt), 1.0);
+  EXPECT_EQ(crept_rest_length(1.0, 0.95, 0.1, rate, dt), 1.0);
+  // in compression it creeps down
+  EXPECT_LT(crept_rest_length(1.0, 0.5, 0.1, rate, dt), 1.0);
+}
+
+TEST(BondLaw, ParsesKeywordsAndFormatsThemBack)
+{
+  BondCoeff c = parse_bond_or_throw({"300", "1.0", "2.0"});
+  EXPECT_FALSE(c.breakable());
+  EXPECT_FALSE(c.plastic());
+  c = parse_bond_or_throw({"300", "1.0", "2.0", "plastic", "0.05", "0.5", "break", "1.25"});
+  EXPECT_TRUE(c.breakable());
+  EXPECT_TRUE(c.plastic());
+  EXPECT_EQ(c.Dbreak, 1.25);
+  EXPECT_EQ(c.Dyield, 0.05);
+  EXPECT_EQ(format_bond_coeff(c), "300 1 2 break 1.25 plastic 0.05 0.5");
+  std::istringstream words(format_bond_coeff(c));
+  std::vector<std::string> args;
+  for (std::string w; words >> w;) args.push_back(w);
+  const BondCoeff again = parse_bond_or_throw(args);
+  EXPECT_EQ(again.K, c.K);
+  EXPECT_EQ(again.rate, c.rate);
+  EXPECT_EQ(again.Dbreak, c.Dbreak);
+  EXPECT_EQ(exact_text(0.1 + 0.2), "0.30000000000000004"); // 17 digits only when needed
+}
+
+TEST(BondLaw, BadCoefficientsNameTheArgument)
+{
+  EXPECT_NE(bond_parse_error({"1", "2"}).find("got 2 values"), std::string::npos);
+  EXPECT_NE(bond_parse_error({"x", "1", "0"}).find("expected a number for K, got 'x'"),
+            std::string::npos);
+  EXPECT_NE(bond_parse_error({"1", "1", "0", "break", "0.5"}).find("Dbreak > D0"),
+            std::string::npos);
+  EXPECT_NE(bond_parse_error({"1", "1", "0", "plastic", "-1", "1"}).find("Dyield must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(bond_parse_error({"1", "1", "0", "bend"}).find("unknown keyword 'bend'"),
+            std::string::npos);
+}

@@ -46,20 +46,22 @@ TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
 
   Recorded rec;
   init(&rec, handle, (void *) &record);
-  ASSERT_EQ(rec.entries.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"pair", "meso/visco-elastic"}, {"bond", "meso/visco-elastic"}, {"fix", "meso/ground"},
+      {"fix", "meso/nve"},            {"fix", "MESO_BOND_STATE"},     {"compute", "meso/contacts"}};
+  ASSERT_EQ(rec.entries.size(), expected.size());
   EXPECT_EQ(rec.arg_seen, &rec) << "the LAMMPS pointer must reach the registration function";
-  const lammpsplugin_t &fix = rec.entries[1];
-  EXPECT_STREQ(fix.style, "fix");
-  EXPECT_STREQ(fix.name, "meso/ground");
-  EXPECT_STREQ(fix.version, "29 Sep 2021");
-  EXPECT_EQ(fix.handle, handle);
-  EXPECT_NE(fix.creator.v2, nullptr);
-  EXPECT_STREQ(rec.entries[2].style, "fix");
-  EXPECT_STREQ(rec.entries[2].name, "meso/nve");
-  EXPECT_NE(rec.entries[2].creator.v2, nullptr);
-  EXPECT_STREQ(rec.entries[3].style, "compute");
-  EXPECT_STREQ(rec.entries[3].name, "meso/contacts");
-  EXPECT_NE(rec.entries[3].creator.v2, nullptr);
+  for (size_t k = 0; k < expected.size(); ++k) {
+    const lammpsplugin_t &entry = rec.entries[k];
+    EXPECT_EQ(entry.style, expected[k].first);
+    EXPECT_EQ(entry.name, expected[k].second);
+    EXPECT_STREQ(entry.version, "29 Sep 2021");
+    EXPECT_EQ(entry.handle, handle);
+    // pair and bond styles are made from LAMMPS* alone (v1), fixes and computes with args (v2)
+    const bool plain = expected[k].first == "pair" || expected[k].first == "bond";
+    EXPECT_NE(plain ? (void *) entry.creator.v1 : (void *) entry.creator.v2, nullptr);
+    EXPECT_NE(std::string(entry.info).size(), 0u);
+  }
   const lammpsplugin_t &pair = rec.entries[0];
   EXPECT_STREQ(pair.style, "pair");
   EXPECT_STREQ(pair.name, "meso/visco-elastic");
@@ -78,7 +80,8 @@ TEST(PluginInit, CreatorBuildsAWorkingPairStyle)
   ASSERT_NE(init, nullptr);
   Recorded rec;
   init(&rec, handle, (void *) &record);
-  ASSERT_EQ(rec.entries.size(), 4u);
+  ASSERT_GE(rec.entries.size(), 1u);
+  ASSERT_STREQ(rec.entries[0].style, "pair");
 
   const char *args[] = {"test", "-log", "none", "-screen", "none", "-nocite"};
   auto lmp = new LAMMPS_NS::LAMMPS(6, (char **) args, MPI_COMM_WORLD);

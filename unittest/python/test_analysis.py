@@ -139,3 +139,37 @@ def test_flow_fields_of_known_flows():
     field = np.zeros((20, 40))
     field[5, 10], field[15, 30] = 1.0, -0.8
     assert count_eddies(field, 0.5, 3) == 2
+
+
+def test_channel_measures_of_known_flows(tmp_path):
+    from meso_luciani.analysis import (jet_front, read_chunk_profile, rotational_area,
+                                       shear_layer_fluctuation)
+    # a jet whose centreline speed falls linearly from 3 at x = 0 to 0 at x = 60 (of 100):
+    # it keeps a third of its speed up to x = 40, 30 beyond an inlet at 10
+    x = (np.arange(25) + 0.5) * 4.0
+    centreline = np.clip(3.0 * (1 - x / 60.0), 0, None)
+    assert jet_front(centreline, 100.0, 10.0, 1.0) == pytest.approx(30.0, abs=4.0)
+    assert jet_front(np.full(25, 3.0), 100.0, 10.0, 1.0) == pytest.approx(90.0)
+    # rotational area: 3 cells of 16 beyond 3 x noise
+    omega = np.zeros((10, 10))
+    omega[2, 3], omega[5, 5], omega[7, 1] = 0.5, -0.4, 0.31
+    omega[0, 0] = 0.29
+    assert rotational_area(omega, 0.1, 16.0) == pytest.approx(48.0)
+    # a shear layer at y = 20 whose particles wave with vy = 0.2 sin(kx) within 2 of it and
+    # stand still elsewhere: the coarse rms there is 0.2/sqrt(2) diluted over the 8-wide band
+    gx, gy = np.meshgrid(np.arange(0, 80, 0.25) + 0.125, np.arange(0, 40, 0.25) + 0.125)
+    xs, ys = gx.ravel(), gy.ravel()
+    vy = np.where(np.abs(ys - 20) < 2, 0.2 * np.sin(2 * np.pi * xs / 40), 0.0)
+    frames = {s: {"x": xs, "y": ys - 0.5, "vx": 0 * xs, "vy": vy} for s in range(4)}
+    layer, bulk = shear_layer_fluctuation(frames, 80.0, 40.0, 20.0)
+    assert layer == pytest.approx(0.2 / np.sqrt(2) * np.sqrt(0.5), rel=0.05)
+    assert bulk == pytest.approx(0.0, abs=1e-12)
+    # a fix ave/chunk file with two blocks: the last one is read
+    path = tmp_path / "profile"
+    path.write_text("# Chunk-averaged data\n# Timestep Number-of-chunks Total-count\n"
+                    "# Chunk Coord1 Ncount vx\n100 2 10\n1 0.5 5 9.0\n2 1.5 5 9.0\n"
+                    "200 2 10\n1 0.5 4 -1.0\n2 1.5 6 1.0\n")
+    y, count, vx = read_chunk_profile(path)
+    np.testing.assert_allclose(y, [0.5, 1.5])
+    np.testing.assert_allclose(count, [4, 6])
+    np.testing.assert_allclose(vx, [-1.0, 1.0])

@@ -16,14 +16,14 @@ from conftest import ROOT, run_lmp_meso
 from meso_luciani.analysis import lane_observables, read_dump
 
 
-def run_example(name, workdir, **variables):
-    """examples/<name>/in.<name> in short mode, without pictures, with -var NAME VALUE for
-    each keyword; must finish without an ERROR.  Returns the log."""
+def run_example(name, workdir, script=None, **variables):
+    """examples/<name>/in.<name> (or the named script there) in short mode, without pictures,
+    with -var NAME VALUE for each keyword; must finish without an ERROR.  Returns the log."""
     args = ["-var", "short", "1", "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no"]
     for key, value in variables.items():
         args += ["-var", key, str(value)]
-    script = (ROOT / "examples" / name / f"in.{name}").read_text()
-    result = run_lmp_meso(script, workdir, args=args)
+    text = (ROOT / "examples" / name / (script or f"in.{name}")).read_text()
+    result = run_lmp_meso(text, workdir, args=args)
     log = (pathlib.Path(workdir) / "log.lammps").read_text()
     assert result.returncode == 0, log[-3000:]
     assert "ERROR" not in log
@@ -173,16 +173,24 @@ def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
 
 
 def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
+    """The warm liquid's viscosity, each law averaged over three seeds (the single runs scatter
+    by about 15%).  Dv stays below the particle spacing: beyond it the matter is linked into a
+    solid that slides as a plug (see examples/viscometer/README.md)."""
     from meso_luciani.analysis import effective_viscosity
     eta = {}
-    for Z, Dv in ((0.3, 0.8), (0.6, 0.8), (0.3, 0.9)):
-        work = tmp_path / f"z{Z}-dv{Dv}"
-        run_example("viscometer", work, Z=Z, Dv=Dv)
-        eta[(Z, Dv)], rate, stress = effective_viscosity(work / "viscometer.stress",
-                                                         work / "viscometer.profile", 24, 12)
-        assert rate > 0 and stress > 0       # the top wall drags the matter forward
-    assert eta[(0.6, 0.8)] > 1.3 * eta[(0.3, 0.8)], eta
-    assert eta[(0.3, 0.9)] > 1.3 * eta[(0.3, 0.8)], eta
+    for Z, Dv in ((0.3, 0.8), (3.0, 0.8), (0.3, 0.85)):
+        values = []
+        for seed in (7, 8, 9):
+            work = tmp_path / f"z{Z}-dv{Dv}-{seed}"
+            run_example("viscometer", work, Z=Z, Dv=Dv, seed=seed)
+            value, rate, stress = effective_viscosity(work / "viscometer.stress",
+                                                      work / "viscometer.profile", 40, 24)
+            # the top wall drags the matter forward, and the bulk shears (no plug)
+            assert stress > 0 and rate > 0.5 * 2 * 0.5 / 24, (Z, Dv, seed, rate)
+            values.append(value)
+        eta[(Z, Dv)] = np.mean(values)
+    assert eta[(3.0, 0.8)] > 1.25 * eta[(0.3, 0.8)], eta
+    assert eta[(0.3, 0.85)] > 1.1 * eta[(0.3, 0.8)], eta
 
 
 def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
@@ -200,12 +208,24 @@ def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
     assert ks < 1.63 / np.sqrt(middle.sum()), (ks, middle.sum())
     assert kT > 1.0
     # closed (no jets, no outlets): the total energy holds to 0.1% of the kinetic energy
-    # (what sets the 3e-4 left is not the time step: see doc/gallery.md)
-    energy = np.loadtxt(tmp_path / "gas-jets.energy")
+    assert closed_energy_drift(tmp_path) < 1e-3
+    # and without the reflecting walls the error is the integrator's: halving dt cuts it by
+    # about 4 (velocity Verlet, dt^2); with the walls it does not shrink (doc/gallery.md)
+    drift = {}
+    for dt in (0.002, 0.001):
+        work = tmp_path / f"periodic-{dt}"
+        run_example("gas-jets", work, closed="periodic", dt=dt)
+        drift[dt] = closed_energy_drift(work)
+    assert drift[0.002] > 2.5 * drift[0.001], drift
+
+
+def closed_energy_drift(workdir):
+    """Spread of the total energy over the closed part of a short gas-jets run, relative to
+    its kinetic energy."""
+    energy = np.loadtxt(workdir / "gas-jets.energy")
     closed = energy[energy[:, 1] > 30.0 + 1e-6]
     assert len(closed) > 10 and np.all(closed[:, 4] == closed[0, 4])
-    drift = (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
-    assert drift < 1e-3, drift
+    return (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
 
 
 def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
@@ -215,7 +235,7 @@ def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
         work = tmp_path / f"d{d}"
         run_example("von-karman", work, d=d)
         probe = np.loadtxt(work / "von-karman.probe")
-        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 2], after=50.0) + (probe,)
+        spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 3], after=50.0) + (probe,)
     f, _, freqs, power, probe = spectra[6]
     _, _, control_freqs, control_power, control_probe = spectra[0]
     assert np.allclose(freqs, control_freqs)
@@ -225,4 +245,56 @@ def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
     assert power[peak] > 3 * control_power[peak], (power[peak], control_power[peak])
     assert 0.02 < f < 0.5
     late = probe[:, 1] > 50.0
-    assert probe[late, 2].std() > 2 * control_probe[late, 2].std()
+    assert probe[late, 3].std() > 2 * control_probe[late, 3].std()
+
+
+def jet_into_medium_vorticity(workdir, **variables):
+    """Per frame of a short jet-into-medium run: the coarse vorticity inside the channel (the
+    wall rows and the inlet zone at both ends left out) and the jet's centreline speed."""
+    from meso_luciani.analysis import velocity_field, vorticity
+    run_example("jet-into-medium", workdir, **variables)
+    Lx, Ly, inlet, cell = 100.0, 50.0, 12.0, 4.0
+    fields = []
+    for step, f in sorted(read_dump(workdir / "jet-into-medium.dump").items()):
+        u, v, _ = velocity_field(f["x"], f["y"] + 0.5, f["vx"], f["vy"], Lx, Ly, cell)
+        x = (np.arange(u.shape[1]) + 0.5) * Lx / u.shape[1]
+        inside = (x > inlet) & (x < Lx - inlet)
+        fields.append(vorticity(u, v, Lx, Ly)[1:-1][:, inside])
+    return np.array(fields)
+
+
+def test_jet_into_medium_turns_a_growing_region_of_the_medium(tmp_path):
+    """Figure 7 bottom: turbulence propagates from the jet into the resting medium.  Measured
+    as the area where the flow turns (|omega| above 3 times the rms vorticity of the same
+    medium without the jet), which grows as the jet goes in."""
+    from meso_luciani.analysis import rotational_area
+    jet = jet_into_medium_vorticity(tmp_path / "jet")
+    control = jet_into_medium_vorticity(tmp_path / "control", U=0)
+    assert jet.shape == control.shape and len(jet) == 9
+    noise = np.sqrt((control ** 2).mean())
+    areas = np.array([rotational_area(w, noise, 16.0) for w in jet])
+    control_areas = np.array([rotational_area(w, noise, 16.0) for w in control])
+    # at the start jet and control are the same medium at rest
+    assert areas[0] < 3 * control_areas.mean() + 16.0
+    # then the turning region spreads: larger in the second half than in the first,
+    # and far beyond what the control's own fluctuations reach
+    assert areas[5:].mean() > 1.3 * areas[1:5].mean(), areas
+    assert areas[-1] > 5 * max(control_areas.max(), 16.0), (areas, control_areas)
+    assert np.sqrt((jet[-4:] ** 2).mean()) > 2 * noise
+
+
+def test_opposite_jets_in_a_channel_wave_with_collisions_not_with_ip2(tmp_path):
+    """The paper's own set-up for Figure 7 top (two opposite jets, here in an enclosed channel)
+    gives the same answer as the periodic layer: with IP2 the shear layer barely waves; with
+    collisions (IP4) its transverse fluctuations are several times larger."""
+    from meso_luciani.analysis import shear_layer_fluctuation
+    layer = {}
+    for law in ("ip2", "ip4"):
+        work = tmp_path / law
+        run_example("kelvin-helmholtz", work, script="in.kelvin-helmholtz-jets", law=law)
+        frames = read_dump(work / "kelvin-helmholtz-jets.dump")
+        assert len(frames) == 17 and all(len(f["x"]) == 3200 for f in frames.values())
+        layer[law] = shear_layer_fluctuation(frames, 80.0, 40.0, 20.0)
+    assert layer["ip4"][0] > 2.5 * layer["ip2"][0], layer
+    # the IP4 layer waves more than its own bulk does (sound and heat), so it is the shear
+    assert layer["ip4"][0] > 1.2 * layer["ip4"][1], layer

@@ -1,0 +1,360 @@
+/* ----------------------------------------------------------------------
+   MESO-LUCIANI: bond_style meso/visco-elastic.
+   The law lives in meso_law.h; this file applies it to LAMMPS's bond list,
+   breaks bonds for good and keeps plastic rest lengths per bond (through the
+   internal fix MESO_BOND_STATE).
+------------------------------------------------------------------------- */
+
+#include "bond_meso_visco_elastic.h"
+#include "fix_meso_bond_state.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "special.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using MesoLuciani::BondCoeff;
+
+static const char *const STYLE = "bond_style meso/visco-elastic";
+static const char *const STATE_ID = "MESO_BOND_STATE";
+
+BondMesoViscoElastic::BondMesoViscoElastic(LAMMPS *lmp) :
+    Bond(lmp), k(nullptr), d0(nullptr), z(nullptr), any_breakable(false), any_plastic(false),
+    any_viscous(false), state(nullptr), broken_at_special_build(0)
+{
+  writedata = 1;
+  reinitflag = 1;
+}
+
+BondMesoViscoElastic::~BondMesoViscoElastic()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(k);
+    memory->destroy(d0);
+    memory->destroy(z);
+  }
+}
+
+void BondMesoViscoElastic::allocate()
+{
+  allocated = 1;
+  const int n = atom->nbondtypes;
+  memory->create(setflag, n + 1, "bond:setflag");
+  memory->create(k, n + 1, "bond:k");
+  memory->create(d0, n + 1, "bond:d0");
+  memory->create(z, n + 1, "bond:z");
+  for (int i = 0; i <= n; i++) {
+    setflag[i] = 0;
+    k[i] = d0[i] = z[i] = 0.0;
+  }
+  coeffs.assign(n + 1, BondCoeff());
+}
+
+/* ----------------------------------------------------------------------
+   bond_coeff N K D0 Z [break Dbreak] [plastic Dyield rate]
+------------------------------------------------------------------------- */
+
+void BondMesoViscoElastic::coeff(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "bond_coeff for meso/visco-elastic: missing the bond type");
+  if (!allocated) allocate();
+  int ilo, ihi;
+  utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
+  std::vector<std::string> args(arg + 1, arg + narg);
+  BondCoeff c;
+  MesoLuciani::parse_bond_coeff(args, c, [&](const std::string &msg) {
+    error->all(FLERR, "bond_coeff {} for meso/visco-elastic: {}", arg[0], msg);
+  });
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    coeffs[i] = c;
+    k[i] = c.K;
+    d0[i] = c.D0;
+    z[i] = c.Z;
+    setflag[i] = 1;
+    count++;
+  }
+  if (count == 0)
+    error->all(FLERR, "bond_coeff for meso/visco-elastic: bond type '{}' is not in 1-{}", arg[0],
+               atom->nbondtypes);
+  refresh_flags();
+  // read_data reads Bond Coeffs before it knows how many bonds an atom holds
+  if (atom->bond_per_atom > 0) find_or_create_state();
+}
+
+// What is in force for a type: fix adapt may have changed K, D0 or Z since bond_coeff.
+BondCoeff BondMesoViscoElastic::coeff_in_force(int type) const
+{
+  BondCoeff c = coeffs[type];
+  c.K = k[type];
+  c.D0 = d0[type];
+  c.Z = z[type];
+  return c;
+}
+
+void BondMesoViscoElastic::refresh_flags()
+{
+  any_breakable = any_plastic = any_viscous = false;
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    any_breakable = any_breakable || coeffs[i].breakable();
+    any_plastic = any_plastic || coeffs[i].plastic();
+    any_viscous = any_viscous || z[i] != 0.0;
+  }
+}
+
+void BondMesoViscoElastic::init_style()
+{
+  refresh_flags();
+  if (any_viscous && !comm->ghost_velocity)
+    error->all(FLERR,
+               "{}: Z > 0 needs the velocities of ghost atoms; add 'comm_modify vel yes' to the "
+               "input",
+               STYLE);
+  find_or_create_state();
+
+  // Bonds that broke in an earlier run still exclude their atoms from the pair style through
+  // the special list; rebuild it, as create_bonds does, so that they collide again.
+  if (state->broken() > broken_at_special_build) {
+    Special special(lmp);
+    special.build();
+    broken_at_special_build = state->broken();
+  }
+  // only for a run: create_bonds and others call init too
+  if (any_breakable && force->special_lj[1] != 1.0 && update->whichflag > 0 && comm->me == 0)
+    error->warning(FLERR,
+                   "{}: bonds can break, and special_bonds lj scales the pair force between "
+                   "their atoms by {} until the next run rebuilds the special list; "
+                   "'special_bonds lj 1 1 1' keeps broken atoms colliding at once",
+                   STYLE, force->special_lj[1]);
+}
+
+// The state fix exists from the first bond_coeff on (after read_restart or read_data: from the
+// first run on), so that thermo can name f_MESO_BOND_STATE before the first run.
+void BondMesoViscoElastic::find_or_create_state()
+{
+  int ifix = modify->find_fix(STATE_ID);
+  if (ifix < 0) {
+    modify->add_fix(fmt::format("{} all {}", STATE_ID, STATE_ID));
+    ifix = modify->find_fix(STATE_ID);
+  }
+  auto found = dynamic_cast<FixMesoBondState *>(modify->fix[ifix]);
+  if (!found) error->all(FLERR, "{}: fix ID {} is taken by another fix", STYLE, STATE_ID);
+  if (found != state) broken_at_special_build = found->broken(); // a restart built its own
+  state = found;
+}
+
+int BondMesoViscoElastic::slot_of(int i, tagint partner) const
+{
+  for (int m = 0; m < atom->num_bond[i]; m++)
+    if (atom->bond_atom[i][m] == partner) return m;
+  return -1;
+}
+
+// The plastic rest length of the bond between local atom i and atom j (its slot on i), or D0.
+double BondMesoViscoElastic::rest_length(int i, int j, int type)
+{
+  if (!coeffs[type].plastic() || !state) return d0[type];
+  const int m = slot_of(i, atom->tag[j]);
+  if (m < 0) return d0[type];
+  return state->rest_length(i, m, double(atom->tag[j]), d0[type]);
+}
+
+void BondMesoViscoElastic::break_bond(int i1, int i2)
+{
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int newton_bond = force->newton_bond;
+  int m = slot_of(i1, tag[i2]);
+  if (m >= 0) state->remove_slot(i1, m);
+  // With newton_bond off both atoms store the bond; a ghost's owner removes its own copy.
+  if (!newton_bond && i2 < nlocal) {
+    m = slot_of(i2, tag[i1]);
+    if (m >= 0) state->remove_slot(i2, m);
+  }
+  // Count each bond once: with newton_bond off, on the rank that owns its lower-ID atom.
+  const bool counts = newton_bond || (tag[i1] < tag[i2] ? i1 < nlocal : i2 < nlocal);
+  state->bond_broke(counts);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondMesoViscoElastic::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (!state) error->all(FLERR, "{}: compute() before init", STYLE);
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const tagint *tag = atom->tag;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const int nlocal = atom->nlocal;
+  const int newton_bond = force->newton_bond;
+  const int dimension = domain->dimension;
+  // Creep happens once per step, not in the force evaluation of a run's setup.
+  const bool creep = any_plastic && !update->setupflag;
+  const double dt = update->dt;
+
+  for (int n = 0; n < nbondlist; n++) {
+    const int type = bondlist[n][2];
+    if (type <= 0) continue; // broken since the bond list was built
+    const int i1 = bondlist[n][0];
+    const int i2 = bondlist[n][1];
+    const BondCoeff &c = coeffs[type];
+
+    const double delx = x[i1][0] - x[i2][0];
+    const double dely = x[i1][1] - x[i2][1];
+    const double delz = x[i1][2] - x[i2][2];
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double r = std::sqrt(rsq);
+    if (r > c.Dbreak) {
+      break_bond(i1, i2);
+      bondlist[n][2] = 0;
+      continue;
+    }
+
+    // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
+    double dir[3] = {delx, dely, delz};
+    double scale;
+    if (rsq > 1.0e-20 * d0[type] * d0[type] && rsq > 0.0) {
+      scale = 1.0 / r;
+    } else {
+      MesoLuciani::coincident_direction(tag[i1], tag[i2], dimension, dir);
+      scale = 1.0;
+    }
+    const double rdot = ((v[i1][0] - v[i2][0]) * dir[0] + (v[i1][1] - v[i2][1]) * dir[1] +
+                         (v[i1][2] - v[i2][2]) * dir[2]) *
+        scale;
+
+    double rest = d0[type];
+    if (c.plastic()) {
+      double *here = nullptr, *there = nullptr;
+      const int m1 = slot_of(i1, tag[i2]);
+      if (m1 >= 0) here = &state->rest_length(i1, m1, double(tag[i2]), d0[type]);
+      if (!newton_bond && i2 < nlocal) {
+        const int m2 = slot_of(i2, tag[i1]);
+        if (m2 >= 0) there = &state->rest_length(i2, m2, double(tag[i1]), d0[type]);
+      }
+      if (here) rest = *here;
+      if (creep) {
+        const double next = MesoLuciani::crept_rest_length(rest, r, c.Dyield, c.rate, dt);
+        if (here) *here = next;
+        if (there) *there = next;
+      }
+    }
+
+    const double fmag = MesoLuciani::bond_force(k[type], rest, z[type], r, rdot);
+    const double fx = -fmag * scale * dir[0];
+    const double fy = -fmag * scale * dir[1];
+    const double fz = -fmag * scale * dir[2];
+    if (newton_bond || i1 < nlocal) {
+      f[i1][0] += fx;
+      f[i1][1] += fy;
+      f[i1][2] += fz;
+    }
+    if (newton_bond || i2 < nlocal) {
+      f[i2][0] -= fx;
+      f[i2][1] -= fy;
+      f[i2][2] -= fz;
+    }
+    if (evflag) {
+      const double ebond = eflag ? MesoLuciani::bond_energy(k[type], rest, r) : 0.0;
+      // ev_tally wants f_i = del * fbond; for coincident atoms del is zero, and so is the virial
+      const double fbond = r > 0.0 ? -fmag / r : 0.0;
+      ev_tally(i1, i2, nlocal, newton_bond, ebond, fbond, delx, dely, delz);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   The conservative part, at the bond's current (plastic) rest length.
+------------------------------------------------------------------------- */
+
+double BondMesoViscoElastic::single(int type, double rsq, int i, int j, double &fforce)
+{
+  const double r = std::sqrt(rsq);
+  double rest = d0[type];
+  if (coeffs[type].plastic() && state) {
+    // the state lives on whichever of the two atoms stores the bond here
+    if (i < atom->nlocal && slot_of(i, atom->tag[j]) >= 0)
+      rest = rest_length(i, j, type);
+    else if (j < atom->nlocal && slot_of(j, atom->tag[i]) >= 0)
+      rest = rest_length(j, i, type);
+  }
+  fforce = r > 0.0 ? -k[type] * (r - rest) / r : 0.0;
+  return MesoLuciani::bond_energy(k[type], rest, r);
+}
+
+double BondMesoViscoElastic::equilibrium_distance(int type)
+{
+  return d0[type];
+}
+
+void *BondMesoViscoElastic::extract(const char *name, int &dim)
+{
+  dim = 1;
+  if (strcmp(name, "K") == 0) return (void *) k;
+  if (strcmp(name, "D0") == 0) return (void *) d0;
+  if (strcmp(name, "Z") == 0) return (void *) z;
+  return nullptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+namespace {
+constexpr int RECORD = 6; // K D0 Z Dbreak Dyield rate
+}
+
+void BondMesoViscoElastic::write_restart(FILE *fp)
+{
+  std::vector<double> record;
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    const BondCoeff c = coeff_in_force(i);
+    record.insert(record.end(), {c.K, c.D0, c.Z, c.Dbreak, c.Dyield, c.rate});
+  }
+  fwrite(record.data(), sizeof(double), record.size(), fp);
+}
+
+void BondMesoViscoElastic::read_restart(FILE *fp)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  std::vector<double> record(size_t(RECORD) * n);
+  if (comm->me == 0) utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
+  MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
+  for (int i = 1; i <= n; i++) {
+    const double *q = &record[size_t(RECORD) * (i - 1)];
+    BondCoeff &c = coeffs[i];
+    c.K = k[i] = q[0];
+    c.D0 = d0[i] = q[1];
+    c.Z = z[i] = q[2];
+    c.Dbreak = q[3];
+    c.Dyield = q[4];
+    c.rate = q[5];
+    setflag[i] = 1;
+  }
+  refresh_flags();
+  // The state fix is made in init_style: made now, it would miss its restart data, which
+  // LAMMPS reads after the force fields.
+}
+
+void BondMesoViscoElastic::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    fprintf(fp, "%d %s\n", i, MesoLuciani::format_bond_coeff(coeff_in_force(i)).c_str());
+}
