@@ -22,7 +22,8 @@ sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
                                    fold_count, growth_rate, interface_height, lane_observables,
                                    effective_viscosity, marker_mixing, maxwell_ks, mode_amplitude,
-                                   jet_front, read_chunk_profile, read_dump, read_local_dump, rotational_area,
+                                   fragments, heap_shape, jet_front, read_chunk_profile,
+                                   read_dump, read_local_dump, read_local_frames, rotational_area,
                                    shear_layer_fluctuation, shedding_spectrum, spreading_rate,
                                    thread_gaps, velocity_field, vorticity)
 
@@ -455,6 +456,175 @@ def viscometer(tmp, figures):
     return out
 
 
+def solid_impact(tmp, figures):
+    """examples/solid-impact in full: the picture, the fall and bounce of both blocks, the
+    bonds broken, and the fragment sizes of the brittle block."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    work = pathlib.Path(tmp) / "solid-impact"
+    run_example("solid-impact", work)
+    frames = read_dump(work / "solid-impact.dump")
+    bonds = read_local_frames(work / "solid-impact.bonds")
+    last_step = max(frames)
+    last, links = frames[last_step], bonds[last_step]
+    sizes = {}
+    for kind in (1, 2):
+        ids = last["id"][last["type"] == kind]
+        sizes[kind] = fragments(ids, links[np.isin(links[:, 0], ids)])[1]
+    _, time, left, broken, elastic_y, brittle_y = np.loadtxt(work / "solid-impact.thermo").T
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
+    axes[0].plot(time, elastic_y, label="elastic block")
+    axes[0].plot(time, brittle_y, label="brittle block")
+    axes[0].set_xlabel("time")
+    axes[0].set_ylabel("centre of mass height")
+    axes[0].legend(fontsize=8)
+    axes[1].plot(time, broken)
+    axes[1].set_xlabel("time")
+    axes[1].set_ylabel("bonds broken (f_MESO_BOND_STATE)")
+    axes[2].bar(np.arange(len(sizes[2])), sizes[2])
+    axes[2].set_yscale("log")
+    axes[2].set_xlabel("brittle fragments, largest first")
+    axes[2].set_ylabel("particles")
+    fig.tight_layout()
+    for target in (figures / "solid-impact-order.png",
+                   ROOT / "examples" / "solid-impact" / "solid-impact-order.png"):
+        fig.savefig(target, dpi=100)
+    for target in (figures / "solid-impact.png",
+                   ROOT / "examples" / "solid-impact" / "solid-impact.png"):
+        shutil.copy(work / "solid-impact.png", target)
+    lowest = int(np.argmin(elastic_y))
+    small = sizes[2][sizes[2] < 10]
+    return ["## solid-impact", "",
+            "Paper: section 4.1 (solids from permanent visco-elastic links) and its predecessors' "
+            "fractures.  Two bonded blocks (triangular lattices, 16 x 10 rows, a "
+            "`bond_style meso/visco-elastic` link to each nearest neighbour) fall at speed 8 on "
+            "a rough `fix meso/ground`.  Left (blue): links that hold; right (orange): the same "
+            "links with `break 1.15`.", "",
+            "![solid-impact](figures/gallery/solid-impact.png)", "",
+            "![heights, broken bonds, fragment sizes](figures/gallery/solid-impact-order.png)", "",
+            "`build/lmp-meso -in examples/solid-impact/in.solid-impact` (short mode: `-var short 1`)",
+            "",
+            f"The elastic block stays in {len(sizes[1])} piece and bounces: its centre of mass "
+            f"falls to {elastic_y[lowest]:.1f} and rises again to "
+            f"{elastic_y[lowest:].max():.1f}.  The brittle block breaks {broken[-1]:.0f} of its "
+            f"{(left[0] + broken[0]) / 2:.0f} links (the blocks are alike and had "
+            f"{left[0] + broken[0]:.0f} in all) and ends in {len(sizes[2])} fragments (`fragments`, from the bonds left): the "
+            f"largest {', '.join(str(v) for v in sizes[2][:4])} particles, {len(small)} smaller "
+            f"than 10 of which {int((sizes[2] == 1).sum())} single particles.", ""]
+
+
+def melting(tmp, figures):
+    """examples/melting in full: the order parameters through the four phases."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    work = pathlib.Path(tmp) / "melting"
+    _, dt = run_example("melting", work)
+    order = np.loadtxt(work / "melting.order")
+    frames = read_dump(work / "melting.dump")
+    times = np.array(sorted(step * dt for step in frames))
+    aspect = np.array([heap_shape(frames[s]["x"], frames[s]["y"])["aspect"]
+                       for s in sorted(frames)])
+    phase = 15.0
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    axes[0].plot(order[:, 1], order[:, 2], label="bonded fraction")
+    axes[0].plot(times, aspect, "o-", label="heap aspect ratio")
+    axes[1].plot(order[:, 1], order[:, 3], label="elastic contacts per particle")
+    axes[1].plot(order[:, 1], order[:, 4], label="viscous links per particle")
+    for ax in axes:
+        for k, label in enumerate(("solid", "melt", "fluid", "paste")):
+            ax.axvline(k * phase, color="gray", lw=0.6)
+            ax.text(k * phase + 1, ax.get_ylim()[1] * 0.92, label, fontsize=8)
+        ax.set_xlabel("time")
+        ax.legend(fontsize=8, loc="center right")
+    fig.tight_layout()
+    for target in (figures / "melting-order.png", ROOT / "examples" / "melting" / "melting-order.png"):
+        fig.savefig(target, dpi=100)
+    for target in (figures / "melting.png", ROOT / "examples" / "melting" / "melting.png"):
+        shutil.copy(work / "melting.png", target)
+
+    def aspect_at(t):
+        return aspect[np.argmin(np.abs(times - t))]
+
+    def last_in(column, t):
+        return order[order[:, 1] <= t + 1e-9][-1, column]
+
+    widths = np.array([heap_shape(frames[s]["x"], frames[s]["y"])["width"] for s in sorted(frames)])
+    rates = [np.polyfit(times[(times > a + 1e-9) & (times <= a + phase + 1e-9)],
+                        widths[(times > a + 1e-9) & (times <= a + phase + 1e-9)], 1)[0]
+             for a in (2 * phase, 3 * phase)]
+    ends = np.array([aspect_at(k * phase) for k in range(5)])
+
+    return ["## melting", "",
+            "Paper: the programme's \"matter state changes\" (solid, granular collapse, fluid, "
+            "paste) in one continuous run.  A bonded block (20 x 14 rows, half of its particles "
+            "smaller) stands on the ground; then its links fade (`fix adapt` on the bond K, with "
+            "`break 1.15`), then the pair K falls from granular (2000) to fluid (20), then the "
+            "viscous reach grows from Rs = 1 to 2.5 (IP5).  Coloured by elastic contacts.", "",
+            "![melting](figures/gallery/melting.png)", "",
+            "![order parameters](figures/gallery/melting-order.png)", "",
+            "`build/lmp-meso -in examples/melting/in.melting` (short mode: `-var short 1`)", "",
+            "| end of phase | bonded fraction | heap aspect ratio | elastic contacts | viscous links |",
+            "|---|---|---|---|---|"] + [
+            f"| {label} (t = {k * phase:.0f}) | {last_in(2, k * phase):.2f} | "
+            f"{aspect_at(k * phase):.3f} | {last_in(3, k * phase):.2f} | {last_in(4, k * phase):.2f} |"
+            for k, label in ((1, "solid"), (2, "melt"), (3, "fluid"), (4, "paste"))] + [
+            "", f"Aspect ratio falling phase by phase: {trend(ends, False)}.  Viscous links per "
+                f"particle, end of fluid to end of paste: {last_in(4, 3 * phase):.2f} to "
+                f"{last_in(4, 4 * phase):.2f}.  Spreading (growth of the base width per unit "
+                f"time): {rates[0]:.3f} in the fluid phase, {rates[1]:.3f} in the paste phase" +
+                (" (the paste spreads slower)." if rates[1] < rates[0] else "."), ""]
+
+
+def evaporation(tmp, figures):
+    """examples/evaporation in full, heated and not (the control)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    orders = {}
+    for key, extra in (("heated", ()), ("control", ("-var", "T_hot", "0.01", "-var", "image", "no"))):
+        work = pathlib.Path(tmp) / f"evaporation-{key}"
+        run_example("evaporation", work, *extra)
+        orders[key] = np.loadtxt(work / "evaporation.order")
+        if key == "heated":
+            for target in (figures / "evaporation.png",
+                           ROOT / "examples" / "evaporation" / "evaporation.png"):
+                shutil.copy(work / "evaporation.png", target)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
+    for key, order in orders.items():
+        axes[0].plot(order[:, 1], order[:, 2], label=key)
+        axes[1].plot(order[:, 1], order[:, 4], label=key)
+        axes[2].plot(order[:, 1], order[:, 5], label=key)
+    for ax, label in zip(axes, ("gas fraction (no contact, no link)", "viscous links per particle",
+                                "temperature")):
+        ax.set_xlabel("time")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    for target in (figures / "evaporation-order.png",
+                   ROOT / "examples" / "evaporation" / "evaporation-order.png"):
+        fig.savefig(target, dpi=100)
+    late = {key: order[order[:, 1] > 0.75 * order[-1, 1]].mean(axis=0)
+            for key, order in orders.items()}
+    return ["## evaporation", "",
+            "The gas-fluid boundary in one model: a cohesive puddle (K 200, De 1, Z 2, Dv 1.4) "
+            "on the ground, its bottom 2.5 heated (`fix langevin` on a dynamic group) from "
+            "temperature 0.01 to 40; the control stays at 0.01.  Coloured by elastic contacts.",
+            "", "![evaporation](figures/gallery/evaporation.png)", "",
+            "![order parameters, heated and control](figures/gallery/evaporation-order.png)", "",
+            "`build/lmp-meso -in examples/evaporation/in.evaporation` (the control: "
+            "`-var T_hot 0.01`; short mode: `-var short 1`)", "",
+            f"Over the last quarter of the run the heated puddle has a gas fraction of "
+            f"{late['heated'][2]:.2f} (the control: {late['control'][2]:.3f}), "
+            f"{late['heated'][4]:.2f} viscous links per particle (the control: "
+            f"{late['control'][4]:.2f}) and a temperature of {late['heated'][5]:.2f}.  The "
+            f"heated layer boils: the puddle breaks into clumps, and the particles that leave "
+            f"them fill the box as a gas that gravity ({0.2}) keeps denser near the floor.  "
+            f"Without attraction there is no latent heat: the boundary is where the viscous "
+            f"links stop holding particles that the heat drives apart.", ""]
+
+
 def von_karman(tmp, figures):
     """examples/von-karman in full with its obstacle and without (the control), and the
     viscometer at the same law for the Reynolds number."""
@@ -648,6 +818,9 @@ def main():
         out += von_karman(tmp, figures)
         out += jet_into_medium(tmp, figures)
         out += viscometer(tmp, figures)
+        out += solid_impact(tmp, figures)
+        out += melting(tmp, figures)
+        out += evaporation(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

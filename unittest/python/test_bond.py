@@ -13,7 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from conftest import gathered, open_lammps, read_dump, run_failing, run_lmp_meso, thermo_blocks
+from conftest import (compute_vector, gathered, open_lammps, read_dump, run_failing, run_lmp_meso,
+                      thermo_blocks)
 
 
 def bonded_box(ntypes=1, bond_types=1, size=10.0, boundary="f f f", newton="on",
@@ -79,11 +80,23 @@ def test_forces_and_energy_match_the_formula():
     rng = np.random.default_rng(4)
     x = np.array([[0, 0, 0], [1.3, 0.1, 0], [0.4, 0.9, 0.2], [0.9, 1.8, -0.5]]) + rng.normal(0, 0.05, (4, 3))
     v = rng.normal(0, 0.5, (4, 3))
-    lmp = triangle_lammps(x, v)
+    lmp = triangle_lammps(x, v, extra="")
+    lmp.commands_string("compute bond_virial all pressure NULL bond\n"
+                        "thermo_style custom step ebond c_bond_virial[*]\nthermo_modify norm no\nrun 0")
     f_ref, e_ref = reference_forces(x, v, TRIANGLE, 30.0, 1.1, 0.7)
     np.testing.assert_allclose(gathered(lmp, "f"), f_ref, rtol=1e-12, atol=1e-12)
     assert lmp.get_thermo("ebond") == pytest.approx(e_ref, rel=1e-12)
     assert np.abs(f_ref).max() > 1.0
+    # the virial, sum over bonds of (x_i - x_j) (x) F_i, over the box volume (10^3)
+    w = np.zeros((3, 3))
+    for i, j in TRIANGLE:
+        d = x[i] - x[j]
+        D = np.linalg.norm(d)
+        F = 30.0 * (D - 1.1) + 0.7 * np.dot(v[i] - v[j], d / D)
+        w += np.outer(d, -F * d / D)
+    tensor = compute_vector(lmp, "bond_virial", 6)
+    expected = np.array([w[0, 0], w[1, 1], w[2, 2], w[0, 1], w[0, 2], w[1, 2]]) / 1000.0
+    np.testing.assert_allclose(tensor, expected, rtol=1e-10, atol=1e-14)
     lmp.close()
 
 
