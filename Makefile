@@ -11,7 +11,8 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test figures gallery clean format plugin-lammps intree-lammps
+.PHONY: all setup configure build demo test figures gallery clean format plugin-lammps intree-lammps \
+        browser-deps explorer-bench
 
 all: build
 
@@ -44,7 +45,7 @@ figures: build demo
 # when given (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else Debian's.
 TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_SRC_FILE)))
 
-# Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 4 minutes).
+# Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 8 minutes on 2 cores).
 gallery: build
 	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 
@@ -65,7 +66,19 @@ INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dir
 intree-lammps: setup
 	@LAMMPS_SOURCE_DIR=$(TREE_SRC) bash cmake/build-lammps-intree.sh | tail -n 1 > $(INTREE_LAMMPS_FILE)
 
-test: build plugin-lammps intree-lammps
+# playwright-core (npm registry, the version in unittest/browser/package-lock.json) for the
+# explorer's browser test; it drives Debian's chromium, which the set-up step installs.
+BROWSER_DIR := unittest/browser
+browser-deps: $(BROWSER_DIR)/node_modules/.package-lock.json
+$(BROWSER_DIR)/node_modules/.package-lock.json: $(BROWSER_DIR)/package-lock.json
+	cd $(BROWSER_DIR) && npm ci --no-audit --no-fund --loglevel=error
+	@touch $@
+
+# The explorer's measured figures and screenshot: doc/explorer.md (about 1 minute).
+explorer-bench: build browser-deps
+	node bench/explorer/measure.mjs
+
+test: build plugin-lammps intree-lammps browser-deps
 	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) \
 	  -DMESO_INTREE_LAMMPS_DIR=$$(cat $(INTREE_LAMMPS_FILE)) > /dev/null
 	cd $(BUILD) && ctest --output-on-failure

@@ -89,3 +89,16 @@ if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${PAIR_STYLE_TESTER}")
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
 endif()
+
+# The explorer in a real browser: Debian's chromium driven by playwright-core (installed by
+# `make browser-deps` into unittest/browser/node_modules).  Exit code 77 = skipped (no chromium).
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/browser/node_modules/playwright-core")
+  add_test(NAME browser_explorer
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/explorer_e2e.mjs)
+  set_tests_properties(browser_explorer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "OUT=${CMAKE_BINARY_DIR}/explorer-e2e;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")
+else()
+  message(STATUS "MESO-LUCIANI: no node or no unittest/browser/node_modules: the browser test "
+                 "is left out (make browser-deps installs it)")
+endif()

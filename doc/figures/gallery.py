@@ -1,6 +1,6 @@
 """Runs every scene in full, measures it, and writes doc/gallery.md with the pictures.
 
-    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 4 minutes on 2 cores)
+    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 8 minutes on 2 cores)
 
 Each scene's last frame goes to examples/<scene>/<scene>.png (its README shows it) and to the
 gallery.  The verdict lines are computed from the measured numbers, so they stay true when the

@@ -83,11 +83,12 @@ def heap_shape(x, y, floor=0.0, grain=1.0):
     lo, hi = np.percentile(x, [0.5, 99.5])
     width = hi - lo + grain
     index = np.floor((x - lo) / grain).astype(int)
-    height = 0.0
-    for k in np.unique(index):
-        members = index == k
-        if members.sum() >= 2:
-            height = max(height, y[members].max() + 0.5 * grain - floor)
+    index -= index.min()
+    counts = np.bincount(index)
+    top = np.full(len(counts), -np.inf)
+    np.maximum.at(top, index, y)
+    held = counts >= 2
+    height = max(0.0, float(top[held].max() + 0.5 * grain - floor)) if held.any() else 0.0
     return {"height": height, "width": width, "aspect": height / width,
             "centre": 0.5 * (lo + hi)}
 

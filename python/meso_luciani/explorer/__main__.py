@@ -1,0 +1,40 @@
+"""python3 -m meso_luciani.explorer [--port N] [--scene NAME] [--particles N] [--workdir DIR]
+[--time-scale T]"""
+
+import argparse
+import asyncio
+import sys
+
+from .scenes import SCENES
+from .server import serve
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python3 -m meso_luciani.explorer",
+                                     description="live MESO-LUCIANI parameter explorer "
+                                                 "(binds to 127.0.0.1 only)")
+    parser.add_argument("--port", type=int, default=0, help="port (default: any free one)")
+    parser.add_argument("--scene", default="granular-column", choices=sorted(SCENES))
+    parser.add_argument("--particles", type=int, default=None,
+                        help="size the granular column to about this many particles")
+    parser.add_argument("--workdir", default=None,
+                        help="where worker logs and recordings go (default: ./explorer-output)")
+    parser.add_argument("--time-scale", type=float, default=10.0,
+                        help="at most this much simulated time per second (0: no limit)")
+    args = parser.parse_args(argv)
+    if not 0 <= args.port <= 65535:
+        parser.error("--port must be 0-65535")
+
+    def ready(url):
+        print(f"meso_luciani explorer: {url}  (Ctrl-C stops it)", flush=True)
+
+    try:
+        asyncio.run(serve(args.port, args.scene, args.particles, args.workdir, ready,
+                          max(0.0, args.time_scale)))
+    except KeyboardInterrupt:
+        pass
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

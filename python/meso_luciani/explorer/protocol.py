@@ -1,0 +1,99 @@
+"""What the page may say to the server, checked before anything reaches LAMMPS.
+
+Messages are JSON objects with a "cmd".  check() returns the message in the form the worker
+takes, or raises Rejected with a sentence for the user.
+"""
+
+import math
+import re
+
+from .scenes import PARAMETERS, SCENES
+from .worker import COLOURS
+
+MAX_MESSAGE_BYTES = 4096
+MAX_STEPS = 100000
+MAX_RECORD_FRAMES = 600
+
+
+class Rejected(ValueError):
+    pass
+
+
+def number(value, name):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise Rejected(f"{name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise Rejected(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def check(message):
+    """A validated command dict, or Rejected."""
+    if not isinstance(message, dict):
+        raise Rejected("a message must be a JSON object")
+    cmd = message.get("cmd")
+    if cmd == "scene":
+        name = message.get("name")
+        if name not in SCENES:
+            raise Rejected(f"unknown scene {name!r}; the scenes are {', '.join(SCENES)}")
+        return {"cmd": "scene", "name": name}
+    if cmd == "set":
+        name = message.get("name")
+        if name not in PARAMETERS:
+            raise Rejected(f"unknown parameter {name!r}; the parameters are "
+                           f"{', '.join(PARAMETERS)}")
+        value = number(message.get("value"), name)
+        low, high = PARAMETERS[name]
+        if not low <= value <= high:
+            raise Rejected(f"{name} = {value:g} is out of range [{low:g}, {high:g}]")
+        return {"cmd": "set", "name": name, "value": value}
+    if cmd in ("pause",):
+        value = message.get("value")
+        if not isinstance(value, bool):
+            raise Rejected("pause takes true or false")
+        return {"cmd": "pause", "value": value}
+    if cmd == "step":
+        steps = message.get("steps", 10)
+        if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_STEPS:
+            raise Rejected(f"step takes a whole number of steps from 1 to {MAX_STEPS}")
+        return {"cmd": "step", "steps": steps}
+    if cmd == "colour":
+        value = message.get("value")
+        if value not in COLOURS:
+            raise Rejected(f"colour by one of {', '.join(COLOURS)}, not {value!r}")
+        return {"cmd": "colour", "value": value}
+    if cmd in ("reset", "safe_dt"):
+        return {"cmd": cmd}
+    if cmd == "record":
+        frames = message.get("frames", 100)
+        if isinstance(frames, bool) or not isinstance(frames, int) or \
+                not 1 <= frames <= MAX_RECORD_FRAMES:
+            raise Rejected(f"record takes 1 to {MAX_RECORD_FRAMES} frames")
+        name = message.get("folder", "recording")
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_-]{1,40}", name):
+            raise Rejected("a recording folder name is 1-40 letters, digits, - or _")
+        return {"cmd": "record", "frames": frames, "folder": name}
+    if cmd == "report":
+        fps = number(message.get("fps"), "fps")
+        return {"cmd": "report", "fps": max(0.0, min(fps, 1000.0))}
+    raise Rejected(f"unknown command {cmd!r}")
+
+
+class RateLimit:
+    """At most `rate` messages per second on average, in bursts of up to `burst`."""
+
+    def __init__(self, rate=40.0, burst=80, clock=None):
+        import time
+        self.rate, self.burst = rate, burst
+        self.clock = clock or time.monotonic
+        self.tokens, self.last = float(burst), self.clock()
+
+    def allow(self):
+        now = self.clock()
+        self.tokens = min(self.burst, self.tokens + (now - self.last) * self.rate)
+        self.last = now
+        if self.tokens >= 1.0:
+            self.tokens -= 1.0
+            return True
+        return False

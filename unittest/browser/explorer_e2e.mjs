@@ -1,0 +1,143 @@
+// End-to-end test of the explorer in a real browser: Debian's chromium, driven by
+// playwright-core.  It starts the server, picks the granular column, checks that the canvas
+// moves, lowers K with the slider and sees the heap flatten (from the server's /api/state),
+// provokes a blow-up with a huge K and a big time step, sees the explanation and the scene
+// running again, and saves screenshots into $OUT (default: ./explorer-e2e).
+// Exit codes: 0 passed, 1 failed, 77 skipped (no chromium).
+
+import { spawn } from "node:child_process";
+import { existsSync, mkdirSync, mkdtempSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, "..", "..");
+const out = process.env.OUT || path.join(process.cwd(), "explorer-e2e");
+const chromium_path = process.env.CHROMIUM || "/usr/bin/chromium";
+mkdirSync(out, { recursive: true });
+
+if (!existsSync(chromium_path)) {
+  console.log(`SKIPPED: no chromium at ${chromium_path} (make setup installs Debian's)`);
+  process.exit(77);
+}
+const { chromium } = await import("playwright-core");
+
+const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+function check(condition, what) {
+  if (!condition) throw new Error(`FAILED: ${what}`);
+  console.log(`ok: ${what}`);
+}
+
+// -- the server ---------------------------------------------------------------------
+const workdir = mkdtempSync(path.join(tmpdir(), "explorer-e2e-"));
+const server = spawn("/usr/bin/python3", ["-m", "meso_luciani.explorer", "--port", "0", "--scene", "pour",
+                                          "--workdir", workdir],
+                     { env: { ...process.env, PYTHONPATH: path.join(root, "python") },
+                       stdio: ["ignore", "pipe", "inherit"] });
+const url = await new Promise((resolve, reject) => {
+  let text = "";
+  const timer = setTimeout(() => reject(new Error("the server printed no URL in 30 s")), 30000);
+  server.stdout.on("data", (chunk) => {
+    text += chunk;
+    const match = text.match(/(http:\/\/127\.0\.0\.1:\d+\/)/);
+    if (match) { clearTimeout(timer); resolve(match[1]); }
+  });
+  server.on("exit", (code) => reject(new Error(`the server exited with ${code}`)));
+});
+console.log(`server at ${url}`);
+const state = async () => (await fetch(`${url}api/state`)).json();
+
+let browser;
+let failed = false;
+try {
+  browser = await chromium.launch({
+    executablePath: chromium_path, headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+  const page = await browser.newPage({ viewport: { width: 1400, height: 800 } });
+  page.on("pageerror", (error) => { console.log(`page error: ${error}`); failed = true; });
+  await page.goto(url);
+  await page.waitForFunction(() => document.querySelectorAll("#scene option").length >= 5);
+
+  // pick the granular column (the server started with the pour, so this is a fresh start)
+  await page.selectOption("#scene", "granular-column");
+  await page.waitForFunction(() => /granular-column: \d+ particles/.test(
+    document.getElementById("status").textContent));
+  await sleep(300);
+  const pixels = () => page.evaluate(() => {
+    const c = document.getElementById("canvas");
+    const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let sum = 0;
+    for (let i = 0; i < data.length; i += 4) sum = (sum * 31 + data[i] + 7 * data[i + 1]) % 1000000007;
+    return sum;
+  });
+  const first = await pixels();
+  await sleep(250);
+  const second = await pixels();
+  check(first !== second, "the canvas changes between two frames");
+  await page.screenshot({ path: path.join(out, "1-granular-column.png") });
+
+  // frames per second, as the page counts them
+  await sleep(1500);
+  const fps = await page.evaluate(() => {
+    const m = document.getElementById("status").textContent.match(/(\d+) frames\/s/);
+    return m ? Number(m[1]) : 0;
+  });
+  check(fps >= 20, `the page draws ${fps} frames per second (>= 20)`);
+
+  // the column settles, then K goes to the slider's low end: the heap flattens
+  await sleep(2500);
+  const before = (await state()).status.heap;
+  await page.focus("#K");
+  await page.keyboard.press("Home");
+  await page.waitForFunction(() => Number(document.getElementById("K-value").textContent) < 1);
+  await sleep(4000);
+  const after = (await state()).status;
+  check(after.params.K < 1, `the running simulation took the slider's K (${after.params.K})`);
+  check(after.heap.height < 0.7 * before.height,
+        `the heap flattens: height ${before.height.toFixed(2)} -> ${after.heap.height.toFixed(2)}`);
+  await page.screenshot({ path: path.join(out, "2-low-K.png") });
+
+  // a blow-up: huge K, big time step
+  const restarts = (await state()).restarts;
+  await page.focus("#dt");
+  await page.keyboard.press("End");
+  await page.focus("#K");
+  await page.keyboard.press("End");
+  await page.waitForFunction(() => /blew up/.test(document.getElementById("message").textContent),
+                             null, { timeout: 20000 });
+  const message = await page.textContent("#message");
+  const atBlowup = await pixels();
+  check(/time step is too large for K = /.test(message) && /dt_c = /.test(message),
+        `the page explains: "${message.slice(0, 140)}..."`);
+  await page.screenshot({ path: path.join(out, "3-blow-up.png") });
+  // the scene runs again, with its own parameters
+  let again = await state();
+  for (let k = 0; k < 100 && !(again.restarts > restarts && again.status.steps > 0); k++) {
+    await sleep(200);
+    again = await state();
+  }
+  check(again.restarts > restarts, `the worker restarted (${again.restarts} restarts)`);
+  const steps0 = again.status.steps;
+  await sleep(1000);
+  const steps1 = (await state()).status.steps;
+  check(steps1 > steps0 && (await state()).status.params.K === 2000,
+        `the scene runs again at its own K (steps ${steps0} -> ${steps1})`);
+  const third = await pixels();
+  await sleep(250);
+  const fourth = await pixels();
+  check(third !== atBlowup && third !== fourth, "the canvas shows the scene moving again");
+  await page.screenshot({ path: path.join(out, "4-running-again.png") });
+} catch (error) {
+  console.log(String(error.stack || error));
+  failed = true;
+} finally {
+  if (browser) await browser.close();
+  server.kill("SIGINT");
+  await sleep(500);
+  server.kill("SIGKILL");
+}
+console.log(failed ? "explorer e2e: FAILED" : `explorer e2e: passed; screenshots in ${out}`);
+process.exit(failed ? 1 : 0);

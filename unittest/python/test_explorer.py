@@ -1,0 +1,250 @@
+"""The explorer's server: parameter validation, loopback-only binding, restarting a killed
+worker, message framing, and what a flood or an oversized message does.  The browser side is
+unittest/browser/explorer_e2e.mjs."""
+
+import asyncio
+import json
+import os
+import pathlib
+import re
+import signal
+import socket
+import subprocess
+import time
+import urllib.request
+
+import numpy as np
+import pytest
+
+from conftest import BUILD, ROOT, debian_only
+from meso_luciani.explorer import protocol
+from meso_luciani.explorer.scenes import PARAMETERS, SCENES
+from meso_luciani.explorer.worker import pack_frame, unpack_frame
+
+aiohttp = pytest.importorskip("aiohttp")
+
+
+# -- the protocol, without a server ---------------------------------------------------
+
+GOOD = [
+    ({"cmd": "set", "name": "K", "value": 300}, {"cmd": "set", "name": "K", "value": 300.0}),
+    ({"cmd": "set", "name": "dt", "value": 0.001}, {"cmd": "set", "name": "dt", "value": 0.001}),
+    ({"cmd": "scene", "name": "pour"}, {"cmd": "scene", "name": "pour"}),
+    ({"cmd": "pause", "value": True}, {"cmd": "pause", "value": True}),
+    ({"cmd": "step", "steps": 5}, {"cmd": "step", "steps": 5}),
+    ({"cmd": "colour", "value": "speed"}, {"cmd": "colour", "value": "speed"}),
+    ({"cmd": "record", "frames": 10, "folder": "run-1"},
+     {"cmd": "record", "frames": 10, "folder": "run-1"}),
+]
+
+BAD = [
+    ([1, 2], "must be a JSON object"),
+    ({"cmd": "set", "name": "K", "value": "300"}, "K must be a number"),
+    ({"cmd": "set", "name": "K", "value": True}, "K must be a number"),
+    ({"cmd": "set", "name": "K", "value": float("nan")}, "K must be finite"),
+    ({"cmd": "set", "name": "K", "value": 1e9}, "out of range"),
+    ({"cmd": "set", "name": "Z", "value": -1}, "out of range"),
+    ({"cmd": "set", "name": "dt", "value": 0.5}, "out of range"),
+    ({"cmd": "set", "name": "mass", "value": 1}, "unknown parameter 'mass'"),
+    ({"cmd": "set", "name": "K; run 1000", "value": 1}, "unknown parameter"),
+    ({"cmd": "scene", "name": "../../etc/passwd"}, "unknown scene"),
+    ({"cmd": "pause", "value": "yes"}, "pause takes true or false"),
+    ({"cmd": "step", "steps": 10 ** 9}, "whole number of steps"),
+    ({"cmd": "step", "steps": 2.5}, "whole number of steps"),
+    ({"cmd": "colour", "value": "red"}, "colour by one of"),
+    ({"cmd": "record", "frames": 10, "folder": "../x"}, "recording folder name"),
+    ({"cmd": "record", "frames": 10 ** 6}, "record takes"),
+    ({"cmd": "shell", "line": "rm -rf /"}, "unknown command 'shell'"),
+    ({}, "unknown command None"),
+]
+
+
+@pytest.mark.parametrize("message,expected", GOOD)
+def test_good_messages_pass_in_normal_form(message, expected):
+    assert protocol.check(message) == expected
+
+
+@pytest.mark.parametrize("message,words", BAD)
+def test_bad_messages_are_rejected_with_a_reason(message, words):
+    with pytest.raises(protocol.Rejected) as error:
+        protocol.check(message)
+    assert words in str(error.value)
+
+
+def test_every_range_is_enforced_at_both_ends():
+    for name, (low, high) in PARAMETERS.items():
+        assert protocol.check({"cmd": "set", "name": name, "value": low})["value"] == low
+        assert protocol.check({"cmd": "set", "name": name, "value": high})["value"] == high
+        for outside in (low - 1e-3 * max(1.0, abs(low)) - 1e-12, high * 1.001 + 1e-12):
+            with pytest.raises(protocol.Rejected):
+                protocol.check({"cmd": "set", "name": name, "value": outside})
+
+
+def test_rate_limit_allows_bursts_then_a_steady_rate():
+    now = [0.0]
+    limit = protocol.RateLimit(rate=10.0, burst=5, clock=lambda: now[0])
+    assert [limit.allow() for _ in range(7)] == [True] * 5 + [False] * 2
+    now[0] += 0.35                       # 3.5 tokens back
+    assert [limit.allow() for _ in range(4)] == [True] * 3 + [False]
+
+
+def test_frames_round_trip():
+    rng = np.random.default_rng(1)
+    x, y, c = rng.random(77), rng.random(77), rng.integers(0, 6, 77)
+    x2, y2, c2, box = unpack_frame(pack_frame(x, y, c, (12.5, 7.0)))
+    np.testing.assert_allclose(x2, x, rtol=1e-6)
+    np.testing.assert_allclose(y2, y, rtol=1e-6)
+    np.testing.assert_array_equal(c2, c)
+    assert box == (12.5, 7.0)
+    with pytest.raises(ValueError):
+        unpack_frame(b"JUNK" + bytes(20))
+
+
+def test_every_scene_builds_and_runs_in_lammps():
+    """Each scene's commands in a real LAMMPS: it makes or feeds matter and takes steps."""
+    from conftest import open_lammps
+    for scene in SCENES.values():
+        lmp = open_lammps()
+        lmp.commands_string(scene.setup({}))
+        lmp.command("run 200 pre yes post no")
+        x = lmp.numpy.extract_atom("x", nelem=lmp.get_natoms(), dim=3)
+        assert lmp.get_natoms() > 0 and np.all(np.isfinite(x)), scene.name
+        lmp.close()
+
+
+# -- a real server ----------------------------------------------------------------------
+
+@pytest.fixture
+def server(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MESO_LUCIANI_BUILD=str(BUILD))
+    process = subprocess.Popen(["/usr/bin/python3", "-m", "meso_luciani.explorer", "--port", "0",
+                                "--workdir", str(tmp_path)],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    line = process.stdout.readline()
+    match = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
+    assert match, line
+    url = match.group(0)
+    wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+    yield url, int(match.group(1)), process
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+
+
+def state(url):
+    with urllib.request.urlopen(url + "api/state", timeout=5) as response:
+        return json.loads(response.read())
+
+
+def wait_for(condition, timeout=30.0):
+    end = time.time() + timeout
+    while time.time() < end:
+        try:
+            if condition():
+                return True
+        except OSError:
+            pass
+        time.sleep(0.2)
+    raise AssertionError("condition not met in time")
+
+
+def listening_addresses(port):
+    """Local addresses of the listening TCP sockets on `port`, from /proc/net/tcp{,6}."""
+    found = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in pathlib.Path(table).read_text().splitlines()[1:]:
+            local, _, status = line.split()[1:4]
+            address, hexport = local.split(":")
+            if int(hexport, 16) == port and status == "0A":          # 0A: LISTEN
+                found.append(address)
+    return found
+
+
+@debian_only
+def test_server_listens_on_loopback_only(server):
+    url, port, _ = server
+    assert listening_addresses(port) == ["0100007F"]              # 127.0.0.1, nothing else
+    assert state(url)["host"] == "127.0.0.1"
+    others = [a for a in socket.gethostbyname_ex(socket.gethostname())[2]
+              if not a.startswith("127.")]
+    for address in others:
+        with pytest.raises(OSError):
+            socket.create_connection((address, port), timeout=2).close()
+
+
+@debian_only
+def test_a_killed_worker_is_restarted_and_the_user_told(server):
+    url, _, _ = server
+    before = state(url)
+    os.kill(before["worker_pid"], signal.SIGKILL)
+    wait_for(lambda: state(url)["restarts"] == before["restarts"] + 1)
+    wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+    after = state(url)
+    assert after["worker_pid"] != before["worker_pid"]
+    assert "The simulation stopped" in after["message"]["text"]
+    assert "restarts" in after["message"]["text"]
+
+
+async def talk(url, messages, read_for=2.0):
+    """Send `messages` (text) over the websocket; return (texts, frames) received."""
+    texts, frames = [], []
+    async with aiohttp.ClientSession() as session:
+        async with session.ws_connect(url + "ws") as ws:
+            for message in messages:
+                if isinstance(message, bytes):
+                    await ws.send_bytes(message)
+                else:
+                    await ws.send_str(message)
+            end = time.time() + read_for
+            while time.time() < end:
+                try:
+                    msg = await ws.receive(timeout=max(0.05, end - time.time()))
+                except asyncio.TimeoutError:
+                    break
+                if msg.type == aiohttp.WSMsgType.TEXT:
+                    texts.append(json.loads(msg.data))
+                elif msg.type == aiohttp.WSMsgType.BINARY:
+                    frames.append(unpack_frame(msg.data))
+                else:
+                    break
+    return texts, frames
+
+
+@debian_only
+def test_websocket_framing_hello_replies_and_frames(server):
+    url, _, _ = server
+    texts, frames = asyncio.run(talk(url, [
+        json.dumps({"cmd": "set", "name": "gravity", "value": 2.0}),
+        json.dumps({"cmd": "set", "name": "K", "value": "lots"}),
+        "this is not json",
+        b"\x00\x01binary",
+    ]))
+    assert texts[0]["type"] == "hello" and {s["name"] for s in texts[0]["scenes"]} == set(SCENES)
+    replies = [t for t in texts if t["type"] in ("ok", "rejected")]
+    assert replies[0] == {"type": "ok", "cmd": "set"}
+    assert replies[1]["type"] == "rejected" and "K must be a number" in replies[1]["message"]
+    assert replies[2] == {"type": "rejected", "message": "a message must be JSON"}
+    assert replies[3]["message"] == "binary messages are not accepted"
+    assert len(frames) >= 10                                      # about 30 per second
+    x, y, colour, box = frames[-1]
+    statuses = [t for t in texts if t["type"] == "status"]
+    assert statuses and len(x) == statuses[-1]["atoms"] and box == SCENES["granular-column"].box
+    assert statuses[-1]["params"]["gravity"] == 2.0               # the running scene took it
+
+
+@debian_only
+def test_a_flood_and_an_oversized_message_leave_the_server_serving(server):
+    url, _, _ = server
+    flood = [json.dumps({"cmd": "colour", "value": "type"})] * 300
+    texts, _ = asyncio.run(talk(url, flood, read_for=1.0))
+    rejected = [t for t in texts if t.get("message") == "too many messages: slow down"]
+    accepted = [t for t in texts if t.get("type") == "ok"]
+    assert rejected and accepted and len(accepted) < 300
+    # a message over the size limit closes that connection, and only that one
+    texts, _ = asyncio.run(talk(url, ["x" * (protocol.MAX_MESSAGE_BYTES * 4)], read_for=1.0))
+    steps = state(url)["status"]["steps"]
+    wait_for(lambda: state(url)["status"]["steps"] > steps)
+    texts, frames = asyncio.run(talk(url, [], read_for=1.0))
+    assert texts[0]["type"] == "hello" and frames
