@@ -248,3 +248,22 @@ def test_a_flood_and_an_oversized_message_leave_the_server_serving(server):
     wait_for(lambda: state(url)["status"]["steps"] > steps)
     texts, frames = asyncio.run(talk(url, [], read_for=1.0))
     assert texts[0]["type"] == "hello" and frames
+
+
+@debian_only
+def test_colouring_and_recording_do_what_the_page_asks(server, tmp_path):
+    url, _, _ = server
+    texts, frames = asyncio.run(talk(url, [json.dumps({"cmd": "colour", "value": "contacts"})],
+                                     read_for=1.5))
+    contacts = frames[-1][2]
+    assert np.all(contacts == np.round(contacts)) and contacts.max() >= 2      # counts
+    texts, frames = asyncio.run(talk(url, [json.dumps({"cmd": "colour", "value": "speed"})],
+                                     read_for=1.5))
+    assert frames[-1][2].min() >= 0 and not np.all(frames[-1][2] == np.round(frames[-1][2]))
+    texts, _ = asyncio.run(talk(url, [json.dumps({"cmd": "record", "frames": 3,
+                                                  "folder": "three"})], read_for=3.0))
+    reply = [t for t in texts if t.get("cmd") == "record"][0]
+    folder = tmp_path / "recordings" / "three"
+    assert str(folder) in reply["message"]
+    wait_for(lambda: len(list(folder.glob("frame.*.png"))) == 3)
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in folder.glob("*.png"))
