@@ -267,3 +267,15 @@ def test_colouring_and_recording_do_what_the_page_asks(server, tmp_path):
     assert str(folder) in reply["message"]
     wait_for(lambda: len(list(folder.glob("frame.*.png"))) == 3)
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in folder.glob("*.png"))
+
+
+def test_the_error_line_of_a_dead_worker_is_read_from_its_log(tmp_path):
+    from meso_luciani.explorer.server import last_error, read_map
+    log = tmp_path / "worker.log"
+    log.write_text("Step Atoms KinEng\n0 544 0\nERROR: Neighbor list overflow, boost "
+                   "neigh_modify one (src/npair_half_bin_atomonly_newton.cpp:150)\n"
+                   "Last command: run 25 pre no post no\n")
+    assert last_error(log).startswith("ERROR: Neighbor list overflow")
+    assert last_error(tmp_path / "missing.log") is None
+    cells = read_map()["cells"]
+    assert len(cells) == 36 and {c["zone"] for c in cells} <= {"A1", "A2", "A3", "B1", "B2", "B3"}
