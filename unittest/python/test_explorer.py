@@ -16,12 +16,16 @@ import urllib.request
 import numpy as np
 import pytest
 
-from conftest import BUILD, ROOT, debian_only
+from conftest import BUILD, ROOT, TARGET
 from meso_luciani.explorer import protocol
 from meso_luciani.explorer.scenes import PARAMETERS, SCENES
 from meso_luciani.explorer.worker import pack_frame, unpack_frame
 
 aiohttp = pytest.importorskip("aiohttp")
+# The server's worker is LAMMPS through Debian's python3-lammps and meso_luciani.load(); the
+# plugin target's LAMMPS is not what it runs.
+debian_only = pytest.mark.skipif(TARGET != "debian",
+                                 reason="the explorer's worker runs Debian's python3-lammps")
 
 
 # -- the protocol, without a server ---------------------------------------------------
