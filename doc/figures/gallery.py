@@ -108,7 +108,7 @@ def kelvin_helmholtz(tmp, figures):
         early = (times > 0) & (times <= 0.5 * times[-1])
         rows.append((label, mix[-1], amp[-1], growth_rate(times[early], amp[early]),
                      count_eddies(omega, 0.6, 5)))
-        fields[law] = (u, v, omega)
+        fields[law] = last
         series[law] = (times, mix, amp, label)
         images.append(Image.open(work / f"kh-{law}.png").convert("RGB"))
         if law == "ip2":      # the paper's case heads the scene's README
@@ -132,18 +132,9 @@ def kelvin_helmholtz(tmp, figures):
     fig.savefig(figures / "kelvin-helmholtz-series.png", dpi=110)
     # the coarse-grained flow at t = 160: vorticity and streamlines
     fig, axes = plt.subplots(len(fields), 1, figsize=(8, 3.2 * len(fields)))
-    for ax, (law, (u, v, omega)) in zip(axes, fields.items()):
-        ny, nx = u.shape
-        gx = (np.arange(nx) + 0.5) * Lx / nx
-        gy = (np.arange(ny) + 0.5) * Ly / ny
-        limit = np.abs(omega).max()
-        ax.imshow(omega, origin="lower", extent=(0, Lx, 0, Ly), cmap="RdBu_r", vmin=-limit,
-                  vmax=limit, aspect="equal")
-        ax.streamplot(gx, gy, u, v, color="k", density=1.2, linewidth=0.6, arrowsize=0.6)
-        ax.set_title(f"{law.upper()}: vorticity (colour) and streamlines of the 4 x 4 cell "
-                     f"velocity", fontsize=9)
-        ax.set_xticks([])
-        ax.set_yticks([])
+    for ax, (law, frame) in zip(axes, fields.items()):
+        flow_panel(ax, frame, Lx, Ly, 4.0, f"{law.upper()}: vorticity (colour) and streamlines "
+                   "of the 4 x 4 cell velocity", y_offset=0.0, walls=False)
     fig.tight_layout()
     fig.savefig(figures / "kelvin-helmholtz-flow.png", dpi=100)
     out = ["## kelvin-helmholtz", "",
@@ -254,11 +245,14 @@ def gas_jets(tmp, figures):
             ""]
 
 
-def flow_panel(ax, frame, Lx, Ly, cell, title):
-    """Coarse-grained vorticity (colour) and streamlines of one frame of a channel scene."""
-    u, v, _ = velocity_field(frame["x"], frame["y"] + 0.5, frame["vx"], frame["vy"], Lx, Ly, cell)
+def flow_panel(ax, frame, Lx, Ly, cell, title, y_offset=0.5, walls=True):
+    """Coarse-grained vorticity (colour) and streamlines of one frame: of a channel (its box
+    starts at y = -0.5, and its walls are not periodic) or of a periodic box."""
+    u, v, _ = velocity_field(frame["x"], frame["y"] + y_offset, frame["vx"], frame["vy"], Lx, Ly,
+                             cell)
     omega = vorticity(u, v, Lx, Ly)
-    omega[0] = omega[-1] = 0.0          # the walls are not periodic: no difference across them
+    if walls:
+        omega[0] = omega[-1] = 0.0      # no difference across a wall
     ny, nx = u.shape
     limit = np.abs(omega).max() or 1.0
     ax.imshow(omega, origin="lower", extent=(0, Lx, 0, Ly), cmap="RdBu_r", vmin=-limit,

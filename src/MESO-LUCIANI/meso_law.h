@@ -125,17 +125,31 @@ inline bool parse_number(const std::string &text, double &value)
   return end == text.c_str() + text.size() && std::isfinite(value);
 }
 
-inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const ErrorSink &error)
-{
-  auto fail = [&](const std::string &msg) {
+// Reads numbered arguments for the parsers below; every failure goes through `error` and
+// makes the parser return false.
+struct ArgumentReader {
+  const std::vector<std::string> &args;
+  const ErrorSink &error;
+  bool fail(const std::string &msg) const
+  {
     error(msg);
     return false;
-  };
-  auto number = [&](size_t i, const char *name, double &value) {
+  }
+  bool number(size_t i, const char *name, double &value) const
+  {
     if (i >= args.size()) return fail(std::string("missing value for ") + name);
     if (!parse_number(args[i], value))
       return fail(std::string("expected a number for ") + name + ", got '" + args[i] + "'");
     return true;
+  }
+};
+
+inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const ErrorSink &error)
+{
+  const ArgumentReader reader{args, error};
+  auto fail = [&](const std::string &msg) { return reader.fail(msg); };
+  auto number = [&](size_t i, const char *name, double &value) {
+    return reader.number(i, name, value);
   };
   if (args.empty()) return fail("expected 'K De Z Dv' or 'elastic ...'/'viscous ...' pieces");
 
@@ -299,15 +313,10 @@ inline double crept_rest_length(double rest, double D, double Dyield, double rat
 inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
                              const ErrorSink &error)
 {
-  auto fail = [&](const std::string &msg) {
-    error(msg);
-    return false;
-  };
+  const ArgumentReader reader{args, error};
+  auto fail = [&](const std::string &msg) { return reader.fail(msg); };
   auto number = [&](size_t i, const char *name, double &value) {
-    if (i >= args.size()) return fail(std::string("missing value for ") + name);
-    if (!parse_number(args[i], value))
-      return fail(std::string("expected a number for ") + name + ", got '" + args[i] + "'");
-    return true;
+    return reader.number(i, name, value);
   };
   c = BondCoeff();
   if (args.size() < 3)

@@ -36,6 +36,23 @@ special_bonds {special}
 """
 
 
+NO_PAIR = "pair_style zero 3.0\npair_coeff * *"
+CONTACTS = "pair_style meso/visco-elastic\npair_coeff * * 50 1.2 0 0"     # repulsion within 1.2
+
+
+def bonded_pair(D, coeff, pair=NO_PAIR, **box_options):
+    """Two atoms D apart along x (IDs 1 at the origin and 2), joined by one bond of type 1 with
+    `coeff` (what follows 'bond_coeff 1'), with the `pair` style lines."""
+    return bonded_box(**box_options) + f"""
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single {D} 0 0 units box
+{pair}
+bond_style meso/visco-elastic
+bond_coeff 1 {coeff}
+create_bonds single/bond 1 1 2
+"""
+
+
 def reference_forces(x, v, bonds, K, D0, Z):
     """Forces on every atom from the bonds (list of (i, j) indices) and the total energy."""
     f = np.zeros_like(x)
@@ -53,6 +70,7 @@ def reference_forces(x, v, bonds, K, D0, Z):
 
 
 TRIANGLE = [(0, 1), (1, 2), (0, 2), (2, 3)]
+TRIANGLE_X = np.array([[0, 0, 0], [1.3, 0.1, 0], [0.4, 0.9, 0.2], [0.9, 1.8, -0.5]])
 
 
 def triangle_lammps(x, v, K=30.0, D0=1.1, Z=0.7, extra=""):
@@ -78,11 +96,12 @@ bond_coeff 1 {K} {D0} {Z} {extra}
 
 def test_forces_and_energy_match_the_formula():
     rng = np.random.default_rng(4)
-    x = np.array([[0, 0, 0], [1.3, 0.1, 0], [0.4, 0.9, 0.2], [0.9, 1.8, -0.5]]) + rng.normal(0, 0.05, (4, 3))
+    x = TRIANGLE_X + rng.normal(0, 0.05, (4, 3))
     v = rng.normal(0, 0.5, (4, 3))
     lmp = triangle_lammps(x, v, extra="")
     lmp.commands_string("compute bond_virial all pressure NULL bond\n"
-                        "thermo_style custom step ebond c_bond_virial[*]\nthermo_modify norm no\nrun 0")
+                        "thermo_style custom step ebond c_bond_virial[*]\n"
+                        "thermo_modify norm no\nrun 0")
     f_ref, e_ref = reference_forces(x, v, TRIANGLE, 30.0, 1.1, 0.7)
     np.testing.assert_allclose(gathered(lmp, "f"), f_ref, rtol=1e-12, atol=1e-12)
     assert lmp.get_thermo("ebond") == pytest.approx(e_ref, rel=1e-12)
@@ -102,7 +121,7 @@ def test_forces_and_energy_match_the_formula():
 
 def test_conservative_force_is_minus_the_energy_gradient():
     rng = np.random.default_rng(5)
-    x = np.array([[0, 0, 0], [1.3, 0.1, 0], [0.4, 0.9, 0.2], [0.9, 1.8, -0.5]]) + rng.normal(0, 0.05, (4, 3))
+    x = TRIANGLE_X + rng.normal(0, 0.05, (4, 3))
     v = np.zeros((4, 3))
     lmp = triangle_lammps(x, v, Z=0.0)
     force = gathered(lmp, "f")
@@ -143,15 +162,7 @@ def test_single_gives_the_conservative_force_and_energy():
 
 def test_a_bond_breaks_when_it_passes_Dbreak_and_never_heals(tmp_path):
     lmp = open_lammps(log=tmp_path / "log.lammps")
-    lmp.commands_string(bonded_box())
-    lmp.commands_string("""
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1.0 0 0 units box
-pair_style zero 3.0
-pair_coeff * *
-bond_style meso/visco-elastic
-bond_coeff 1 10.0 1.0 0.5 break 1.2345
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(1.0, "10.0 1.0 0.5 break 1.2345") + """
 group one id 1
 group two id 2
 fix hold one move linear 0 0 0
@@ -188,15 +199,7 @@ def test_plastic_rest_length_creeps_at_the_stated_rate(tmp_path):
     D - D0 <= Dyield, then stays; the energy K (D - D0)^2 / 2 shows it step by step."""
     K, D, D0, Dyield, rate, dt = 10.0, 1.5, 1.0, 0.1, 0.2, 0.01
     lmp = open_lammps(log=tmp_path / "log.lammps")
-    lmp.commands_string(bonded_box())
-    lmp.commands_string(f"""
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single {D} 0 0 units box
-pair_style zero 3.0
-pair_coeff * *
-bond_style meso/visco-elastic
-bond_coeff 1 {K} {D0} 0.0 plastic {Dyield} {rate}
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(D, f"{K} {D0} 0.0 plastic {Dyield} {rate}") + f"""
 fix hold all move linear 0 0 0
 thermo_style custom step ebond
 thermo_modify norm no format float %.15g
@@ -223,15 +226,7 @@ run 1500
 
 def test_below_yield_a_plastic_bond_is_elastic(tmp_path):
     lmp = open_lammps(log=tmp_path / "log.lammps")
-    lmp.commands_string(bonded_box())
-    lmp.commands_string("""
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1.05 0 0 units box
-pair_style zero 3.0
-pair_coeff * *
-bond_style meso/visco-elastic
-bond_coeff 1 10.0 1.0 0.0 plastic 0.1 0.2
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(1.05, "10.0 1.0 0.0 plastic 0.1 0.2") + """
 fix hold all move linear 0 0 0
 thermo_style custom step ebond
 thermo_modify norm no
@@ -370,15 +365,7 @@ run 300
 
 def test_fix_adapt_ramps_the_bond_stiffness(tmp_path):
     lmp = open_lammps(log=tmp_path / "log.lammps")
-    lmp.commands_string(bonded_box())
-    lmp.commands_string("""
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1.2 0 0 units box
-pair_style zero 3.0
-pair_coeff * *
-bond_style meso/visco-elastic
-bond_coeff 1 10.0 1.0 0.0
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(1.2, "10.0 1.0 0.0") + """
 fix hold all move linear 0 0 0
 variable k equal 10+step
 fix soften all adapt 1 bond meso/visco-elastic K 1 v_k
@@ -397,14 +384,8 @@ def test_special_bonds_set_the_pair_force_between_bonded_atoms(factor):
     """Bonded at rest length 1.0 but closer than the pair's De = 1.2: the pair's repulsion
     between them is scaled by special_bonds lj (as for every LAMMPS bond)."""
     lmp = open_lammps()
-    lmp.commands_string(bonded_box(special=f"lj {factor} 1 1") + """
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1.0 0 0 units box
-pair_style meso/visco-elastic
-pair_coeff * * 50 1.2 0 0
-bond_style meso/visco-elastic
-bond_coeff 1 10.0 1.0 0.0
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(1.0, "10.0 1.0 0.0", pair=CONTACTS,
+                                    special=f"lj {factor} 1 1") + """
 run 0
 """)
     assert gathered(lmp, "f")[0, 0] == pytest.approx(-factor * 50 * 0.2, abs=1e-12)
@@ -415,14 +396,7 @@ def test_broken_atoms_collide_again_after_the_next_run_rebuilds_the_special_list
     """special_bonds lj 0: a broken bond's atoms ignore each other for the rest of the run
     (29Sep2021 updates no special list mid-run); the next run rebuilds it."""
     lmp = open_lammps()
-    lmp.commands_string(bonded_box() + """
-create_atoms 1 single 0 0 0 units box
-create_atoms 1 single 1.0 0 0 units box
-pair_style meso/visco-elastic
-pair_coeff * * 50 1.2 0 0
-bond_style meso/visco-elastic
-bond_coeff 1 10.0 1.0 0.0 break 1.1
-create_bonds single/bond 1 1 2
+    lmp.commands_string(bonded_pair(1.0, "10.0 1.0 0.0 break 1.1", pair=CONTACTS) + """
 set atom 2 x 1.15
 run 0
 """)
@@ -496,7 +470,7 @@ bond_coeff 1 300 1.0 2.0
     assert meso_luciani.bond_solid(lmp, "all", 1, 1.1, 0.9) == expected
     lmp.command("run 0")
     assert lmp.extract_global("nbonds") == expected
-    assert abs(lmp.get_thermo("ebond")) < 1e-9     # built at rest (the lattice spacing is 1 to 1e-6)
+    assert abs(lmp.get_thermo("ebond")) < 1e-9     # at rest (the spacing is 1 to 1e-6)
     # special lj 1: the pair's repulsion acts between bonded neighbours (at De = 1.0 it is 0
     # at spacing 1, so press the block: the pair must then push back)
     lmp.commands_string("change_box all x scale 0.95 y scale 0.95 remap\nrun 0")
