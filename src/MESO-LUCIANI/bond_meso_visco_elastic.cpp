@@ -239,7 +239,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     }
     const double rdot = ((v[i1][0] - v[i2][0]) * dir[0] + (v[i1][1] - v[i2][1]) * dir[1] +
                          (v[i1][2] - v[i2][2]) * dir[2]) *
-        scale;
+                        scale;
 
     double rest = d0[type];
     if (c.plastic()) {
@@ -335,7 +335,8 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
   allocate();
   const int n = atom->nbondtypes;
   std::vector<double> record(size_t(RECORD) * n);
-  if (comm->me == 0) utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
+  if (comm->me == 0)
+    utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
   MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
   for (int i = 1; i <= n; i++) {
     const double *q = &record[size_t(RECORD) * (i - 1)];

@@ -325,7 +325,8 @@ inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
   if (!number(0, "K", c.K) || !number(1, "D0", c.D0) || !number(2, "Z", c.Z)) return false;
   if (c.K < 0.0) return fail("K must be >= 0, got " + args[0]);
   if (c.D0 < 0.0) return fail("rest length D0 must be >= 0, got " + args[1]);
-  if (c.Z < 0.0) return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
+  if (c.Z < 0.0)
+    return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
   size_t i = 3;
   while (i < args.size()) {
     if (args[i] == "break") {

@@ -47,8 +47,9 @@ TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
   Recorded rec;
   init(&rec, handle, (void *) &record);
   const std::vector<std::pair<std::string, std::string>> expected = {
-      {"pair", "meso/visco-elastic"}, {"bond", "meso/visco-elastic"}, {"fix", "meso/ground"},
-      {"fix", "meso/nve"},            {"fix", "MESO_BOND_STATE"},     {"compute", "meso/contacts"}};
+      {"pair", "meso/visco-elastic"}, {"bond", "meso/visco-elastic"},
+      {"fix", "meso/ground"},         {"fix", "meso/nve"},
+      {"fix", "MESO_BOND_STATE"},     {"compute", "meso/contacts"}};
   ASSERT_EQ(rec.entries.size(), expected.size());
   EXPECT_EQ(rec.arg_seen, &rec) << "the LAMMPS pointer must reach the registration function";
   for (size_t k = 0; k < expected.size(); ++k) {
