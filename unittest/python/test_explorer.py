@@ -171,11 +171,13 @@ def test_server_listens_on_loopback_only(server):
     url, port, _ = server
     assert listening_addresses(port) == ["0100007F"]              # 127.0.0.1, nothing else
     assert state(url)["host"] == "127.0.0.1"
+    # the machine's other addresses (hostname -I), where it has any: nothing listens there
     try:
-        others = [a for a in socket.gethostbyname_ex(socket.gethostname())[2]
-                  if not a.startswith("127.")]
-    except OSError:                  # a host name that does not resolve: /proc said enough
+        others = subprocess.run(["hostname", "-I"], capture_output=True, text=True,
+                                timeout=5).stdout.split()
+    except (OSError, subprocess.SubprocessError):
         others = []
+    others = [a for a in others if "." in a and not a.startswith("127.")]
     for address in others:
         with pytest.raises(OSError):
             socket.create_connection((address, port), timeout=2).close()
