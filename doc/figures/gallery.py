@@ -70,6 +70,16 @@ def run(scene, workdir, *variables):
     return log, lanes, dict(lane_observables(last), frame=last, frames=timed)
 
 
+def publish(figures, scene, name, source=None, fig=None):
+    """Put a picture both in the gallery and next to its scene's README: a file a run wrote
+    (`source`) or a matplotlib figure."""
+    for target in (figures / name, ROOT / "examples" / scene / name):
+        if fig is not None:
+            fig.savefig(target, dpi=100)
+        else:
+            shutil.copy(source, target)
+
+
 def trend(values, rising):
     diffs = np.diff(values)
     if np.all(diffs > 0 if rising else diffs < 0):
@@ -199,8 +209,7 @@ def gas_jets(tmp, figures):
             results[closed, dt] = (times, ks_all, ks_middle, drift, int(closed_part[0, 4]),
                                    int((np.abs(frames[max(frames)]["x"] - 40.0) < 20.0).sum()))
             if (closed, dt) == ("walls", 0.002):
-                shutil.copy(work / "gas-jets.png", figures / "gas-jets.png")
-                shutil.copy(work / "gas-jets.png", ROOT / "examples" / "gas-jets" / "gas-jets.png")
+                publish(figures, "gas-jets", "gas-jets.png", work / "gas-jets.png")
     periodic = (results["periodic", 0.002][3], results["periodic", 0.001][3])
     results = {dt: results["walls", dt] for dt in (0.002, 0.001)}
     times, ks_all, ks_middle, drift, atoms, middle_count = results[0.002]
@@ -342,9 +351,7 @@ def jet_into_medium(tmp, figures):
                                       u[ny // 2 - 1:ny // 2 + 1].mean(axis=0))
         if key == "jet":
             last = frames[max(frames)]
-            shutil.copy(work / "jet-into-medium.png", figures / "jet-into-medium.png")
-            shutil.copy(work / "jet-into-medium.png",
-                        ROOT / "examples" / "jet-into-medium" / "jet-into-medium.png")
+            publish(figures, "jet-into-medium", "jet-into-medium.png", work / "jet-into-medium.png")
     noise = np.sqrt(np.mean([(w ** 2).mean() for w, _ in fields["control"].values()]))
     times = np.array(sorted(fields["jet"]))
     area = np.array([rotational_area(fields["jet"][t][0], noise, cell * cell) for t in times])
@@ -481,12 +488,8 @@ def solid_impact(tmp, figures):
     axes[2].set_xlabel("brittle fragments, largest first")
     axes[2].set_ylabel("particles")
     fig.tight_layout()
-    for target in (figures / "solid-impact-order.png",
-                   ROOT / "examples" / "solid-impact" / "solid-impact-order.png"):
-        fig.savefig(target, dpi=100)
-    for target in (figures / "solid-impact.png",
-                   ROOT / "examples" / "solid-impact" / "solid-impact.png"):
-        shutil.copy(work / "solid-impact.png", target)
+    publish(figures, "solid-impact", "solid-impact-order.png", fig=fig)
+    publish(figures, "solid-impact", "solid-impact.png", work / "solid-impact.png")
     lowest = int(np.argmin(elastic_y))
     small = sizes[2][sizes[2] < 10]
     return ["## solid-impact", "",
@@ -533,10 +536,8 @@ def melting(tmp, figures):
         ax.set_xlabel("time")
         ax.legend(fontsize=8, loc="center right")
     fig.tight_layout()
-    for target in (figures / "melting-order.png", ROOT / "examples" / "melting" / "melting-order.png"):
-        fig.savefig(target, dpi=100)
-    for target in (figures / "melting.png", ROOT / "examples" / "melting" / "melting.png"):
-        shutil.copy(work / "melting.png", target)
+    publish(figures, "melting", "melting-order.png", fig=fig)
+    publish(figures, "melting", "melting.png", work / "melting.png")
 
     def aspect_at(t):
         return aspect[np.argmin(np.abs(times - t))]
@@ -582,9 +583,7 @@ def evaporation(tmp, figures):
         run_example("evaporation", work, *extra)
         orders[key] = np.loadtxt(work / "evaporation.order")
         if key == "heated":
-            for target in (figures / "evaporation.png",
-                           ROOT / "examples" / "evaporation" / "evaporation.png"):
-                shutil.copy(work / "evaporation.png", target)
+            publish(figures, "evaporation", "evaporation.png", work / "evaporation.png")
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
     for key, order in orders.items():
         axes[0].plot(order[:, 1], order[:, 2], label=key)
@@ -596,9 +595,7 @@ def evaporation(tmp, figures):
         ax.set_ylabel(label)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    for target in (figures / "evaporation-order.png",
-                   ROOT / "examples" / "evaporation" / "evaporation-order.png"):
-        fig.savefig(target, dpi=100)
+    publish(figures, "evaporation", "evaporation-order.png", fig=fig)
     late = {key: order[order[:, 1] > 0.75 * order[-1, 1]].mean(axis=0)
             for key, order in orders.items()}
     return ["## evaporation", "",
@@ -629,8 +626,7 @@ def von_karman(tmp, figures):
         probe = np.loadtxt(work / "von-karman.probe")
         spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 3], after=100.0)
         if d:
-            shutil.copy(work / "von-karman.png", figures / "von-karman.png")
-            shutil.copy(work / "von-karman.png", ROOT / "examples" / "von-karman" / "von-karman.png")
+            publish(figures, "von-karman", "von-karman.png", work / "von-karman.png")
     f, _, freqs, power = spectra[10]
     control = spectra[0][3]
     peak = int(np.argmax(power))
@@ -679,8 +675,7 @@ def main():
             work = pathlib.Path(tmp) / scene
             log, lanes, obs = run(scene, work, "-var", "dump_count", "20")
             image = work / f"{scene}.png"
-            shutil.copy(image, figures / f"{scene}.png")
-            shutil.copy(image, ROOT / "examples" / scene / f"{scene}.png")
+            publish(figures, scene, f"{scene}.png", image)
             out += [f"## {scene}", "", f"Paper: {paper}.  {what}", "",
                     f"![{scene}](figures/gallery/{scene}.png)", "",
                     f"`build/lmp-meso -in examples/{scene}/in.{scene}` "

@@ -133,6 +133,7 @@ void BondMesoViscoElastic::init_style()
     special.build();
     broken_at_special_build = state->broken();
   }
+  state->set_breakable(any_breakable);
   // only for a run: create_bonds and others call init too
   if (any_breakable && force->special_lj[1] != 1.0 && update->whichflag > 0 && comm->me == 0)
     error->warning(FLERR,
@@ -164,13 +165,12 @@ int BondMesoViscoElastic::slot_of(int i, tagint partner) const
   return -1;
 }
 
-// The plastic rest length of the bond between local atom i and atom j (its slot on i), or D0.
-double BondMesoViscoElastic::rest_length(int i, int j, int type)
+// The stored plastic rest length of the bond between local atom i and atom j (on i's slot for
+// it), or nullptr when i does not hold that bond here.
+double *BondMesoViscoElastic::rest_slot(int i, int j, int type)
 {
-  if (!coeffs[type].plastic() || !state) return d0[type];
   const int m = slot_of(i, atom->tag[j]);
-  if (m < 0) return d0[type];
-  return state->rest_length(i, m, double(atom->tag[j]), d0[type]);
+  return m < 0 ? nullptr : &state->rest_length(i, m, double(atom->tag[j]), d0[type]);
 }
 
 void BondMesoViscoElastic::break_bond(int i1, int i2)
@@ -243,13 +243,9 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
 
     double rest = d0[type];
     if (c.plastic()) {
-      double *here = nullptr, *there = nullptr;
-      const int m1 = slot_of(i1, tag[i2]);
-      if (m1 >= 0) here = &state->rest_length(i1, m1, double(tag[i2]), d0[type]);
-      if (!newton_bond && i2 < nlocal) {
-        const int m2 = slot_of(i2, tag[i1]);
-        if (m2 >= 0) there = &state->rest_length(i2, m2, double(tag[i1]), d0[type]);
-      }
+      // with newton_bond off a local partner holds the same bond, and its copy moves too
+      double *here = rest_slot(i1, i2, type);
+      double *there = !newton_bond && i2 < nlocal ? rest_slot(i2, i1, type) : nullptr;
       if (here) rest = *here;
       if (creep) {
         const double next = MesoLuciani::crept_rest_length(rest, r, c.Dyield, c.rate, dt);
@@ -291,10 +287,9 @@ double BondMesoViscoElastic::single(int type, double rsq, int i, int j, double &
   double rest = d0[type];
   if (coeffs[type].plastic() && state) {
     // the state lives on whichever of the two atoms stores the bond here
-    if (i < atom->nlocal && slot_of(i, atom->tag[j]) >= 0)
-      rest = rest_length(i, j, type);
-    else if (j < atom->nlocal && slot_of(j, atom->tag[i]) >= 0)
-      rest = rest_length(j, i, type);
+    double *stored = i < atom->nlocal ? rest_slot(i, j, type) : nullptr;
+    if (!stored && j < atom->nlocal) stored = rest_slot(j, i, type);
+    if (stored) rest = *stored;
   }
   fforce = r > 0.0 ? -k[type] * (r - rest) / r : 0.0;
   return MesoLuciani::bond_energy(k[type], rest, r);

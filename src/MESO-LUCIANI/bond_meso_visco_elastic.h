@@ -46,7 +46,7 @@ class BondMesoViscoElastic : public Bond {
   void find_or_create_state();
   MesoLuciani::BondCoeff coeff_in_force(int type) const;
   int slot_of(int i, tagint partner) const;
-  double rest_length(int i, int j, int type);
+  double *rest_slot(int i, int j, int type);
   void break_bond(int i1, int i2);
 };
 

@@ -17,8 +17,8 @@ using namespace FixConst;
 static const char *const STYLE = "fix MESO_BOND_STATE (internal to bond_style meso/visco-elastic)";
 
 FixMesoBondState::FixMesoBondState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), partner(nullptr), rest(nullptr), allocated_rows(0), broken_here(0),
-    broken_total(0)
+    Fix(lmp, narg, arg), partner(nullptr), rest(nullptr), allocated_rows(0), breakable(true),
+    broken_here(0), broken_total(0)
 {
   if (narg != 3) error->all(FLERR, "{}: takes no arguments", STYLE);
   if (!atom->molecular || atom->bond_per_atom < 1)
@@ -70,6 +70,7 @@ void FixMesoBondState::post_run()
 // Keeps atom->nbonds (thermo 'bonds', write_data, restart headers) equal to the bonds left.
 void FixMesoBondState::account_broken()
 {
+  if (!breakable) return; // the same on every rank: the coefficients are global
   bigint here = broken_here, all = 0;
   MPI_Allreduce(&here, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   broken_here = 0;

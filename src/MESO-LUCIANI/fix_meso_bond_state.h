@@ -50,12 +50,15 @@ class FixMesoBondState : public Fix {
   // A bond broke on this rank; `count` says whether this rank is the one that counts it.
   void bond_broke(bool count) { broken_here += count ? 1 : 0; }
   bigint broken() const { return broken_total; }
+  // Whether any bond type can break; if none can, no step needs the count's allreduce.
+  void set_breakable(bool flag) { breakable = flag; }
 
  private:
   int slots;        // atom->bond_per_atom when the fix was made
   double **partner; // per slot: the partner ID its state belongs to (0: none)
   double **rest;    // per slot: the current rest length
   int allocated_rows;
+  bool breakable;
   bigint broken_here;  // broken on this rank since the last end_of_step
   bigint broken_total; // all ranks, all time (kept in restart files)
   void account_broken();
