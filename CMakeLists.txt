@@ -1,8 +1,12 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 cmake_minimum_required(VERSION 3.16)
 project(meso_luciani LANGUAGES CXX VERSION 0.1)
 
-set(CMAKE_CXX_STANDARD 17)
+# LAMMPS's default standard: the package must build wherever LAMMPS itself does.
+set(CMAKE_CXX_STANDARD 11)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -18,20 +22,28 @@ if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/lammpsplugin.h")
 endif()
 find_library(LAMMPS_LIBRARY NAMES lammps REQUIRED
              DOC "liblammps shared library the launcher and tests link to")
-message(STATUS "MESO-LUCIANI: LAMMPS headers ${LAMMPS_SOURCE_DIR}, library ${LAMMPS_LIBRARY}")
+
+# LAMMPS defines no version number macro; its CMake reads src/version.h, and so do we.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/LammpsVersion.cmake)
+meso_lammps_version("${LAMMPS_SOURCE_DIR}" LAMMPS_VERSION_NUMBER)
+message(STATUS "MESO-LUCIANI: LAMMPS ${LAMMPS_VERSION_NUMBER}, headers ${LAMMPS_SOURCE_DIR}, "
+               "library ${LAMMPS_LIBRARY}")
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 
 set(PKG ${CMAKE_SOURCE_DIR}/src/MESO-LUCIANI)
 file(GLOB PKG_SOURCES CONFIGURE_DEPENDS ${PKG}/*.cpp)
+# The one register-all function and lammpsplugin_init: outside the package folder, so that an
+# in-tree copy of src/MESO-LUCIANI does not compile a plugin entry point into liblammps.
+set(LOADER ${CMAKE_SOURCE_DIR}/src/plugin)
 
 # Compiled once, used by the plugin and the launcher alike.
-add_library(meso_luciani_objects OBJECT ${PKG_SOURCES})
+add_library(meso_luciani_objects OBJECT ${PKG_SOURCES} ${LOADER}/meso_luciani_plugin.cpp)
 set_target_properties(meso_luciani_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(meso_luciani_objects PUBLIC ${PKG} ${LAMMPS_SOURCE_DIR})
+target_include_directories(meso_luciani_objects PUBLIC ${PKG} ${LOADER} ${LAMMPS_SOURCE_DIR})
 # Open MPI's C++ bindings leave MPI::Datatype::Free undefined in a plugin.
 target_compile_definitions(meso_luciani_objects PUBLIC ${LAMMPS_DEFINES} OMPI_SKIP_MPICXX
-                                                       MPICH_SKIP_MPICXX)
+                           MPICH_SKIP_MPICXX LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER})
 # sqrt of a distance never needs errno; without this GCC guards every sqrtsd with a branch.
 target_compile_options(meso_luciani_objects PRIVATE -Wall -Wextra -fno-math-errno)
 target_link_libraries(meso_luciani_objects PUBLIC MPI::MPI_CXX)
@@ -46,5 +58,10 @@ target_link_libraries(lmp-meso PRIVATE meso_luciani_objects ${LAMMPS_LIBRARY})
 
 include(CTest)
 if(BUILD_TESTING)
-  add_subdirectory(unittest)
+  find_package(GTest)
+  if(GTest_FOUND)
+    add_subdirectory(unittest)
+  else()
+    message(STATUS "MESO-LUCIANI: no GoogleTest: tests left out (the plugin builds as usual)")
+  endif()
 endif()

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 # MESO-LUCIANI: `make demo` and `make test` set up a fresh Debian bookworm machine (as root),
 # build, and run.  Both are idempotent: a second run rebuilds only what changed.
 
@@ -12,6 +14,7 @@ SETUP := cmake/setup-debian.sh
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
 .PHONY: all setup configure build demo test figures gallery clean format plugin-lammps intree-lammps \
+        lammps-2024 \
         browser-deps explorer-bench
 
 all: build
@@ -41,30 +44,40 @@ figures: build demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
-# The LAMMPS source tree (its src/ folder) the next two targets build from: LAMMPS_SOURCE_DIR
-# when given (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else Debian's.
-TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_SRC_FILE)))
-
 # Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 8 minutes on 2 cores).
 gallery: build
 	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 
-# A LAMMPS built from that tree with PLUGIN and exceptions (cached outside the clone, 6-10
-# minutes the first time), and the plugin built against it, for the `plugin load` tests.
+# LAMMPS 29Aug2024, the current stable release, unpacked once from ../shared/lammps (or
+# MESO_LAMMPS_TARBALL) into the cache; the plugin and in-tree lanes of `make test` build from it.
+LAMMPS_2024_FILE := $(BUILD)/lammps-2024-source-dir
+lammps-2024:
+	@mkdir -p $(BUILD)
+	@bash cmake/lammps-29Aug2024.sh | tail -n 1 > $(LAMMPS_2024_FILE)
+
+# The tree the plugin lane builds from: LAMMPS_SOURCE_DIR when given
+# (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else 29Aug2024.
+PLUGIN_TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_2024_FILE)))
+
+# A LAMMPS built from that tree with PLUGIN and LAMMPS's style testers (cached outside the
+# clone, 6-10 minutes the first time), and the plugin built against it with the README's
+# generic command: the tree, the library and the defines, nothing else.
 PLUGIN_LAMMPS_FILE := $(BUILD)/plugin-lammps-dir
-plugin-lammps: setup
-	@LAMMPS_SOURCE_DIR=$(TREE_SRC) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
-	@cmake -S . -B $(BUILD)/plugin-lammps -DBUILD_TESTING=OFF \
-	  -DLAMMPS_SOURCE_DIR=$(TREE_SRC) -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
-	  "-DLAMMPS_DEFINES=LAMMPS_SMALLBIG;LAMMPS_EXCEPTIONS" > /dev/null
+plugin-lammps: setup lammps-2024
+	@LAMMPS_SOURCE_DIR=$(PLUGIN_TREE_SRC) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
+	@cmake -S . -B $(BUILD)/plugin-lammps -DLAMMPS_SOURCE_DIR=$(PLUGIN_TREE_SRC) \
+	  -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
+	  "-DLAMMPS_DEFINES=$$(bash cmake/lammps-defines.sh $$(cat $(PLUGIN_LAMMPS_FILE)))" > /dev/null
 	cmake --build $(BUILD)/plugin-lammps -j $(JOBS) --target mesolucianiplugin
 	@echo "plugin-lammps: $$(cat $(PLUGIN_LAMMPS_FILE))/lmp takes 'plugin load $(abspath $(BUILD))/plugin-lammps/mesolucianiplugin.so'"
 
-# LAMMPS with this package compiled in, from a copy of that tree (cached the same way), with
-# LAMMPS's force-style tester.
-INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dir
-intree-lammps: setup
-	@LAMMPS_SOURCE_DIR=$(TREE_SRC) bash cmake/build-lammps-intree.sh | tail -n 1 > $(INTREE_LAMMPS_FILE)
+# LAMMPS with this package compiled in, from copies of Debian's 29Sep2021 tree and of
+# 29Aug2024 (cached the same way), each with LAMMPS's style testers.
+INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dirs
+intree-lammps: setup lammps-2024
+	@{ LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1; \
+	   LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_2024_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1; } \
+	  > $(INTREE_LAMMPS_FILE)
 
 # playwright-core (npm registry, the version in unittest/browser/package-lock.json) for the
 # explorer's browser test; it drives Debian's chromium, which the set-up step installs.
@@ -80,11 +93,13 @@ explorer-bench: build browser-deps
 
 test: build plugin-lammps intree-lammps browser-deps
 	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) \
-	  -DMESO_INTREE_LAMMPS_DIR=$$(cat $(INTREE_LAMMPS_FILE)) > /dev/null
-	cd $(BUILD) && ctest --output-on-failure
+	  -DMESO_PLUGIN_LAMMPS_SRC=$(PLUGIN_TREE_SRC) \
+	  "-DMESO_INTREE_LAMMPS_DIRS=$$(paste -sd ';' $(INTREE_LAMMPS_FILE))" > /dev/null
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 format:
-	clang-format -i src/MESO-LUCIANI/*.cpp src/MESO-LUCIANI/*.h tools/*.cpp unittest/cpp/*.cpp
+	clang-format -i src/MESO-LUCIANI/*.cpp src/MESO-LUCIANI/*.h src/plugin/*.cpp src/plugin/*.h tools/*.cpp \
+	  unittest/cpp/*.cpp
 
 clean:
 	rm -rf $(BUILD)

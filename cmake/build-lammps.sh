@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
-# Builds a LAMMPS with the PLUGIN package (and GRANULAR, MOLECULE, DPD-BASIC, OPENMP, OPT,
-# EXTRA-PAIR), C++ exceptions, MPI, JPEG/PNG for dump image (the scenes use it) and a shared
-# library (its Python module is the tree's python/ folder), from a LAMMPS source tree: by
-# default Debian's source package of the installed version (the tree cmake/setup-debian.sh
-# unpacks), or LAMMPS_SOURCE_DIR (its src/ folder).  Cached outside the clone, keyed by the source tree
-# and these options: a second call returns at once.  Prints the build folder on its last line.
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+#
+# Builds a LAMMPS with the PLUGIN package (and GRANULAR, MOLECULE, OPT), C++ exceptions,
+# MPI, JPEG/PNG for dump image (the scenes use it), a shared library (its Python module is the
+# tree's python/ folder) and LAMMPS's style testers (cmake/build-style-tester.sh), from the
+# LAMMPS source tree whose src/ folder is LAMMPS_SOURCE_DIR (make passes the 29Aug2024 tree).  Cached
+# outside the clone, keyed by the source tree and these options: a second call returns at once.
+# Prints the build folder on its last line.
 set -euo pipefail
 
-src=${LAMMPS_SOURCE_DIR:-$(bash "$(dirname "$0")/setup-debian.sh" | tail -n 1)}
-tree=$(cd "$src/.." && pwd)
-options="-DPKG_PLUGIN=on -DPKG_GRANULAR=on -DPKG_MOLECULE=on -DPKG_DPD-BASIC=on -DPKG_OPENMP=on
- -DPKG_OPT=on -DPKG_EXTRA-PAIR=on -DLAMMPS_EXCEPTIONS=on -DBUILD_SHARED_LIBS=on -DBUILD_MPI=on
- -DBUILD_OMP=on -DCMAKE_BUILD_TYPE=Release -DWITH_JPEG=on -DWITH_PNG=on -DWITH_FFMPEG=off
- -DWITH_GZIP=on"
-key=$(printf '%s\n%s\n' "$tree" "$options" | md5sum | cut -c1-12)
+here=$(cd "$(dirname "$0")/.." && pwd)
+: "${LAMMPS_SOURCE_DIR:?build-lammps: set LAMMPS_SOURCE_DIR to the src/ folder of a LAMMPS tree}"
+tree=$(cd "$LAMMPS_SOURCE_DIR/.." && pwd)
 cache=${MESO_CACHE:-/var/cache/meso-luciani}
+# No OPENMP: the package has no /omp variants, and it would double the build time.
+options="-DPKG_PLUGIN=on -DPKG_GRANULAR=on -DPKG_MOLECULE=on -DPKG_OPT=on
+ -DLAMMPS_EXCEPTIONS=on -DBUILD_SHARED_LIBS=on -DBUILD_MPI=on -DBUILD_OMP=off
+ -DCMAKE_BUILD_TYPE=Release -DWITH_JPEG=on -DWITH_PNG=on -DWITH_FFMPEG=off -DWITH_GZIP=on"
+key=$(printf '%s\n%s\n' "$tree" "$options" | md5sum | cut -c1-12)
 build="$cache/lammps-plugin-$key"
 if [ ! -f "$build/.built" ]; then
   echo "build-lammps: building LAMMPS with PLUGIN from $tree into $build (6-10 minutes)" >&2
@@ -26,4 +30,5 @@ if [ ! -f "$build/.built" ]; then
     { tail -n 30 "$build/build.log" >&2; exit 1; }
   touch "$build/.built"
 fi
+bash "$here/cmake/build-style-tester.sh" "$tree" "$build" "$(bash "$here/cmake/lammps-defines.sh" "$build")"
 echo "$build"

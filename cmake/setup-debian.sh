@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 # Installs everything MESO-LUCIANI needs on Debian bookworm and fetches the LAMMPS source tree whose
 # headers exactly match Debian's liblammps (it ships neither fmt/ nor lammpsplugin.h).
 # Idempotent: a second call checks and returns in well under a second.
@@ -24,7 +26,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 version=$(dpkg-query -W -f='${Version}' liblammps-dev)
-src=$(ls -d "$cache"/lammps-*/src 2>/dev/null | head -n 1 || true)
+src=$(ls -d "$cache"/lammps-[0-9]*+ds*/src 2>/dev/null | head -n 1 || true)
 stamp="$cache/source-version"
 if [ -z "$src" ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$version" ]; then
   srcs=/etc/apt/sources.list.d/meso-luciani-deb-src.sources
@@ -34,10 +36,11 @@ if [ -z "$src" ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$version" ]; th
       | $sudo tee "$srcs" >/dev/null
     $sudo apt-get update -qq >&2
   fi
-  $sudo rm -rf "$cache"
+  # only the old source package: the cache also holds the LAMMPS builds of the other scripts
+  $sudo rm -rf "$cache"/lammps-[0-9]*+ds* "$cache"/lammps_*
   $sudo mkdir -p "$cache"
   (cd "$cache" && $sudo apt-get source -qq "lammps=$version" >&2)
   echo "$version" | $sudo tee "$stamp" >/dev/null
-  src=$(ls -d "$cache"/lammps-*/src | head -n 1)
+  src=$(ls -d "$cache"/lammps-[0-9]*+ds*/src | head -n 1)
 fi
 echo "$src"

@@ -1,4 +1,9 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    lmp-meso: a drop-in for `lmp` with the MESO-LUCIANI styles registered
    before the input is read.  For LAMMPS builds without the PLUGIN package.
 ------------------------------------------------------------------------- */

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 find_package(GTest REQUIRED)
 
 add_executable(test_meso_law cpp/test_meso_law.cpp)
@@ -41,54 +43,84 @@ if(VALGRIND)
   set_tests_properties(memcheck_scenes PROPERTIES TIMEOUT 600)
 endif()
 
-# `plugin load` for real, in the PLUGIN-enabled LAMMPS of cmake/build-lammps.sh (make test
-# builds it and passes its folder here): the plugin tests, then the whole suite again with
-# that LAMMPS's Python module, its lmp and `plugin load` (conftest.py, MESO_LUCIANI_TARGET).
+# The YAML cases of LAMMPS's own style testers (test_pair_style, test_bond_style,
+# test_fix_timestep, built by cmake/build-style-tester.sh for each LAMMPS build).  Their
+# reference values are checked against the law independently by python/test_force_style_refs.py.
+file(GLOB PAIR_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/mol-pair-meso_*.yaml)
+file(GLOB BOND_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/bond-meso_*.yaml)
+file(GLOB FIX_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/fix-timestep-meso_*.yaml)
+set(MPI_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# add_style_tester_tests(<lane> <LAMMPS build folder> [environment...]): every case through
+# the testers of that build, as force_style_<lane>_<case>.
+function(add_style_tester_tests lane build)
+  set(env ${MPI_ROOT_ENV} ${ARGN})
+  set(work ${CMAKE_BINARY_DIR}/force-styles/${lane})
+  file(MAKE_DIRECTORY ${work})
+  foreach(kind pair bond fix)
+    if(kind STREQUAL "pair")
+      set(tester test_pair_style)
+      set(cases ${PAIR_STYLE_CASES})
+    elseif(kind STREQUAL "bond")
+      set(tester test_bond_style)
+      set(cases ${BOND_STYLE_CASES})
+    else()
+      set(tester test_fix_timestep)
+      set(cases ${FIX_STYLE_CASES})
+    endif()
+    foreach(case ${cases})
+      get_filename_component(name ${case} NAME_WE)
+      string(REGEX REPLACE "^(mol-pair-|bond-|fix-timestep-)" "" name ${name})
+      add_test(NAME force_style_${lane}_${kind}_${name}
+               COMMAND ${build}/style-tester/${tester} ${case} WORKING_DIRECTORY ${work})
+      set_tests_properties(force_style_${lane}_${kind}_${name} PROPERTIES TIMEOUT 300
+                           ENVIRONMENT "${env}")
+    endforeach()
+  endforeach()
+endfunction()
+
+# `plugin load` for real, in the PLUGIN-enabled LAMMPS of cmake/build-lammps.sh (29Aug2024 from
+# make test, which passes its build folder and source tree here): the plugin tests, then the
+# whole suite again with that LAMMPS's Python module, its lmp and `plugin load` (conftest.py,
+# MESO_LUCIANI_TARGET), then LAMMPS's style testers with the plugin auto-loaded from
+# LAMMPS_PLUGIN_PATH.
 set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
+set(MESO_PLUGIN_LAMMPS_SRC "" CACHE PATH "src/ folder of the tree that LAMMPS was built from")
 if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
-  get_filename_component(LAMMPS_TREE "${LAMMPS_SOURCE_DIR}" DIRECTORY)
+  get_filename_component(PLUGIN_LAMMPS_TREE "${MESO_PLUGIN_LAMMPS_SRC}" DIRECTORY)
+  meso_lammps_version("${MESO_PLUGIN_LAMMPS_SRC}" PLUGIN_LAMMPS_VERSION)
+  set(PLUGIN_BUILD ${CMAKE_BINARY_DIR}/plugin-lammps)
   set(PLUGIN_TARGET_ENV
-      "PYTHONPATH=${LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python"
+      "PYTHONPATH=${PLUGIN_LAMMPS_TREE}/python:${CMAKE_SOURCE_DIR}/python"
       "LD_LIBRARY_PATH=${MESO_PLUGIN_LAMMPS_DIR}"
-      "MESO_LUCIANI_PLUGIN=${CMAKE_BINARY_DIR}/plugin-lammps/mesolucianiplugin.so"
+      "MESO_LUCIANI_PLUGIN=${PLUGIN_BUILD}/mesolucianiplugin.so"
       "MESO_LUCIANI_LMP=${MESO_PLUGIN_LAMMPS_DIR}/lmp" "MESO_LUCIANI_TARGET=plugin"
-      "MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}" "MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR}"
-      "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-      "OMPI_MCA_rmaps_base_oversubscribe=1")
+      "MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}" "MESO_LAMMPS_SOURCE_DIR=${MESO_PLUGIN_LAMMPS_SRC}"
+      "MESO_EXPECT_LAMMPS=${PLUGIN_LAMMPS_VERSION}"
+      ${MPI_ROOT_ENV} "OMPI_MCA_rmaps_base_oversubscribe=1")
   add_test(NAME plugin_load
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
   set_tests_properties(plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 600)
   add_test(NAME pytest_plugin_load
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500)
+  add_style_tester_tests(plugin ${MESO_PLUGIN_LAMMPS_DIR} "LAMMPS_PLUGIN_PATH=${PLUGIN_BUILD}")
 endif()
 
-# The in-tree build (cmake/build-lammps-intree.sh), against the plugin.
-set(MESO_INTREE_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with MESO-LUCIANI in-tree")
-if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${MESO_INTREE_LAMMPS_DIR}/lmp")
-  add_test(NAME intree_build
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/intree.sh ${MESO_INTREE_LAMMPS_DIR}
-                   $<TARGET_FILE:lmp-meso>)
-  set_tests_properties(intree_build PROPERTIES TIMEOUT 600
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-endif()
-
-# LAMMPS's own force-style tester (unittest/force-styles/test_pair_style of the same tree, built
-# with the in-tree LAMMPS) on our YAML cases.  Their reference values are checked against the
-# law independently by python/test_force_style_refs.py.
-set(PAIR_STYLE_TESTER "${MESO_INTREE_LAMMPS_DIR}/unittest/force-styles/test_pair_style")
-if(MESO_INTREE_LAMMPS_DIR AND EXISTS "${PAIR_STYLE_TESTER}")
-  file(GLOB FORCE_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/mol-pair-meso_*.yaml)
-  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/force-styles)
-  foreach(case ${FORCE_STYLE_CASES})
-    get_filename_component(name ${case} NAME_WE)
-    string(REPLACE "mol-pair-" "" name ${name})
-    add_test(NAME force_style_${name} COMMAND ${PAIR_STYLE_TESTER} ${case}
-             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/force-styles)
-    set_tests_properties(force_style_${name} PROPERTIES TIMEOUT 300
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  endforeach()
-endif()
+# The in-tree builds (cmake/build-lammps-intree.sh; make test passes 29Sep2021's and
+# 29Aug2024's): each against the plugin, and LAMMPS's style testers on each.
+set(MESO_INTREE_LAMMPS_DIRS "" CACHE STRING "build folders of LAMMPS with MESO-LUCIANI in-tree")
+foreach(intree ${MESO_INTREE_LAMMPS_DIRS})
+  if(NOT EXISTS "${intree}/lmp")
+    message(FATAL_ERROR "MESO-LUCIANI: no lmp in the in-tree build ${intree}")
+  endif()
+  file(STRINGS "${intree}/../tree/src/version.h" version_line REGEX "LAMMPS_VERSION \"")
+  string(REGEX REPLACE ".*\"([0-9]+) ([A-Za-z]+) ([0-9]+)\".*" "\\1\\2\\3" lane "${version_line}")
+  add_test(NAME intree_build_${lane}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/intree.sh ${intree} $<TARGET_FILE:lmp-meso>)
+  set_tests_properties(intree_build_${lane} PROPERTIES TIMEOUT 600 ENVIRONMENT "${MPI_ROOT_ENV}")
+  add_style_tester_tests(intree${lane} ${intree})
+endforeach()
 
 # The explorer in a real browser: Debian's chromium driven by playwright-core (installed by
 # `make browser-deps` into unittest/browser/node_modules).  Exit code 77 = skipped (no chromium).

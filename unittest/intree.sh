@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 # The in-tree build (cmake/build-lammps-intree.sh) against the plugin: the styles are compiled
 # into its lmp, and a scene gives the same numbers as build/lmp-meso; Install.sh installs and
 # uninstalls the package files in a src/ folder.
@@ -11,9 +13,17 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 
 help=$("$intree_lmp" -h)
-for style in "meso/visco-elastic" "meso/ground" "meso/nve"; do
+for style in "meso/visco-elastic" "meso/ground" "meso/nve" "meso/contacts"; do
   grep -q "$style" <<<"$help" || { echo "in-tree lmp lacks $style"; exit 1; }
 done
+# The plugin entry point lives outside src/MESO-LUCIANI: nothing of it may be compiled in.
+library="$1/liblammps.so"
+[ -f "$library" ] || library="$1/liblammps.a"
+symbols=$(nm -C --defined-only "$library" 2>/dev/null; nm -DC --defined-only "$library" 2>/dev/null || true)
+if grep -q "lammpsplugin_init\|meso_luciani_register" <<<"$symbols"; then
+  echo "the in-tree library holds the plugin's entry points"; exit 1
+fi
+grep -q "PairMesoViscoElastic::compute" <<<"$symbols" || { echo "no pair style in $library"; exit 1; }
 
 thermo() {    # the last thermo line of the demo scene, 200 steps, with the given lmp
   "$1" -in "$root/examples/demo/in.demo" -var steps 200 -var image no -log none -nocite |

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 # Every style on a short scene under valgrind memcheck: an uninitialised read or invalid
 # access fails the test (valgrind exits 9), even where the numbers happen to come out right.
 set -euo pipefail

@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """What accuracy costs in time: dt swept from near the critical step dt_c down to dt_c/64,
 under LAMMPS's fix nve and under fix meso/nve, for the canonical scenes of the model.
 

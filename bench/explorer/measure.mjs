@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 // The explorer's measured figures: frames per second delivered to a page for a 2d scene of
 // about 5,000 particles, and the simulation's steps per second with the page attached against
 // without, in the same run on the same server.  Writes doc/explorer.md and

@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Friction that emerges from a coarse fix meso/ground, side by side with LAMMPS's Coulomb wall.
 
 1. A grain launched at speed 1 along the ground under gravity (g = 1): the distance it slides

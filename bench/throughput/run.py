@@ -1,12 +1,17 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Throughput of pair_style meso/visco-elastic side by side with LAMMPS's own styles.
 
 Every comparison runs in this one invocation, on this machine, one after the other; the table
 gives ratios of loop times (and the raw loop times, atom-steps per second and the machine).
 
-Run:  /usr/bin/python3 bench/throughput/run.py [OUTDIR] [--quick]     (a few minutes)
-Writes OUTDIR/throughput.md and throughput.csv (default build/bench/throughput).
-The chute reads data.chute from the LAMMPS source tree that `make` unpacked (not committed).
+Run:  /usr/bin/python3 bench/throughput/run.py [OUTDIR] [--quick] [--groups=G1,G2]
+(about 10 minutes; --groups keeps only the named groups).  Writes OUTDIR/throughput.md and
+throughput.csv (default build/bench/throughput).  The chute reads data.chute from the LAMMPS
+source tree that `make` unpacked (not committed).  Runs are in Debian's LAMMPS 29Sep2021 through
+build/lmp-meso, except the "chute 29Aug2024" group: LAMMPS 29Aug2024 built by
+`make plugin-lammps`, its lmp with `plugin load`, for its pair_style granular.
 """
 
 import csv
@@ -23,6 +28,7 @@ ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
 BUILD = os.environ.get("MESO_LUCIANI_BUILD", os.path.join(ROOT, "build"))
 LMP = os.path.join(BUILD, "lmp-meso")
 QUICK = "--quick" in sys.argv
+GROUPS = next((a.split("=", 1)[1].split(",") for a in sys.argv if a.startswith("--groups=")), None)
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1", OMP_NUM_THREADS="1")
 
@@ -32,15 +38,27 @@ def lammps_bench_dir():
     return os.path.normpath(os.path.join(source, "..", "bench"))
 
 
-def run(script, nprocs=1):
-    """Run a script with lmp-meso; return the numbers of its log."""
+def lammps_2024():
+    """The lmp of the PLUGIN LAMMPS 29Aug2024 (make plugin-lammps), and the plugin built for it."""
+    folder = open(os.path.join(BUILD, "plugin-lammps-dir")).read().strip()
+    return os.path.join(folder, "lmp"), os.path.join(BUILD, "plugin-lammps", "mesolucianiplugin.so")
+
+
+def run(script, nprocs=1, lammps="29Sep2021"):
+    """Run a script with lmp-meso (29Sep2021) or with 29Aug2024's lmp after a `plugin load`;
+    return the numbers of its log."""
+    lmp, env = LMP, MPI_ENV
+    if lammps == "29Aug2024":
+        lmp, plugin = lammps_2024()
+        script = f"plugin load {plugin}\n" + script
+        env = dict(MPI_ENV, LD_LIBRARY_PATH=os.path.dirname(lmp))
     with tempfile.TemporaryDirectory() as work:
         with open(os.path.join(work, "in.bench"), "w") as out:
             out.write(script)
-        cmd = [LMP, "-in", "in.bench", "-log", "log.lammps", "-screen", "none", "-nocite"]
+        cmd = [lmp, "-in", "in.bench", "-log", "log.lammps", "-screen", "none", "-nocite"]
         if nprocs > 1:
             cmd = ["mpirun", "--allow-run-as-root", "-np", str(nprocs), *cmd]
-        result = subprocess.run(cmd, cwd=work, env=MPI_ENV, capture_output=True, text=True)
+        result = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
         log = open(os.path.join(work, "log.lammps")).read()
     if result.returncode != 0:
         raise RuntimeError(f"run failed:\n{log[-3000:]}")
@@ -108,6 +126,14 @@ GRAN_NORMAL = "pair_style gran/hooke 200000.0 0.0 50.0 0.0 0.0 0\npair_coeff * *
 MESO_IP3 = f"pair_style meso/visco-elastic dtcheck no\npair_coeff * * {KN} 1.0 {Z} 1.0"
 MESO_IP3_GENERAL = MESO_IP3.replace("dtcheck no", "dtcheck no kernel general")
 ZERO = "pair_style zero 1.0\npair_coeff * *"
+# pair_style granular (the modern granular style) with in.chute's model: Hooke normal spring and
+# damping proportional to the effective mass; with history-dependent tangential friction as
+# in (a) (kt = 2/7 kn, gamma_t = gamma_n / 2, mu 0.5), and with no tangential force at all,
+# which is what IP3 computes (unittest/python/test_granular_coincident.py: equal to round-off).
+GRANULAR_HISTORY = ("pair_style granular\npair_coeff * * hooke 200000.0 50.0 tangential "
+                    "linear_history 57142.857 0.5 0.5 damping mass_velocity")
+GRANULAR_NORMAL = ("pair_style granular\npair_coeff * * hooke 200000.0 50.0 tangential "
+                   "linear_nohistory 0 0 damping mass_velocity")
 
 # --- LAMMPS's bench/in.lj melt, for the simplest pair styles -------------------------------
 
@@ -184,11 +210,28 @@ def plan():
         runs.append(("scaling 2d", f"{n:.0e} atoms", melt(ip3, cells=round((n / 2) ** 0.5),
                                                          steps=steps, comm="comm_modify vel yes",
                                                          dim=2), 1, None))
+    new = "chute 29Aug2024"
+    runs += [
+        (new, "(a) gran/hooke/history, in.chute", chute(GRAN_HISTORY), 1, None, "29Aug2024"),
+        (new, "granular hooke, linear_history tangential", chute(GRANULAR_HISTORY), 1,
+         (new, "(a)"), "29Aug2024"),
+        (new, "granular hooke, no tangential force, nve", chute(GRANULAR_NORMAL, "nve"), 1,
+         (new, "(a)"), "29Aug2024"),
+        (new, "meso/visco-elastic IP3, nve (plugin load)", chute(MESO_IP3, "nve"), 1,
+         (new, "(a)"), "29Aug2024"),
+        (new, "meso/visco-elastic IP3 / granular without tangential force", None, 1,
+         (new, "granular hooke, no"), "29Aug2024"),
+    ]
     for n in ((32_000,) if QUICK else (32_000, 256_000)):
         steps = 20 if QUICK else max(20, int(4e7 / n))
         script = melt(ip3, cells=round((n / 4) ** (1 / 3)), steps=steps, comm="comm_modify vel yes")
         runs.append(("MPI", f"{n} atoms, 1 rank", script, 1, None))
         runs.append(("MPI", f"{n} atoms, 2 ranks", script, 2, ("MPI", f"{n} atoms, 1 rank")))
+    runs = [r if len(r) == 6 else (*r, "29Sep2021") for r in runs]
+    if GROUPS:
+        runs = [r for r in runs if r[0] in GROUPS]
+        if not runs:
+            raise SystemExit(f"--groups={','.join(GROUPS)}: no such group")
     return runs
 
 
@@ -199,8 +242,10 @@ def main(outdir):
     # Interleaved rounds, keeping each run's fastest: the machine is shared, and noise from
     # other work only ever adds time, in bursts that interleaving spreads over all runs.
     for round_ in range(REPEATS):
-        for group, name, script, nprocs, _ in runs:
-            result = run(script, nprocs)
+        for group, name, script, nprocs, _, lammps in runs:
+            if script is None:    # a row that only compares two others
+                continue
+            result = run(script, nprocs, lammps)
             key = (group, name)
             if key not in fastest or result["loop"] < fastest[key]["loop"]:
                 fastest[key] = result
@@ -218,8 +263,11 @@ def main(outdir):
         return None
 
     base_rs = None
-    for group, name, _, nprocs, reference in runs:
-        r = fastest[(group, name)]
+    for group, name, script, nprocs, reference, _ in runs:
+        if script is None:
+            r = fastest[(group, "meso/visco-elastic IP3, nve (plugin load)")]
+        else:
+            r = fastest[(group, name)]
         ref = find(*reference) if reference else None
         note = ""
         if group == "IP5 Rs":
@@ -238,14 +286,19 @@ def main(outdir):
                          atom_steps_per_s=r["atoms"] * r["steps"] / r["loop"],
                          neighbors=r["neighbors"], memory_mb=r["memory_mb"],
                          ratio=r["loop"] / ref["loop"] if ref else float("nan"), note=note))
+    if ("chute", "(a) gran/hooke/history, in.chute") in fastest:
+        rows.append(pair_only_row(fastest, find))
+    write(rows, outdir)
+
+
+def pair_only_row(fastest, find):
     a = find("chute", "(a)")
     b = find("chute", "(b) meso")
     pair_ours = b["loop"] - find("chute", "zero: pair_style zero 1.0, nve")["loop"]
     pair_history = a["loop"] - find("chute", "zero: pair_style zero 1.0, nve/sphere")["loop"]
-    rows.append(dict(group="chute", run="pair-only: ((b) - zero, nve) / ((a) - zero, nve/sphere)",
-                     loop_s=pair_ours, ratio=pair_ours / pair_history,
-                     note=f"{pair_ours:.3f} s against {pair_history:.3f} s"))
-    write(rows, outdir)
+    return dict(group="chute", run="pair-only: ((b) - zero, nve) / ((a) - zero, nve/sphere)",
+                loop_s=pair_ours, ratio=pair_ours / pair_history,
+                note=f"{pair_ours:.3f} s against {pair_history:.3f} s")
 
 
 def machine_line():

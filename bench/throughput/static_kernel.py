@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The pair kernels alone: LAMMPS's bench/in.lj melt with atoms that do not move (no fix), so
 every style sees the same neighbour lists; best of N interleaved runs of the Pair time.
 

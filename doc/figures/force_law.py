@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The force law of pair_style meso/visco-elastic for the paper's profiles IP1-IP5 and the
 linearised Lennard-Jones example, computed by the pair style itself inside LAMMPS:
   - solid: the conservative force, from pair_write (that is, from single());

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Runs every scene in full, measures it, and writes doc/gallery.md with the pictures.
 
     PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 8 minutes on 2 cores)

@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """A grain at rest in a dimple of fix meso/ground's square lattice, computed by the fix:
 the grain falls under gravity onto the virtual ground and settles; the figure shows the lattice
 (top view, with the reach of the law in the plane at the grain's height) and a side cut.

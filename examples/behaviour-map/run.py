@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The behaviour map of Luciani 2000, Figure 13: the (K, Rs) plane at medium Z, classified.
 
     PYTHONPATH=python /usr/bin/python3 examples/behaviour-map/run.py [--short] [--out DIR] [--jobs N]

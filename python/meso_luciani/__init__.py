@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """MESO-LUCIANI from the LAMMPS Python module.
 
     from lammps import lammps
@@ -5,14 +7,14 @@
     lmp = lammps()
     meso_luciani.load(lmp)          # registers pair_style meso/visco-elastic, ...
 
-LAMMPS 29Sep2021 rebuilds its style tables on ``clear``; call ``load(lmp)`` again after a
+LAMMPS rebuilds its style tables on ``clear`` (29Sep2021 and 29Aug2024 alike); call ``load(lmp)`` again after a
 ``clear``.  Calling it twice is harmless.
 """
 
 import ctypes
 import os
 
-__all__ = ["bond_solid", "load", "plugin_path", "run_scene", "solid_commands", "styles", "SCENES"]
+__all__ = ["bond_solid", "compiled_for", "load", "plugin_path", "run_scene", "solid_commands", "styles", "SCENES"]
 
 _library = None
 
@@ -51,6 +53,10 @@ def _open():
         library.meso_luciani_register_styles.restype = None
         library.meso_luciani_style_list.argtypes = []
         library.meso_luciani_style_list.restype = ctypes.c_char_p
+        library.meso_luciani_lammps_version.argtypes = []
+        library.meso_luciani_lammps_version.restype = ctypes.c_long
+        library.meso_luciani_lammps_api.argtypes = []
+        library.meso_luciani_lammps_api.restype = ctypes.c_char_p
         _library = library
     return _library
 
@@ -59,6 +65,13 @@ def styles():
     """(kind, name) of every style the package registers."""
     lines = _open().meso_luciani_style_list().decode().splitlines()
     return [tuple(line.split(":")[0].split(" ", 1)) for line in lines if line]
+
+
+def compiled_for():
+    """(version number, API branch) of the LAMMPS the plugin was compiled against, for example
+    (20240829, "24Mar2022+"): the plugin must be loaded into that version (lammps.version())."""
+    library = _open()
+    return library.meso_luciani_lammps_version(), library.meso_luciani_lammps_api().decode()
 
 
 def load(lmp):

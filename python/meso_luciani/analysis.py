@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Measurements on scenes: what the tests assert and the docs tabulate."""
 
 import numpy as np

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Turn a `dump image` sequence into an animation.
 
     PYTHONPATH=python /usr/bin/python3 -m meso_luciani.movie 'frames/pile.*.png' pile.gif [--fps 15]

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 # Install (1), update (2) or uninstall (0) the MESO-LUCIANI package in a LAMMPS src/ folder for
 # the traditional make build.  From lammps/src, with this folder copied there as MESO-LUCIANI:
 #   add MESO-LUCIANI to PACKUSER in src/Makefile, then `make yes-meso-luciani`, or run

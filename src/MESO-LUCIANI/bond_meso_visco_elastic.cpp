@@ -1,4 +1,9 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: bond_style meso/visco-elastic.
    The law lives in meso_law.h; this file applies it to LAMMPS's bond list,
    breaks bonds for good and keeps plastic rest lengths per bond (through the
@@ -6,6 +11,7 @@
 ------------------------------------------------------------------------- */
 
 #include "bond_meso_visco_elastic.h"
+#include "meso_law.h"
 #include "fix_meso_bond_state.h"
 
 #include "atom.h"
@@ -28,12 +34,16 @@
 using namespace LAMMPS_NS;
 using MesoLuciani::BondCoeff;
 
+struct BondMesoViscoElastic::Coeffs {
+  std::vector<BondCoeff> types;
+};
+
 static const char *const STYLE = "bond_style meso/visco-elastic";
 static const char *const STATE_ID = "MESO_BOND_STATE";
 
 BondMesoViscoElastic::BondMesoViscoElastic(LAMMPS *lmp) :
-    Bond(lmp), k(nullptr), d0(nullptr), z(nullptr), any_breakable(false), any_plastic(false),
-    any_viscous(false), state(nullptr), broken_at_special_build(0)
+    Bond(lmp), k(nullptr), d0(nullptr), z(nullptr), coeffs(new Coeffs()), any_breakable(false),
+    any_plastic(false), any_viscous(false), state(nullptr), broken_at_special_build(0)
 {
   writedata = 1;
   reinitflag = 1;
@@ -61,7 +71,7 @@ void BondMesoViscoElastic::allocate()
     setflag[i] = 0;
     k[i] = d0[i] = z[i] = 0.0;
   }
-  coeffs.assign(n + 1, BondCoeff());
+  coeffs->types.assign(n + 1, BondCoeff());
 }
 
 /* ----------------------------------------------------------------------
@@ -81,7 +91,7 @@ void BondMesoViscoElastic::coeff(int narg, char **arg)
   });
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
-    coeffs[i] = c;
+    coeffs->types[i] = c;
     k[i] = c.K;
     d0[i] = c.D0;
     z[i] = c.Z;
@@ -99,7 +109,7 @@ void BondMesoViscoElastic::coeff(int narg, char **arg)
 // What is in force for a type: fix adapt may have changed K, D0 or Z since bond_coeff.
 BondCoeff BondMesoViscoElastic::coeff_in_force(int type) const
 {
-  BondCoeff c = coeffs[type];
+  BondCoeff c = coeffs->types[type];
   c.K = k[type];
   c.D0 = d0[type];
   c.Z = z[type];
@@ -110,8 +120,8 @@ void BondMesoViscoElastic::refresh_flags()
 {
   any_breakable = any_plastic = any_viscous = false;
   for (int i = 1; i <= atom->nbondtypes; i++) {
-    any_breakable = any_breakable || coeffs[i].breakable();
-    any_plastic = any_plastic || coeffs[i].plastic();
+    any_breakable = any_breakable || coeffs->types[i].breakable();
+    any_plastic = any_plastic || coeffs->types[i].plastic();
     any_viscous = any_viscous || z[i] != 0.0;
   }
 }
@@ -215,7 +225,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     if (type <= 0) continue; // broken since the bond list was built
     const int i1 = bondlist[n][0];
     const int i2 = bondlist[n][1];
-    const BondCoeff &c = coeffs[type];
+    const BondCoeff &c = coeffs->types[type];
 
     const double delx = x[i1][0] - x[i2][0];
     const double dely = x[i1][1] - x[i2][1];
@@ -285,7 +295,7 @@ double BondMesoViscoElastic::single(int type, double rsq, int i, int j, double &
 {
   const double r = std::sqrt(rsq);
   double rest = d0[type];
-  if (coeffs[type].plastic() && state) {
+  if (coeffs->types[type].plastic() && state) {
     // the state lives on whichever of the two atoms stores the bond here
     double *stored = i < atom->nlocal ? rest_slot(i, j, type) : nullptr;
     if (!stored && j < atom->nlocal) stored = rest_slot(j, i, type);
@@ -335,7 +345,7 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
   MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
   for (int i = 1; i <= n; i++) {
     const double *q = &record[size_t(RECORD) * (i - 1)];
-    BondCoeff &c = coeffs[i];
+    BondCoeff &c = coeffs->types[i];
     c.K = k[i] = q[0];
     c.D0 = d0[i] = q[1];
     c.Z = z[i] = q[2];

@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: bond_style meso/visco-elastic, Luciani's permanent
    visco-(plasto-)elastic links (Graphicon 2000, section 4.1), breakable.
 ------------------------------------------------------------------------- */
@@ -13,9 +18,12 @@ BondStyle(meso/visco-elastic,BondMesoViscoElastic);
 #define LMP_BOND_MESO_VISCO_ELASTIC_H
 
 #include "bond.h"
-#include "meso_law.h"
 
-#include <vector>
+#include <memory>
+
+namespace MesoLuciani {
+struct BondCoeff;
+}
 
 namespace LAMMPS_NS {
 
@@ -36,7 +44,8 @@ class BondMesoViscoElastic : public Bond {
  protected:
   // Per bond type; k, d0 and z are separate arrays so that fix adapt can ramp them.
   double *k, *d0, *z;
-  std::vector<MesoLuciani::BondCoeff> coeffs;
+  struct Coeffs; // per bond type; in the .cpp, so that meso_law.h stays out of style_bond.h
+  std::unique_ptr<Coeffs> coeffs;
   bool any_breakable, any_plastic, any_viscous;
   class FixMesoBondState *state;
   bigint broken_at_special_build;

@@ -1,4 +1,9 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: compute meso/contacts.
    A neighbour j of atom i is an elastic contact when an elastic piece of the
    law in force for their types acts at their distance (D < De in the
@@ -11,6 +16,7 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_meso_contacts.h"
+#include "meso_law.h"
 #include "meso_lammps_compat.h"
 #include "pair_meso_visco_elastic.h"
 

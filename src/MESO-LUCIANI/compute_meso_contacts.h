@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: compute meso/contacts, per-atom counts of elastic contacts
    and viscous links (Luciani 2000, section 5.1.6: elastic confinement and
    viscous cohesion).

@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: the per-bond state of bond_style meso/visco-elastic.
    An internal fix the bond style creates (ID MESO_BOND_STATE): it keeps the
    plastic rest length of every bond slot of every atom, moves it with its atom

@@ -1,10 +1,16 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: fix meso/ground.
    Each atom of the group meets the ground points within the law's cutoff; the
    points are never stored: they are enumerated from the lattice around each atom.
 ------------------------------------------------------------------------- */
 
 #include "fix_meso_ground.h"
+#include "meso_law.h"
 #include "meso_lammps_compat.h"
 
 #include "atom.h"
@@ -24,6 +30,11 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
+struct FixMesoGround::Law {
+  MesoLuciani::PairLaw law;
+  MesoLuciani::PackedTable table;
+};
+
 static const char *const STYLE = "fix meso/ground";
 
 static bool is_keyword(const char *word)
@@ -33,9 +44,9 @@ static bool is_keyword(const char *word)
 }
 
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), cut(0.0), ilevel_respa(0),
-    energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0), sums_current(false),
-    ground_force(nullptr)
+    Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), ground(new Law()), cut(0.0),
+    ilevel_respa(0), energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0),
+    sums_current(false), ground_force(nullptr)
 {
   if (narg < 7)
     error->all(FLERR,
@@ -75,7 +86,7 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   const bool four = MesoLuciani::parse_number(arg[iarg], first);
   while (iarg < narg && !is_keyword(arg[iarg]) && !(four && law_args.size() == 4))
     law_args.emplace_back(arg[iarg++]);
-  MesoLuciani::parse_law(law_args, law,
+  MesoLuciani::parse_law(law_args, ground->law,
                          [&](const std::string &msg) { error->all(FLERR, "{}: {}", STYLE, msg); });
 
   origin[0] = origin[1] = 0.0;
@@ -114,8 +125,9 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   }
   if (hex && domain->dimension == 2) hex = false; // a line of points either way
 
-  table.build(1, {MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), law});
-  cut = law.cutoff();
+  ground->table.build(
+      1, {MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), ground->law});
+  cut = ground->law.cutoff();
   const double across = 2.0 * cut / spacing + 1.0;
   const double points =
       domain->dimension == 2 ? across : across * across * (hex ? 2.0 / std::sqrt(3.0) : 1.0);
@@ -175,7 +187,7 @@ void FixMesoGround::setup(int vflag)
 {
   // Ground points have infinite mass: the reduced mass is the atom's own.
   double k, z;
-  MesoLuciani::stiffest(law, k, z);
+  MesoLuciani::stiffest(ground->law, k, z);
   const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
   dtcheck.report(lmp, STYLE, MesoLuciani::critical_timestep(k, z, mass),
                  fmt::format("one contact: K = {:.6g}, Z = {:.6g}, m = {:.6g}", k, z, mass));
@@ -256,7 +268,7 @@ void FixMesoGround::visit_contacts(int i, double *fi)
   const double h = xi[axis] - plane;
   if (std::fabs(h) >= cut) return;
   const double reach = std::sqrt(cut * cut - h * h);
-  const MesoLuciani::PackedPair &p = table.pair(1, 1);
+  const MesoLuciani::PackedPair &p = ground->table.pair(1, 1);
   const double dt = update->dt;
   const int dims = dir_b < 0 ? 1 : 2;
   const int dir[2] = {dir_a, dir_b};
@@ -323,8 +335,8 @@ void FixMesoGround::visit_contacts(int i, double *fi)
           vrel[dir_a] -= ground_velocity[0];
           if (dims == 2) vrel[dir_b] -= ground_velocity[1];
           const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-          const double f_viscous = MesoLuciani::viscous_force<true>(table, p, r, rdot);
-          const double fmag = MesoLuciani::elastic_force<true>(table, p, r) + f_viscous;
+          const double f_viscous = MesoLuciani::viscous_force<true>(ground->table, p, r, rdot);
+          const double fmag = MesoLuciani::elastic_force<true>(ground->table, p, r) + f_viscous;
           const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
           fi[0] += fx;
           fi[1] += fy;
@@ -333,7 +345,7 @@ void FixMesoGround::visit_contacts(int i, double *fi)
           force_local[1] -= fy;
           force_local[2] -= fz;
           force_local[3] += 1.0;
-          energy_local += MesoLuciani::elastic_energy<true>(table, p, r);
+          energy_local += MesoLuciani::elastic_energy<true>(ground->table, p, r);
           // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
           if (step.tally) dissipated_local += f_viscous * rdot * dt;
           if (evflag) {

@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: fix meso/ground, a floor of virtual ground particles that
    act on atoms through the same law as pair_style meso/visco-elastic.
 ------------------------------------------------------------------------- */
@@ -13,9 +18,9 @@ FixStyle(meso/ground,FixMesoGround);
 #define LMP_FIX_MESO_GROUND_H
 
 #include "fix.h"
-#include "meso_law.h"
 #include "meso_timestep_check.h"
 
+#include <memory>
 #include <string>
 
 namespace LAMMPS_NS {
@@ -48,8 +53,10 @@ class FixMesoGround : public Fix {
   double time_defined; // the lattice sits at `origin` at this simulation time
   std::string region_id;
   class Region *region;
-  MesoLuciani::PairLaw law;
-  MesoLuciani::PackedTable table;
+  // The ground's law and its packed table (defined in the .cpp: meso_law.h stays out of
+  // LAMMPS's style_fix.h).
+  struct Law;
+  std::unique_ptr<Law> ground;
   double cut;
   int ilevel_respa;
   MesoTimestepCheck dtcheck;

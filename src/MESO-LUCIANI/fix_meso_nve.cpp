@@ -1,4 +1,9 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: fix meso/nve.
 
    LAMMPS's fix nve evaluates F(x(t+dt), v(t+dt/2)): a dashpot then sees a
@@ -16,6 +21,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "respa.h"
 #include "update.h"
 #include "utils.h"
 
@@ -29,7 +35,8 @@ using namespace FixConst;
 static const char *const STYLE = "fix meso/nve";
 
 FixMesoNVE::FixMesoNVE(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), lambda(0.5), v_half(nullptr)
+    Fix(lmp, narg, arg), lambda(0.5), v_half(nullptr), outer_level(-1), step_respa(nullptr),
+    innermost_drifts(0), innermost_drifts_per_step(0), predicted_kick(nullptr)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -53,18 +60,26 @@ FixMesoNVE::~FixMesoNVE()
 {
   atom->delete_callback(id, Atom::GROW);
   memory->destroy(v_half);
+  memory->destroy(predicted_kick);
 }
 
 int FixMesoNVE::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | INITIAL_INTEGRATE_RESPA | FINAL_INTEGRATE_RESPA;
 }
 
 void FixMesoNVE::init()
 {
-  if (utils::strmatch(update->integrate_style, "^respa"))
-    error->all(FLERR, "{} does not support run_style respa; use fix nve", STYLE);
   reset_dt();
+  outer_level = -1;
+  if (utils::strmatch(update->integrate_style, "^respa")) {
+    auto respa = dynamic_cast<Respa *>(update->integrate);
+    outer_level = respa->nlevels - 1;
+    step_respa = respa->step;
+    innermost_drifts_per_step = 1;
+    for (int level = 0; level < outer_level; level++)
+      innermost_drifts_per_step *= respa->loop[level];
+  }
 }
 
 void FixMesoNVE::reset_dt()
@@ -73,61 +88,121 @@ void FixMesoNVE::reset_dt()
   dtf = 0.5 * update->dt * force->ftm2v;
 }
 
-void FixMesoNVE::initial_integrate(int)
+// Calls visit(i, 1/m_i) for every local atom of the group.
+template <class Visit> void FixMesoNVE::each_atom(Visit visit)
 {
-  double **x = atom->x, **v = atom->v, **f = atom->f;
   const int *mask = atom->mask, *type = atom->type;
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) visit(i, 1.0 / (rmass ? rmass[i] : mass[type[i]]));
+}
+
+void FixMesoNVE::initial_integrate(int)
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f;
   const double predict = 2.0 * lambda; // lambda dt f/m = predict * dtf/m
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / (rmass ? rmass[i] : mass[type[i]]);
+  each_atom([&](int i, double inverse_mass) {
+    const double dtfm = dtf * inverse_mass;
     for (int d = 0; d < 3; d++) {
       v_half[i][d] = v[i][d] + dtfm * f[i][d];
       x[i][d] += dtv * v_half[i][d];
       v[i][d] = v_half[i][d] + predict * dtfm * f[i][d];
     }
-  }
+  });
 }
 
 void FixMesoNVE::final_integrate()
 {
   double **v = atom->v, **f = atom->f;
-  const int *mask = atom->mask, *type = atom->type;
-  const double *rmass = atom->rmass, *mass = atom->mass;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / (rmass ? rmass[i] : mass[type[i]]);
-    for (int d = 0; d < 3; d++) v[i][d] = v_half[i][d] + dtfm * f[i][d];
+  each_atom([&](int i, double inverse_mass) {
+    for (int d = 0; d < 3; d++) v[i][d] = v_half[i][d] + dtf * inverse_mass * f[i][d];
+  });
+}
+
+// v += dtf_level f / m for the group: the kick of one rRESPA level with that level's forces.
+void FixMesoNVE::kick(double dtf_level)
+{
+  double **v = atom->v, **f = atom->f;
+  each_atom([&](int i, double inverse_mass) {
+    for (int d = 0; d < 3; d++) v[i][d] += dtf_level * inverse_mass * f[i][d];
+  });
+}
+
+void FixMesoNVE::initial_integrate_respa(int, int ilevel, int)
+{
+  const double dtf_level = 0.5 * step_respa[ilevel] * force->ftm2v;
+  if (ilevel == outer_level) {
+    // atom->f holds the outermost forces of the last step: remember their predicted kick
+    double **f = atom->f;
+    const double predict = 2.0 * lambda;
+    each_atom([&](int i, double inverse_mass) {
+      for (int d = 0; d < 3; d++)
+        predicted_kick[i][d] = predict * dtf_level * inverse_mass * f[i][d];
+    });
+    innermost_drifts = 0;
   }
+  kick(dtf_level);
+  if (ilevel == 0) {
+    double **x = atom->x, **v = atom->v;
+    const double dtv_level = step_respa[0];
+    const bool last_drift = ++innermost_drifts == innermost_drifts_per_step;
+    each_atom([&](int i, double) {
+      for (int d = 0; d < 3; d++) {
+        x[i][d] += dtv_level * v[i][d];
+        if (last_drift) v[i][d] += predicted_kick[i][d];
+      }
+    });
+  }
+}
+
+void FixMesoNVE::final_integrate_respa(int ilevel, int)
+{
+  if (ilevel == outer_level) {
+    // the outermost forces have seen the prediction: take it back before their kick
+    double **v = atom->v;
+    each_atom([&](int i, double) {
+      for (int d = 0; d < 3; d++) v[i][d] -= predicted_kick[i][d];
+    });
+  }
+  kick(0.5 * step_respa[ilevel] * force->ftm2v);
 }
 
 void FixMesoNVE::grow_arrays(int nmax)
 {
   memory->grow(v_half, nmax, 3, "meso/nve:v_half");
+  memory->grow(predicted_kick, nmax, 3, "meso/nve:predicted_kick");
 }
 
 void FixMesoNVE::copy_arrays(int i, int j, int)
 {
-  for (int d = 0; d < 3; d++) v_half[j][d] = v_half[i][d];
+  for (int d = 0; d < 3; d++) {
+    v_half[j][d] = v_half[i][d];
+    predicted_kick[j][d] = predicted_kick[i][d];
+  }
 }
 
-// Atoms migrate between initial_integrate and final_integrate: v_half must travel along.
+// Atoms migrate between initial and final integration (in rRESPA, inside the innermost
+// level): what the final step needs must travel along.
 int FixMesoNVE::pack_exchange(int i, double *buf)
 {
-  for (int d = 0; d < 3; d++) buf[d] = v_half[i][d];
-  return 3;
+  for (int d = 0; d < 3; d++) {
+    buf[d] = v_half[i][d];
+    buf[3 + d] = predicted_kick[i][d];
+  }
+  return 6;
 }
 
 int FixMesoNVE::unpack_exchange(int nlocal, double *buf)
 {
-  for (int d = 0; d < 3; d++) v_half[nlocal][d] = buf[d];
-  return 3;
+  for (int d = 0; d < 3; d++) {
+    v_half[nlocal][d] = buf[d];
+    predicted_kick[nlocal][d] = buf[3 + d];
+  }
+  return 6;
 }
 
 double FixMesoNVE::memory_usage()
 {
-  return 3.0 * sizeof(double) * atom->nmax;
+  return 6.0 * sizeof(double) * atom->nmax;
 }

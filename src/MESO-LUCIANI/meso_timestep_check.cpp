@@ -1,4 +1,9 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: time-step advice.  The critical step itself is computed in
    meso_law.h (critical_timestep); this applies the user's policy to it.
 ------------------------------------------------------------------------- */

@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: the time-step advice shared by the pair style and the ground
    fix: "dtcheck warn|error|no [WARN ERROR]" and the report at setup.
 ------------------------------------------------------------------------- */

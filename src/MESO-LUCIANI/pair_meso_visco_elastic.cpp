@@ -1,10 +1,16 @@
 /* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    MESO-LUCIANI: pair_style meso/visco-elastic.
    The force law itself lives in meso_law.h; this file applies it to the
    pairs of a LAMMPS half neighbour list.
 ------------------------------------------------------------------------- */
 
 #include "pair_meso_visco_elastic.h"
+#include "meso_law.h"
 #include "meso_lammps_compat.h"
 
 #include "atom.h"
@@ -26,11 +32,17 @@ using namespace LAMMPS_NS;
 using MesoLuciani::PackedPair;
 using MesoLuciani::PairLaw;
 
+struct PairMesoViscoElastic::Laws {
+  std::vector<PairLaw> coeff_law;  // as pair_coeff said (i <= j; mirrored)
+  std::vector<PairLaw> active_law; // in force after mixing and fix adapt
+  MesoLuciani::PackedTable table;  // built from active_law
+};
+
 static const char *const STYLE = "pair_style meso/visco-elastic";
 
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
-    Pair(lmp), table_stale(true), K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr),
-    effects(ALL_EFFECTS), general_kernel(false)
+    Pair(lmp), laws(new Laws()), table_stale(true), K(nullptr), Z(nullptr), De(nullptr),
+    Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false)
 {
   writedata = 1;
   reinitflag = 1;
@@ -66,8 +78,8 @@ void PairMesoViscoElastic::allocate()
       cutsq[i][j] = 0.0;
       K[i][j] = Z[i][j] = De[i][j] = Dv[i][j] = 0.0;
     }
-  coeff_law.assign(size_t(n + 1) * (n + 1), PairLaw());
-  active_law.assign(size_t(n + 1) * (n + 1), PairLaw());
+  laws->coeff_law.assign(size_t(n + 1) * (n + 1), PairLaw());
+  laws->active_law.assign(size_t(n + 1) * (n + 1), PairLaw());
   table_stale = true;
 }
 
@@ -147,8 +159,8 @@ void PairMesoViscoElastic::coeff(int narg, char **arg)
 
 void PairMesoViscoElastic::store_coeff(int i, int j, const PairLaw &law)
 {
-  coeff_law[index(i, j)] = law;
-  coeff_law[index(j, i)] = law;
+  laws->coeff_law[index(i, j)] = law;
+  laws->coeff_law[index(j, i)] = law;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   K[i][j] = law.four_parameter ? law.K : nan;
   De[i][j] = law.four_parameter ? law.De : nan;
@@ -164,7 +176,7 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
 {
   if (i > j) std::swap(i, j);
   if (setflag[i][j]) {
-    const PairLaw &said = coeff_law[index(i, j)];
+    const PairLaw &said = laws->coeff_law[index(i, j)];
     if (!said.four_parameter) {
       if (!std::isnan(K[i][j]) || !std::isnan(Z[i][j]) || !std::isnan(De[i][j]) ||
           !std::isnan(Dv[i][j]))
@@ -189,8 +201,8 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
                "{}: pair_coeff {} {} is not set and cannot be mixed, because {} uses the "
                "piecewise form; set it with pair_coeff {} {}",
                STYLE, i, j,
-               coeff_law[index(i, i)].four_parameter ? fmt::format("{} {}", j, j)
-                                                     : fmt::format("{} {}", i, i),
+               laws->coeff_law[index(i, i)].four_parameter ? fmt::format("{} {}", j, j)
+                                                           : fmt::format("{} {}", i, i),
                i, j);
   K[i][j] = mixed.K;
   De[i][j] = mixed.De;
@@ -210,8 +222,8 @@ void PairMesoViscoElastic::init_style()
 double PairMesoViscoElastic::init_one(int i, int j)
 {
   const PairLaw law = current_law(i, j);
-  active_law[index(i, j)] = law;
-  active_law[index(j, i)] = law;
+  laws->active_law[index(i, j)] = law;
+  laws->active_law[index(j, i)] = law;
   K[j][i] = K[i][j];
   Z[j][i] = Z[i][j];
   De[j][i] = De[i][j];
@@ -229,7 +241,7 @@ void PairMesoViscoElastic::reinit()
   const int n = atom->ntypes;
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
-      const PairLaw &law = active_law[index(i, j)];
+      const PairLaw &law = laws->active_law[index(i, j)];
       const double cut = law.interacts() ? law.cutoff() : 0.0;
       if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
         error->all(FLERR,
@@ -252,7 +264,7 @@ void PairMesoViscoElastic::setup()
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
       double k, z;
-      MesoLuciani::stiffest(active_law[index(i, j)], k, z);
+      MesoLuciani::stiffest(laws->active_law[index(i, j)], k, z);
       const double mu = atom->rmass_flag ? 0.5 * smallest
                                          : MesoLuciani::reduced_mass(atom->mass[i], atom->mass[j]);
       const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
@@ -285,16 +297,16 @@ void PairMesoViscoElastic::read_restart_settings(FILE *fp)
 
 void PairMesoViscoElastic::refresh_table()
 {
-  table.build(atom->ntypes, active_law);
+  laws->table.build(atom->ntypes, laws->active_law);
   table_stale = false;
-  effects = (table.any_elastic ? ELASTIC : 0) | (table.any_viscous ? VISCOUS : 0) |
-            (table.all_four_parameter ? 0 : PIECEWISE);
+  effects = (laws->table.any_elastic ? ELASTIC : 0) | (laws->table.any_viscous ? VISCOUS : 0) |
+            (laws->table.all_four_parameter ? 0 : PIECEWISE);
   if (general_kernel) effects = ALL_EFFECTS;
 }
 
 void PairMesoViscoElastic::require_ghost_velocities()
 {
-  if (table.any_viscous && !comm->ghost_velocity)
+  if (laws->table.any_viscous && !comm->ghost_velocity)
     error->all(FLERR,
                "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
                "'comm_modify vel yes' to the input",
@@ -367,7 +379,7 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
   const int *const ilist = list->ilist;
   const int *const numneigh = list->numneigh;
   int **const firstneigh = list->firstneigh;
-  const MesoLuciani::PackedTable &t = table;
+  const MesoLuciani::PackedTable &t = laws->table;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -447,20 +459,20 @@ double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, 
                                     double factor_lj, double &fforce)
 {
   if (table_stale) refresh_table();
-  const PackedPair &p = table.pair(itype, jtype);
+  const PackedPair &p = laws->table.pair(itype, jtype);
   fforce = 0.0;
   if (rsq >= p.cutsq) return 0.0;
   const double r = std::sqrt(rsq);
   // At D = 0 the direction is undefined and del is zero, so no fforce can express the force.
   if (rsq > p.coincident_sq)
-    fforce = -factor_lj * MesoLuciani::elastic_force<true>(table, p, r) / r;
-  return factor_lj * MesoLuciani::elastic_energy<true>(table, p, r);
+    fforce = -factor_lj * MesoLuciani::elastic_force<true>(laws->table, p, r) / r;
+  return factor_lj * MesoLuciani::elastic_energy<true>(laws->table, p, r);
 }
 
 const PairLaw &PairMesoViscoElastic::law_in_force(int itype, int jtype)
 {
   if (table_stale) refresh_table();
-  return active_law[index(itype, jtype)];
+  return laws->active_law[index(itype, jtype)];
 }
 
 void *PairMesoViscoElastic::extract(const char *name, int &dim)
@@ -483,7 +495,7 @@ void PairMesoViscoElastic::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      const std::vector<double> record = MesoLuciani::serialize_law(coeff_law[index(i, j)]);
+      const std::vector<double> record = MesoLuciani::serialize_law(laws->coeff_law[index(i, j)]);
       const int size = int(record.size());
       fwrite(&size, sizeof(int), 1, fp);
       fwrite(record.data(), sizeof(double), record.size(), fp);
@@ -519,12 +531,12 @@ void PairMesoViscoElastic::read_restart(FILE *fp)
 void PairMesoViscoElastic::write_data(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(coeff_law[index(i, i)]));
+    fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(laws->coeff_law[index(i, i)]));
 }
 
 void PairMesoViscoElastic::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
-      fmt::print(fp, "{} {} {}\n", i, j, MesoLuciani::format_law(active_law[index(i, j)]));
+      fmt::print(fp, "{} {} {}\n", i, j, MesoLuciani::format_law(laws->active_law[index(i, j)]));
 }

@@ -1,4 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
+/* -------------------------------------------------------------------------
    MESO-LUCIANI: pair_style meso/visco-elastic, Luciani's thresholded
    visco-elastic interaction (Graphicon 2000, sections 3.2 and 5).
 ------------------------------------------------------------------------- */
@@ -12,11 +17,14 @@ PairStyle(meso/visco-elastic,PairMesoViscoElastic);
 #ifndef LMP_PAIR_MESO_VISCO_ELASTIC_H
 #define LMP_PAIR_MESO_VISCO_ELASTIC_H
 
-#include "meso_law.h"
 #include "meso_timestep_check.h"
 #include "pair.h"
 
-#include <vector>
+#include <memory>
+
+namespace MesoLuciani {
+struct PairLaw;
+}
 
 namespace LAMMPS_NS {
 
@@ -46,11 +54,11 @@ class PairMesoViscoElastic : public Pair {
   const MesoLuciani::PairLaw &law_in_force(int itype, int jtype);
 
  protected:
-  // What pair_coeff said, per type pair (i <= j; mirrored).
-  std::vector<MesoLuciani::PairLaw> coeff_law;
-  // What is in force after mixing and fix adapt; the packed table is built from it.
-  std::vector<MesoLuciani::PairLaw> active_law;
-  MesoLuciani::PackedTable table;
+  // What pair_coeff said and what is in force after mixing and fix adapt, per type pair,
+  // and the packed table the kernels read.  Defined in the .cpp, so that meso_law.h stays
+  // out of the style_pair.h that LAMMPS includes in every file.
+  struct Laws;
+  std::unique_ptr<Laws> laws;
   bool table_stale;
   MesoTimestepCheck dtcheck;
 

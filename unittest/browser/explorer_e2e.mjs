@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 // End-to-end test of the explorer in a real browser: Debian's chromium, driven by
 // playwright-core.  It starts the server, picks the granular column, checks that the canvas
 // moves, lowers K with the slider and sees the heap flatten (from the server's /api/state),

@@ -1,3 +1,8 @@
+/* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
 // The force law alone, without LAMMPS: every expectation is an analytic value or an
 // independent numerical computation (quadrature, finite differences).
 

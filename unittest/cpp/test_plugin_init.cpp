@@ -1,3 +1,8 @@
+/* ----------------------------------------------------------------------
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+------------------------------------------------------------------------- */
+
 // The `plugin load` path: lammpsplugin_init must hand LAMMPS's registration function one
 // well-formed entry per style, and each creator must build a working style in a real LAMMPS.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Shared helpers for the LAMMPS-level tests.
 
 Each test opens its own lammps() instance (closed afterwards).  Anything that can end the

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """meso_luciani.analysis on inputs whose answers are known in closed form."""
 
 import numpy as np

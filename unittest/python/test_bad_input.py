@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Every bad input ends the run with a LAMMPS ERROR that names the problem.
 
 Debian's LAMMPS has no C++ exceptions, so each case runs build/lmp-meso in a subprocess.

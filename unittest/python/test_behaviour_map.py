@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The behaviour map (examples/behaviour-map/run.py) in short mode: it runs, classifies every
 cell, and shows the structure of the paper's Figure 13."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """bond_style meso/visco-elastic: forces and energy against the formula and finite
 differences, single(), breaking, plastic creep, restart and data files, 1 against 2 ranks,
 fix adapt, special_bonds, and bad input.

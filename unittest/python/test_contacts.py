@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """compute meso/contacts: per-atom elastic contacts and viscous links, against a count made
 here with numpy from the documented definition (a neighbour within an acting elastic piece,
 D < De; within an acting viscous piece, D < Dv), on 1 and 2 ranks."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The explorer's server: parameter validation, loopback-only binding, restarting a killed
 worker, message framing, and what a flood or an oversized message does.  The browser side is
 unittest/browser/explorer_e2e.mjs."""

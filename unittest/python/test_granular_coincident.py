@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Against LAMMPS's own gran/hooke, and coincident particles."""
 
 import numpy as np
@@ -50,11 +52,22 @@ def granular_state(pair_lines, steps):
     return f0, x1, v1
 
 
-def test_ip3_reproduces_gran_hooke():
+# LAMMPS's two granular styles with a linear normal spring, normal damping proportional to the
+# effective mass and no tangential force: gran/hooke, and pair_style granular (hooke normal
+# model, mass_velocity damping, linear_nohistory tangential with mu = 0).
+GRANULAR_PEERS = {
+    "gran/hooke": f"pair_style gran/hooke {KN} 0 {GAMMA_N} 0 0 0\npair_coeff * *",
+    "granular": f"pair_style granular\npair_coeff * * hooke {KN} {GAMMA_N} "
+                "tangential linear_nohistory 0 0 damping mass_velocity",
+}
+
+
+@pytest.mark.parametrize("peer", sorted(GRANULAR_PEERS))
+def test_ip3_reproduces_lammps_granular_styles(peer):
     meff = MASS * MASS / (MASS + MASS)
     ours = granular_state(f"pair_style meso/visco-elastic\n"
                           f"pair_coeff 1 1 {KN} {2 * RADIUS} {meff * GAMMA_N} {2 * RADIUS}", 300)
-    theirs = granular_state(f"pair_style gran/hooke {KN} 0 {GAMMA_N} 0 0 0\npair_coeff * *", 300)
+    theirs = granular_state(GRANULAR_PEERS[peer], 300)
     assert np.abs(theirs[0]).max() > 10.0, "the packing must have contacts for this to mean anything"
     np.testing.assert_allclose(ours[0], theirs[0], atol=1e-10)
     np.testing.assert_allclose(ours[1], theirs[1], atol=1e-8)

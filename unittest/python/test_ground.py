@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """fix meso/ground against the same floor built from real frozen atoms, and its behaviour."""
 
 import numpy as np

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Restart and data-file round trips, and 1 rank against 2 ranks."""
 
 import numpy as np

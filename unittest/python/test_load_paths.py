@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The Python and launcher load paths (`plugin load` is tested in C++ and in unittest/plugin),
 and the shipped scenes in short mode."""
 
@@ -34,6 +36,17 @@ def test_the_suite_runs_in_the_lammps_it_was_asked_for(tmp_path, lmp):
     result = run_lmp_meso(TWO_ATOMS, tmp_path)
     assert result.returncode == 0, result.stdout[-2000:]
     assert ("Loading plugin: Luciani thresholded visco-elastic pair style" in result.stdout) == plugin
+
+
+def test_the_plugin_was_compiled_for_the_lammps_it_runs_in(lmp):
+    """The build reads the version from the target tree's version.h; meso_lammps_compat.h picks
+    its API branch from it.  Both must match the LAMMPS that runs it (29Sep2021 in the Debian
+    lane, 29Aug2024 in the plugin lane), so each branch runs on the version it serves."""
+    version, api = meso_luciani.compiled_for()
+    assert version == lmp.version()
+    assert api == ("24Mar2022+" if version >= 20220324 else "29Sep2021")
+    expected = {"debian": 20210929, "plugin": int(os.environ.get("MESO_EXPECT_LAMMPS", version))}
+    assert version == expected[TARGET]
 
 
 def test_python_load_registers_the_pair_style(lmp):

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """fix meso/nve: lambda = 0 is fix nve, lambda = 1/2 makes dashpots second order, and its
 half-step velocities travel with migrating atoms."""
 
@@ -50,7 +52,7 @@ def test_dashpot_is_second_order_with_meso_nve_and_first_order_with_nve():
     assert meso[2] < 0.1 * nve[2]
 
 
-def cluster_trajectory(tmp_path, integrator, nprocs):
+def cluster_trajectory(tmp_path, integrator, nprocs, run_style="verlet"):
     script = f"""
 units lj
 atom_style atomic
@@ -67,12 +69,13 @@ pair_style meso/visco-elastic dtcheck no
 pair_coeff 1 1 200 1.3 5 1.5
 neigh_modify delay 0 every 1 check yes
 fix move all {integrator}
+run_style {run_style}
 timestep 0.002
 dump out all custom 500 dump.lammpstrj id x y z vx vy vz
 dump_modify out format float %.17g
 run 500
 """
-    name = integrator.replace("/", "_").replace(" ", "_") + f"_np{nprocs}"
+    name = (integrator + " " + run_style).replace("/", "_").replace(" ", "_") + f"_np{nprocs}"
     result = run_lmp_meso(script, tmp_path / name, nprocs=nprocs)
     assert result.returncode == 0, result.stdout[-2000:]
     return read_dump(tmp_path / name / "dump.lammpstrj")[500]
@@ -116,13 +119,12 @@ run 1
     assert stopped and errors and expected in errors[0], out[-1000:]
 
 
-def test_respa_is_refused(tmp_path):
-    script = ONE_ATOM + """
-pair_style meso/visco-elastic
-pair_coeff 1 1 10 1 0 0
-fix move all meso/nve
-run_style respa 2 2
-run 1
-"""
-    stopped, out = run_failing(script, tmp_path)
-    assert stopped and "does not support run_style respa" in out
+def test_respa_gives_the_verlet_trajectory(tmp_path):
+    """With every force at the outermost rRESPA level, rRESPA is velocity Verlet whatever the
+    inner loop, so fix meso/nve must predict the dashpots' velocity there exactly as it does
+    under Verlet (and differ from fix nve, whose dashpots see the half-step velocity)."""
+    verlet = cluster_trajectory(tmp_path, "meso/nve", 1)
+    respa = cluster_trajectory(tmp_path, "meso/nve", 1, run_style="respa 2 3 pair 2")
+    np.testing.assert_allclose(respa, verlet, atol=1e-9)
+    nve_respa = cluster_trajectory(tmp_path, "nve", 1, run_style="respa 2 3 pair 2")
+    assert np.abs(respa - nve_respa).max() > 1e-6

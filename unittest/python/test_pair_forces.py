@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Two- and three-particle runs: LAMMPS forces, energies and virials against the law."""
 
 import numpy as np

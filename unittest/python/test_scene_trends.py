@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The paper's trends, measured on the shipped scenes in short mode (fixed seeds).
 
 Each scene runs its parameter sets side by side in lanes (examples/lanes/in.lanes); the

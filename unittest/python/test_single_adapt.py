@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """single() through pair_write and compute pair/local, and extract() through fix adapt."""
 
 import numpy as np

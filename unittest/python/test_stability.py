@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Hard cases stay numerically stable: no NaN or inf, no lost atoms, energy bounded where it
 must be, momentum conserved to round-off; each under 1 rank and 2 ranks.
 

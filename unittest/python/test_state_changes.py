@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The state-change scenes with bonds (issue 9), in short mode: a solid bounces or breaks,
 a solid melts through heap and puddle into paste, a heated puddle evaporates.  Every
 observable comes from meso_luciani.analysis on the scene's own output files."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """python3 -m meso_luciani.explorer [--port N] [--scene NAME] [--particles N] [--workdir DIR]
 [--time-scale T]"""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """What the page may say to the server, checked before anything reaches LAMMPS.
 
 Messages are JSON objects with a "cmd".  check() returns the message in the form the worker

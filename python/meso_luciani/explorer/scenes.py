@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The explorer's scenes: the short 2d forms of the shipped examples, as LAMMPS commands.
 
 Each scene is data: a box, how its matter is made, and the law's starting parameters.  The

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The explorer's web server: one page, one websocket, one simulation worker.
 
 It binds to 127.0.0.1 only.  The simulation runs in a worker process (worker.py); when the

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The simulation process of the explorer.
 
 Debian's LAMMPS ends the whole process on any error, so LAMMPS lives here, in a process of its

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 // MESO-LUCIANI explorer page: draws the frames the server streams, sends slider moves.
 "use strict";
 

@@ -1,8 +1,14 @@
 /* ----------------------------------------------------------------------
-   MESO-LUCIANI: lammpsplugin_init and the one register-all function.
+   SPDX-License-Identifier: GPL-2.0-only
+   MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 ------------------------------------------------------------------------- */
 
+/* lammpsplugin_init and the one register-all function of the three load paths.  Kept out of
+   src/MESO-LUCIANI so that an in-tree copy of the package compiles no plugin entry point. */
+
 #include "meso_luciani_plugin.h"
+
+#include "meso_lammps_compat.h"
 
 #include "force.h"
 #include "lammps.h"
@@ -98,6 +104,16 @@ void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 void meso_luciani_register_styles(void *lmp)
 {
   meso_luciani_register_all(&register_direct, lmp, nullptr);
+}
+
+long meso_luciani_lammps_version()
+{
+  return MesoCompat::lammps_version;
+}
+
+const char *meso_luciani_lammps_api()
+{
+  return MesoCompat::api_name;
 }
 
 const char *meso_luciani_style_list()

@@ -1,0 +1,164 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""What a LAMMPS maintainer checks before taking a package into the tree: the licence and the
+file headers, the package folder (README, headers that include only what their class needs,
+no plugin entry point inside), rst cross-references and Restrictions, and a log file for every
+example input."""
+
+import pathlib
+import re
+import subprocess
+
+import pytest
+
+from conftest import ROOT
+
+PACKAGE = ROOT / "src" / "MESO-LUCIANI"
+SPDX = "SPDX-License-Identifier: GPL-2.0-only"
+PROJECT_LINE = "MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)"
+
+
+def tracked_files():
+    listed = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True)
+    if listed.returncode != 0:
+        pytest.skip("not a git checkout")
+    return [ROOT / name for name in listed.stdout.split()]
+
+
+def is_source(path):
+    return (path.suffix in (".cpp", ".h", ".py", ".sh", ".cmake", ".mjs", ".js", ".css", ".html")
+            or path.name in ("CMakeLists.txt", "Makefile", "Install.sh")
+            or path.name.startswith("in.") or path.relative_to(ROOT).as_posix() == ".ci/run")
+
+
+def test_licence_is_gpl2_as_lammps():
+    text = (ROOT / "LICENSE").read_text()
+    assert "GNU GENERAL PUBLIC LICENSE" in text and "Version 2, June 1991" in text
+
+
+def test_every_source_file_has_the_spdx_header():
+    sources = [p for p in tracked_files() if p.exists() and is_source(p)]
+    assert len(sources) > 50
+    missing = [str(p.relative_to(ROOT)) for p in sources
+               if not (SPDX in p.read_text()[:400] and PROJECT_LINE in p.read_text()[:400])]
+    assert not missing, missing
+    # LAMMPS's own Sandia copyright block belongs only to code LAMMPS has accepted
+    sandia = [str(p.relative_to(ROOT)) for p in sources if "Sandia Corporation" in p.read_text()]
+    assert not sandia, sandia
+
+
+def local_includes(path):
+    return re.findall(r'^\s*#\s*include\s+[<"]([^>"]+)[>"]', path.read_text(), re.M)
+
+
+def included_closure(header):
+    """Every file a package header brings in through the package's own headers, and the
+    standard or LAMMPS headers named on the way."""
+    seen, todo = set(), [header.name]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        if (PACKAGE / name).exists():
+            todo.extend(local_includes(PACKAGE / name))
+    return seen - {header.name}
+
+
+STYLE_HEADERS = sorted(h for h in PACKAGE.glob("*.h")
+                       if re.search(r"^(Pair|Bond|Fix|Compute)Style\(", h.read_text(), re.M))
+
+
+@pytest.mark.parametrize("header", STYLE_HEADERS, ids=[h.name for h in STYLE_HEADERS])
+def test_style_headers_keep_the_law_out_of_lammps_style_tables(header):
+    """LAMMPS's style_*.h include every style header in every file that creates styles: those
+    headers must not bring meso_law.h (and its <functional>) with them."""
+    closure = included_closure(header)
+    assert "meso_law.h" not in closure and "functional" not in closure, closure
+
+
+def test_there_is_one_style_header_per_style():
+    assert {h.name for h in STYLE_HEADERS} == {
+        "pair_meso_visco_elastic.h", "bond_meso_visco_elastic.h", "fix_meso_ground.h",
+        "fix_meso_nve.h", "fix_meso_bond_state.h", "compute_meso_contacts.h"}
+
+
+def test_the_plugin_entry_point_is_outside_the_package_folder():
+    inside = [p.name for p in PACKAGE.iterdir()
+              if p.suffix in (".cpp", ".h") and "lammpsplugin_init" in p.read_text()]
+    assert not inside, inside
+    assert "lammpsplugin_init" in (ROOT / "src" / "plugin" / "meso_luciani_plugin.cpp").read_text()
+
+
+def test_the_package_readme_names_every_file():
+    readme = (PACKAGE / "README").read_text()
+    for path in PACKAGE.iterdir():
+        if path.suffix in (".cpp", ".h"):
+            assert path.stem in readme, path.name
+    assert "29Sep2021" in readme and "29Aug2024" in readme and "C++11" in readme
+
+
+def test_the_package_compiles_as_cpp11():
+    cmake = (ROOT / "CMakeLists.txt").read_text()
+    assert re.search(r"set\(CMAKE_CXX_STANDARD 11\)", cmake)
+    assert re.search(r"set\(CMAKE_CXX_EXTENSIONS OFF\)", cmake)
+
+
+DOC_PAGES = sorted((ROOT / "doc").glob("*.rst"))
+
+
+@pytest.mark.parametrize("page", DOC_PAGES, ids=[p.name for p in DOC_PAGES])
+def test_doc_links_point_at_rst_pages_and_restrictions_name_the_package(page):
+    text = page.read_text()
+    ours_md = {p.stem for p in (ROOT / "doc").glob("*.md")}
+    targets = re.findall(r":doc:`[^`<]*<([^>]+)>`|:doc:`([^`<]+)`", text)
+    for target in (a or b for a, b in targets):
+        assert target not in ours_md, f"{page.name}: :doc: link to the markdown page {target}"
+        if target.startswith(("pair_meso", "bond_meso", "fix_meso", "compute_meso")):
+            assert (ROOT / "doc" / f"{target}.rst").exists(), target
+    restrictions = text.split("Restrictions", 1)[1].split("Related commands", 1)[0]
+    assert "part of the MESO-LUCIANI package" in restrictions, page.name
+
+
+EXAMPLE_INPUTS = sorted(p for p in (ROOT / "examples").glob("*/in.*"))
+
+
+@pytest.mark.parametrize("script", EXAMPLE_INPUTS,
+                         ids=[str(p.relative_to(ROOT / "examples")) for p in EXAMPLE_INPUTS])
+def test_every_example_input_has_a_log_of_the_version_it_names(script):
+    name = script.name[len("in."):]
+    logs = sorted(script.parent.glob(f"log.*.{name}.g++.*"))
+    assert logs, f"no log.<date>.{name}.g++.<procs> beside {script.name} (examples/make-logs.sh)"
+    months = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
+    for log in logs:
+        date, procs = re.match(rf"log\.(\w+)\.{re.escape(name)}\.g\+\+\.(\d+)$", log.name).groups()
+        day, month, year = re.match(r"(\d+)([A-Z][a-z]{2})(\d{4})$", date).groups()
+        assert month in months
+        first = log.read_text().splitlines()[0]
+        assert first.startswith(f"LAMMPS ({int(day)} {month} {year}"), (log.name, first)
+        text = log.read_text()
+        assert "Total wall time" in text and "ERROR" not in text, log.name
+        assert f"on {procs} procs" in text, log.name
+
+
+@pytest.mark.parametrize("version,accepted", [("8 Apr 2021", False), ("29 Sep 2021", True),
+                                              ("29 Aug 2024", True)])
+def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_path, version,
+                                                                         accepted):
+    """A tree with only the two files the configuration reads before it looks for MPI."""
+    src = tmp_path / "lammps" / "src"
+    src.mkdir(parents=True)
+    (src / "version.h").write_text(f'#define LAMMPS_VERSION "{version}"\n')
+    (src / "lammpsplugin.h").write_text("")
+    result = subprocess.run(["cmake", "-S", str(ROOT), "-B", str(tmp_path / "build"),
+                             f"-DLAMMPS_SOURCE_DIR={src}", f"-DLAMMPS_LIBRARY={src / 'version.h'}",
+                             "-DBUILD_TESTING=OFF"], capture_output=True, text=True, timeout=300)
+    output = result.stdout + result.stderr
+    if accepted:
+        day, month, year = version.split()
+        number = f"{year}{'JanFebMarAprMayJunJulAugSepOctNovDec'.index(month) // 3 + 1:02d}{int(day):02d}"
+        assert f"MESO-LUCIANI: LAMMPS {number}," in output, output[-2000:]
+    else:
+        assert result.returncode != 0
+        assert "too old: the package needs LAMMPS 29Sep2021 or newer" in output, output[-2000:]
+        assert "29Aug2024" in output
