@@ -128,6 +128,13 @@ void BondMesoViscoElastic::refresh_flags()
 
 void BondMesoViscoElastic::init_style()
 {
+  // fix adapt changes k, d0 and z behind bond_coeff's back (and calls init through reinit):
+  // the values in force pass the same check
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    if (setflag[i])
+      MesoLuciani::check_bond_coeff(coeff_in_force(i), [&](const std::string &msg) {
+        error->all(FLERR, "{}: bond type {} (after fix adapt?): {}", STYLE, i, msg);
+      });
   refresh_flags();
   if (any_viscous && !comm->ghost_velocity)
     error->all(FLERR,

@@ -37,12 +37,6 @@ struct FixMesoGround::Law {
 
 static const char *const STYLE = "fix meso/ground";
 
-static bool is_keyword(const char *word)
-{
-  return strcmp(word, "lattice") == 0 || strcmp(word, "origin") == 0 ||
-         strcmp(word, "velocity") == 0 || strcmp(word, "region") == 0;
-}
-
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), ground(new Law()), cut(0.0),
     ilevel_respa(0), energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0),
@@ -79,13 +73,11 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   spacing = number(5, "SPACING");
   if (spacing <= 0.0) error->all(FLERR, "{}: SPACING must be > 0, got {}", STYLE, arg[5]);
 
-  // The four-parameter form is exactly four numbers; pieces run up to the first keyword.
-  int iarg = 6;
-  std::vector<std::string> law_args;
-  double first;
-  const bool four = MesoLuciani::parse_number(arg[iarg], first);
-  while (iarg < narg && !is_keyword(arg[iarg]) && !(four && law_args.size() == 4))
-    law_args.emplace_back(arg[iarg++]);
+  // The law parser says how many words the law takes; the keywords follow them.
+  const std::vector<std::string> words(arg + 6, arg + narg);
+  const size_t law_words = MesoLuciani::law_extent(words, 0);
+  const std::vector<std::string> law_args(words.begin(), words.begin() + law_words);
+  int iarg = 6 + int(law_words);
   MesoLuciani::parse_law(law_args, ground->law,
                          [&](const std::string &msg) { error->all(FLERR, "{}: {}", STYLE, msg); });
 
@@ -244,20 +236,54 @@ void FixMesoGround::post_force(int vflag)
    point is kept only if it lies inside the box.
 ------------------------------------------------------------------------- */
 
+// Lattice indices and image counts are whole numbers held in doubles; beyond 2^52 a double no
+// longer tells consecutive whole numbers apart, so every such quantity is checked against it.
+static const double EXACT_INTEGERS = 4503599627370496.0; // 2^52
+
 void FixMesoGround::prepare_step()
 {
   // A moving ground carries its lattice along: the anchor moves with the ground velocity.
+  // The lattice is the same after a shift by one period (a spacing along A; a row along B,
+  // two rows for hex, whose odd rows are shifted), so the anchor is kept within one period of
+  // zero: lattice indices then stay small wherever the origin is.
   const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   const int dir[2] = {dir_a, dir_b};
+  const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
+  const double period[2] = {spacing, hex ? 2.0 * row : row};
+  const char *const name[2] = {"A", "B"};
+  double work = 1.0; // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
-    step.anchor[d] = origin[d] + ground_velocity[d] * (now - time_defined);
+    step.anchor[d] = 0.0;
     step.length[d] = 0.0;
     step.images[d] = 0;
-    if (dir[d] >= 0 && domain->periodicity[dir[d]]) {
+    if (dir[d] < 0) continue;
+    const double anchor = origin[d] + ground_velocity[d] * (now - time_defined);
+    if (!(std::fabs(anchor) / period[d] < EXACT_INTEGERS))
+      error->all(FLERR,
+                 "{}: the ground lattice is anchored at {} = {:.6g}, {:.3g} lattice periods from "
+                 "0, where round-off loses its position (origin and velocity x time must stay "
+                 "below 2^52 = 4.5e15 periods)",
+                 STYLE, name[d], anchor, std::fabs(anchor) / period[d]);
+    step.anchor[d] = std::fmod(anchor, period[d]);
+    double across = 2.0 * cut / spacing + 1.0;
+    const double far = std::max(std::fabs(domain->boxlo[dir[d]]), std::fabs(domain->boxhi[dir[d]]));
+    if (domain->periodicity[dir[d]]) {
       step.length[d] = domain->prd[dir[d]];
-      step.images[d] = int(std::ceil(cut / step.length[d]));
+      const double images = std::ceil(cut / step.length[d]);
+      across += 2.0 * images + 1.0;
+      if (images < max_points_per_atom) step.images[d] = int(images);
+      if (!((far + images * step.length[d] + cut) / spacing < EXACT_INTEGERS)) across = HUGE_VAL;
+    } else if (!((far + cut) / spacing < EXACT_INTEGERS)) {
+      across = HUGE_VAL;
     }
+    work *= across;
   }
+  if (!(work <= max_points_per_atom))
+    error->all(FLERR,
+               "{}: an atom would visit about {:.3g} ground points and periodic images (at most "
+               "{:.0f}): the cutoff {} is too large for SPACING {} or for the periodic box, or "
+               "the box reaches too far for lattice indices",
+               STYLE, work, max_points_per_atom, cut, spacing);
   step.tally = update->setupflag == 0;
 }
 
@@ -287,20 +313,21 @@ void FixMesoGround::visit_contacts(int i, double *fi)
       const double ua = xi[dir_a] + ka * length[0];
       const double ub = dims == 2 ? xi[dir_b] + kb * length[1] : 0.0;
       if (!needed(0, ua) || (dims == 2 && !needed(1, ub))) continue;
-      int jlo = 0, jhi = 0;
+      // prepare_step() bounds every index below 2^52, and their count by max_points_per_atom
+      long long jlo = 0, jhi = 0;
       if (dims == 2) {
-        jlo = int(std::ceil((ub - anchor[1] - reach) / row));
-        jhi = int(std::floor((ub - anchor[1] + reach) / row));
+        jlo = (long long) std::ceil((ub - anchor[1] - reach) / row);
+        jhi = (long long) std::floor((ub - anchor[1] + reach) / row);
       }
-      for (int j = jlo; j <= jhi; j++) {
-        const double pb = anchor[1] + j * row;
+      for (long long j = jlo; j <= jhi; j++) {
+        const double pb = anchor[1] + double(j) * row;
         const double shift = hex && (j % 2 != 0) ? 0.5 * spacing : 0.0;
-        const double ilo = std::ceil((ua - anchor[0] - shift - reach) / spacing);
-        const double ihi = std::floor((ua - anchor[0] - shift + reach) / spacing);
-        for (double ia = ilo; ia <= ihi; ia += 1.0) {
+        const long long ilo = (long long) std::ceil((ua - anchor[0] - shift - reach) / spacing);
+        const long long ihi = (long long) std::floor((ua - anchor[0] - shift + reach) / spacing);
+        for (long long ia = ilo; ia <= ihi; ia++) {
           double point[3];
           point[axis] = plane;
-          point[dir_a] = anchor[0] + shift + ia * spacing;
+          point[dir_a] = anchor[0] + shift + double(ia) * spacing;
           if (dims == 2)
             point[dir_b] = pb;
           else

@@ -52,6 +52,7 @@ FixMesoNVE::FixMesoNVE(LAMMPS *lmp, int narg, char **arg) :
     }
   }
   time_integrate = 1;
+  create_attribute = 1; // atoms made mid-step (fix deposit, fix pour) get set_arrays()
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
 }
@@ -179,6 +180,17 @@ void FixMesoNVE::copy_arrays(int i, int j, int)
   for (int d = 0; d < 3; d++) {
     v_half[j][d] = v_half[i][d];
     predicted_kick[j][d] = predicted_kick[i][d];
+  }
+}
+
+// An atom made between initial and final integration (fix deposit and fix pour insert in
+// pre_exchange) has no half-step velocity of its own: its velocity as given is taken for it, so
+// the final half kick treats it as fix nve does.
+void FixMesoNVE::set_arrays(int i)
+{
+  for (int d = 0; d < 3; d++) {
+    v_half[i][d] = atom->v[i][d];
+    predicted_kick[i][d] = 0.0;
   }
 }
 

@@ -21,6 +21,7 @@
 #define MESO_LUCIANI_LAW_H
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -122,9 +123,11 @@ inline bool mix(const PairLaw &a, const PairLaw &b, PairLaw &mixed)
 
 using ErrorSink = std::function<void(const std::string &)>;
 
+// A finite decimal number (12, -0.5, 1e-3); not hexadecimal (0x10), inf or nan, which strtod
+// would accept.
 inline bool parse_number(const std::string &text, double &value)
 {
-  if (text.empty()) return false;
+  if (text.empty() || text.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
   char *end = nullptr;
   value = std::strtod(text.c_str(), &end);
   return end == text.c_str() + text.size() && std::isfinite(value);
@@ -144,10 +147,38 @@ struct ArgumentReader {
   {
     if (i >= args.size()) return fail(std::string("missing value for ") + name);
     if (!parse_number(args[i], value))
-      return fail(std::string("expected a number for ") + name + ", got '" + args[i] + "'");
+      return fail(std::string("expected a finite decimal number for ") + name + ", got '" +
+                  args[i] + "'");
     return true;
   }
 };
+
+// A word that can only have been meant as a number: 'nan', 'inf', '0x10', '1.5.2'.
+inline bool looks_numeric(const std::string &word)
+{
+  if (word.empty()) return false;
+  const char c = word[0];
+  if ((c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.') return true;
+  std::string lower;
+  for (char ch : word) lower += char(std::tolower(static_cast<unsigned char>(ch)));
+  return lower == "nan" || lower == "inf" || lower == "infinity";
+}
+
+// How many words of args, from `start` on, make up one law: 4 for the four-parameter form, or
+// the run of 'elastic' (5 words) and 'viscous' (4 words) pieces.  What follows is the caller's
+// (keywords of a fix, say); parse_law() then checks the words themselves.
+inline size_t law_extent(const std::vector<std::string> &args, size_t start)
+{
+  if (start >= args.size()) return 0;
+  if (looks_numeric(args[start])) return std::min<size_t>(4, args.size() - start);
+  size_t i = start;
+  while (i < args.size()) {
+    const size_t words = args[i] == "elastic" ? 5 : args[i] == "viscous" ? 4 : 0;
+    if (words == 0) break;
+    i = std::min(args.size(), i + words);
+  }
+  return i - start;
+}
 
 inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const ErrorSink &error)
 {
@@ -159,8 +190,7 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
   if (args.empty()) return fail("expected 'K De Z Dv' or 'elastic ...'/'viscous ...' pieces");
 
   law = PairLaw();
-  double dummy;
-  if (parse_number(args[0], dummy)) {
+  if (looks_numeric(args[0])) {
     if (args.size() != 4)
       return fail("the four-parameter form takes exactly 4 values 'K De Z Dv', got " +
                   std::to_string(args.size()));
@@ -315,6 +345,26 @@ inline double crept_rest_length(double rest, double D, double Dyield, double rat
 }
 
 // bond_coeff N K D0 Z [break Dbreak] [plastic Dyield rate]  (args without N)
+// The one check of a bond type's coefficients, for bond_coeff, fix adapt and files alike.
+inline bool check_bond_coeff(const BondCoeff &c, const ErrorSink &error)
+{
+  auto fail = [&](const std::string &msg) {
+    error(msg);
+    return false;
+  };
+  if (!(c.K >= 0.0) || !std::isfinite(c.K)) return fail("K must be >= 0, got " + exact_text(c.K));
+  if (!(c.D0 >= 0.0) || !std::isfinite(c.D0))
+    return fail("rest length D0 must be >= 0, got " + exact_text(c.D0));
+  if (!(c.Z >= 0.0) || !std::isfinite(c.Z))
+    return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + exact_text(c.Z));
+  if (c.breakable() && !(c.Dbreak > c.D0))
+    return fail("break needs Dbreak > D0, got Dbreak=" + exact_text(c.Dbreak) +
+                " D0=" + exact_text(c.D0));
+  if (std::isfinite(c.Dyield) && !(c.Dyield >= 0.0))
+    return fail("plastic Dyield must be >= 0, got " + exact_text(c.Dyield));
+  return true;
+}
+
 inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
                              const ErrorSink &error)
 {
@@ -328,28 +378,21 @@ inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
     return fail("expected 'K D0 Z [break Dbreak] [plastic Dyield rate]', got " +
                 std::to_string(args.size()) + " values");
   if (!number(0, "K", c.K) || !number(1, "D0", c.D0) || !number(2, "Z", c.Z)) return false;
-  if (c.K < 0.0) return fail("K must be >= 0, got " + args[0]);
-  if (c.D0 < 0.0) return fail("rest length D0 must be >= 0, got " + args[1]);
-  if (c.Z < 0.0)
-    return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
   size_t i = 3;
   while (i < args.size()) {
     if (args[i] == "break") {
       if (!number(i + 1, "break Dbreak", c.Dbreak)) return false;
-      if (!(c.Dbreak > c.D0))
-        return fail("break needs Dbreak > D0, got Dbreak=" + args[i + 1] + " D0=" + args[1]);
       i += 2;
     } else if (args[i] == "plastic") {
       if (!number(i + 1, "plastic Dyield", c.Dyield) || !number(i + 2, "plastic rate", c.rate))
         return false;
-      if (c.Dyield < 0.0) return fail("plastic Dyield must be >= 0, got " + args[i + 1]);
       if (!(c.rate > 0.0)) return fail("plastic rate must be > 0, got " + args[i + 2]);
       i += 3;
     } else {
       return fail("unknown keyword '" + args[i] + "', expected 'break' or 'plastic'");
     }
   }
-  return true;
+  return check_bond_coeff(c, error);
 }
 
 // The arguments that make parse_bond_coeff() rebuild `c` exactly (for write_data).

@@ -217,6 +217,37 @@ void PairMesoViscoElastic::init_style()
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
   MesoCompat::request_half_list(neighbor, this, instance_me);
   table_stale = true;
+  check_data_lines();
+}
+
+// read_data reads lines of at most this many characters (LAMMPS's MAXLINE, 256, less the
+// newline and the terminating zero) and cuts longer ones without a word.
+static const size_t READ_DATA_LINE = 254;
+
+// write_data writes the laws in force; a piecewise law can take more than a read_data line
+// holds.  Then write_data leaves the pair coefficients out (writedata = 0) and says so: a
+// restart file keeps every law exactly, whatever its length.
+void PairMesoViscoElastic::check_data_lines()
+{
+  std::string too_long;
+  for (int i = 1; i <= atom->ntypes && too_long.empty(); i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue; // mixed pairs are four-parameter: short lines
+      const std::string line =
+          fmt::format("{} {} {}", i, j, MesoLuciani::format_law(current_law(i, j)));
+      if (line.size() > READ_DATA_LINE) {
+        too_long = fmt::format("{} {} ({} characters)", i, j, line.size());
+        break;
+      }
+    }
+  const int fits = too_long.empty() ? 1 : 0;
+  if (!fits && writedata && comm->me == 0)
+    error->warning(FLERR,
+                   "{}: the law of pair {} is longer than a read_data line ({} characters): "
+                   "write_data leaves the pair coefficients out; give them with pair_coeff "
+                   "after read_data, or use write_restart, which keeps them exactly",
+                   STYLE, too_long, READ_DATA_LINE);
+  writedata = fits;
 }
 
 double PairMesoViscoElastic::init_one(int i, int j)
@@ -495,7 +526,8 @@ void PairMesoViscoElastic::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      const std::vector<double> record = MesoLuciani::serialize_law(laws->coeff_law[index(i, j)]);
+      // the law in force: fix adapt may have changed K, De, Z or Dv since pair_coeff
+      const std::vector<double> record = MesoLuciani::serialize_law(current_law(i, j));
       const int size = int(record.size());
       fwrite(&size, sizeof(int), 1, fp);
       fwrite(record.data(), sizeof(double), record.size(), fp);
@@ -527,11 +559,24 @@ void PairMesoViscoElastic::read_restart(FILE *fp)
     }
 }
 
-// "Pair Coeffs" sections hold I,I only; the piecewise form fits there as well.
+// "Pair Coeffs" sections hold I,I only (the laws in force; the piecewise form fits there as
+// well).  read_data then mixes the other pairs, which a pair set on its own or a piecewise
+// law cannot survive: say so, rank 0 being the only one that writes.
 void PairMesoViscoElastic::write_data(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(laws->coeff_law[index(i, i)]));
+    fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(current_law(i, i)));
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i + 1; j <= atom->ntypes; j++)
+      if (setflag[i][j] || !laws->active_law[index(i, i)].four_parameter ||
+          !laws->active_law[index(j, j)].four_parameter) {
+        error->warning(FLERR,
+                       "{}: write_data's Pair Coeffs (pair ii) cannot hold pair {} {}, which "
+                       "was set on its own or is piecewise: after read_data give it with "
+                       "pair_coeff {} {}, or write the file with 'write_data FILE pair ij'",
+                       STYLE, i, j, i, j);
+        return;
+      }
 }
 
 void PairMesoViscoElastic::write_data_all(FILE *fp)

@@ -71,6 +71,7 @@ class PairMesoViscoElastic : public Pair {
   MesoLuciani::PairLaw current_law(int i, int j);
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
   void refresh_table();
+  void check_data_lines();
   void require_ghost_velocities();
 
   // The effects a kernel is compiled with; init picks the fewest the coefficients need.

@@ -447,12 +447,45 @@ TEST(BondLaw, ParsesKeywordsAndFormatsThemBack)
 TEST(BondLaw, BadCoefficientsNameTheArgument)
 {
   EXPECT_NE(bond_parse_error({"1", "2"}).find("got 2 values"), std::string::npos);
-  EXPECT_NE(bond_parse_error({"x", "1", "0"}).find("expected a number for K, got 'x'"),
-            std::string::npos);
+  EXPECT_NE(
+      bond_parse_error({"x", "1", "0"}).find("expected a finite decimal number for K, got 'x'"),
+      std::string::npos);
   EXPECT_NE(bond_parse_error({"1", "1", "0", "break", "0.5"}).find("Dbreak > D0"),
             std::string::npos);
   EXPECT_NE(bond_parse_error({"1", "1", "0", "plastic", "-1", "1"}).find("Dyield must be >= 0"),
             std::string::npos);
   EXPECT_NE(bond_parse_error({"1", "1", "0", "bend"}).find("unknown keyword 'bend'"),
             std::string::npos);
+}
+
+TEST(Parsing, NumbersAreFiniteDecimalsOnly)
+{
+  double value = 0.0;
+  EXPECT_TRUE(MesoLuciani::parse_number("1e5", value));
+  EXPECT_EQ(value, 1e5);
+  EXPECT_TRUE(MesoLuciani::parse_number("-0.25", value));
+  EXPECT_EQ(value, -0.25);
+  for (const char *bad : {"0x10", "nan", "inf", "-inf", "1e400", "1.5.2", "", " 1", "1,5"})
+    EXPECT_FALSE(MesoLuciani::parse_number(bad, value)) << bad;
+}
+
+TEST(Parsing, TheLawSaysHowManyWordsItTakes)
+{
+  using Words = std::vector<std::string>;
+  EXPECT_EQ(MesoLuciani::law_extent(Words{"2000", "1", "5", "1", "dtcheck", "no"}, 0), 4u);
+  EXPECT_EQ(MesoLuciani::law_extent(Words{"elastic", "2000", "1", "0", "1", "viscous", "5", "0",
+                                          "1", "dtcheck", "warn", "0.5", "1"},
+                                    0),
+            9u);
+  EXPECT_EQ(MesoLuciani::law_extent(Words{"lattice", "hex"}, 0), 0u);
+  // a word meant as a number starts the four-parameter form, so its error names the number
+  EXPECT_EQ(MesoLuciani::law_extent(Words{"nan", "1", "0", "0"}, 0), 4u);
+  // a truncated piece takes what is there; parse_law then says what is missing
+  EXPECT_EQ(MesoLuciani::law_extent(Words{"elastic", "2000", "1"}, 0), 3u);
+  MesoLuciani::PairLaw law;
+  std::string message;
+  EXPECT_FALSE(MesoLuciani::parse_law(Words{"nan", "1", "0", "0"}, law,
+                                      [&](const std::string &m) { message = m; }));
+  EXPECT_NE(message.find("expected a finite decimal number for K, got 'nan'"), std::string::npos)
+      << message;
 }

@@ -419,7 +419,7 @@ BAD = [
     ("bond_coeff 1 10 1.0 0 plastic 0.1 0", "plastic rate must be > 0"),
     ("bond_coeff 1 10 1.0 0 plastic 0.1", "missing value for plastic rate"),
     ("bond_coeff 1 10 1.0 0 elastic", "unknown keyword 'elastic'"),
-    ("bond_coeff 1 10 one 0", "expected a number for D0, got 'one'"),
+    ("bond_coeff 1 10 one 0", "expected a finite decimal number for D0, got 'one'"),
     ("bond_coeff 3 10 1.0 0", "Numeric index 3 is out of bounds"),
 ]
 

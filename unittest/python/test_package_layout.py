@@ -43,7 +43,9 @@ def test_every_source_file_has_the_spdx_header():
                if not (SPDX in p.read_text()[:400] and PROJECT_LINE in p.read_text()[:400])]
     assert not missing, missing
     # LAMMPS's own Sandia copyright block belongs only to code LAMMPS has accepted
-    sandia = [str(p.relative_to(ROOT)) for p in sources if "Sandia Corporation" in p.read_text()]
+    this_file = pathlib.Path(__file__).resolve()
+    sandia = [str(p.relative_to(ROOT)) for p in sources
+              if p.resolve() != this_file and "Sandia Corporation" in p.read_text()]
     assert not sandia, sandia
 
 

@@ -1,0 +1,300 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""Robustness: inputs a hostile or careless user gives, each run on 1 and 2 ranks under a time
+bound set here (a run that outlives it has hung).  Each must end in a clean ERROR that names the
+problem, or in a result that an independent run confirms.
+
+ERROR_CASES is the table: one line a case (its name, the lines after a small box of grains, the
+text the ERROR line must hold).  The cases with a result to check follow it."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import read_dump, run_lmp_meso
+
+TIME_BOUND = 120    # seconds; every case here takes a few when it behaves
+
+RANKS = [1, 2]
+
+
+def grains(dimension=3, periodic=True, count=8, law="pair_coeff * * 2000 1.0 5 1.0"):
+    """A few grains just above a floor at z = 0 (y = 0 in 2d), in a box periodic in the plane."""
+    up = "z" if dimension == 3 else "y"
+    p = "p" if periodic else "f"
+    box = ("region box block 0 20 0 20 -2 10" if dimension == 3
+           else "region box block 0 20 -2 10 -0.5 0.5")
+    bound = f"boundary {p} {p} f" if dimension == 3 else f"boundary {p} f p"
+    atoms = "\n".join(
+        f"create_atoms 1 single {2.0 + 2.0 * k} {'3.0 0.6' if dimension == 3 else '0.6 0.0'} units box"
+        for k in range(count))
+    return f"""
+units lj
+dimension {dimension}
+atom_style atomic
+atom_modify map array
+{bound}
+comm_modify vel yes
+{box}
+create_box 1 box
+{atoms}
+mass 1 1.0
+pair_style meso/visco-elastic
+{law}
+timestep 0.001
+thermo 50
+""", up
+
+
+def ground_case(lines, dimension=3, **kwargs):
+    head, up = grains(dimension, **kwargs)
+    return head + lines.replace("UP", up)
+
+
+BONDED_PAIR = """
+units lj
+atom_style bond
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box bond/types 1 extra/bond/per/atom 1
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single 1.0 0 0 units box
+mass 1 1.0
+pair_style zero 1.0
+pair_coeff * *
+bond_style meso/visco-elastic
+bond_coeff 1 300 1.0 2.0 break 1.5
+create_bonds single/bond 1 1 2
+fix move all nve
+"""
+
+ERROR_CASES = [
+    # lattice indices: a far origin or a ground that has travelled far must not hang a loop
+    ("ground origin far away",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 origin 1e16 0\nrun 10"),
+     "round-off loses its position"),
+    ("moving ground far away",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 velocity 1e20 0\n"
+                 "fix move all nve\nrun 10"),
+     "round-off loses its position"),
+    ("ground cutoff far beyond the periodic box, 3d",
+     ground_case("fix floor all meso/ground UP 0.0 1e6 0 1e7 0.1 1e7\nrun 1"),
+     "ground points and periodic images"),
+    ("ground cutoff far beyond the periodic box, 2d",
+     ground_case("fix floor all meso/ground UP 0.0 1e5 0 1e7 0.1 1e7\nrun 1", dimension=2),
+     "ground points and periodic images"),
+    ("ground spacing far too fine",
+     ground_case("fix floor all meso/ground UP 0.0 1e-4 2000 1.0 0 0\nrun 1"),
+     "would see about"),
+    # numbers: no hexadecimal, nan or inf, and a message that says a number was expected
+    ("hexadecimal K", ground_case("pair_coeff * * 0x10 1.0 5 1.0\nrun 1"),
+     "expected a finite decimal number for K, got '0x10'"),
+    ("nan K", ground_case("pair_coeff * * nan 1.0 5 1.0\nrun 1"),
+     "expected a finite decimal number for K, got 'nan'"),
+    ("inf Z", ground_case("pair_coeff * * 2000 1.0 inf 1.0\nrun 1"),
+     "expected a finite decimal number for Z, got 'inf'"),
+    ("nan ground K", ground_case("fix floor all meso/ground UP 0.0 0.5 nan 0.75 0 0\nrun 1"),
+     "expected a finite decimal number for K, got 'nan'"),
+    # every path that sets a coefficient passes the same checks: fix adapt on the bond style
+    ("fix adapt makes a bond's K negative",
+     BONDED_PAIR + "variable k equal -300\nfix ad all adapt 1 bond meso/visco-elastic K 1 v_k\nrun 2",
+     "bond type 1 (after fix adapt?): K must be >= 0, got -300"),
+    ("fix adapt makes a rest length negative",
+     BONDED_PAIR + "variable d equal -1\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
+     "rest length D0 must be >= 0, got -1"),
+    ("fix adapt moves the rest length past Dbreak",
+     BONDED_PAIR + "variable d equal 1.6\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
+     "break needs Dbreak > D0, got Dbreak=1.5 D0=1.6"),
+]
+
+
+def error_lines(result, workdir):
+    text = result.stdout + result.stderr
+    log = workdir / "log.lammps"
+    if log.exists():
+        text += log.read_text()
+    return [line for line in text.splitlines() if "ERROR" in line]
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+@pytest.mark.parametrize("name,script,expected", ERROR_CASES, ids=[c[0] for c in ERROR_CASES])
+def test_bad_input_stops_with_a_clear_error(tmp_path, name, script, expected, nprocs):
+    result = run_lmp_meso(script, tmp_path, nprocs=nprocs, timeout=TIME_BOUND)
+    errors = error_lines(result, tmp_path)
+    assert result.returncode != 0 and errors, (result.stdout + result.stderr)[-2000:]
+    assert any(expected in line for line in errors), errors
+
+
+# ---------------------------------------------------------------------------
+# Inputs that are right and must give the right answer.
+
+def final_positions(tmp_path, tag, script, nprocs):
+    work = tmp_path / tag
+    script += "\ndump out all custom 200 final.dump id x y z vx vy vz\n" \
+              "dump_modify out format float %.17g sort id\nrun 200\n"
+    result = run_lmp_meso(script, work, nprocs=nprocs, timeout=TIME_BOUND)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]
+    frames = read_dump(work / "final.dump")
+    return frames[max(frames)]
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+@pytest.mark.parametrize("lattice,far", [("hex", 1e9), ("square", 2e9)])
+def test_a_far_ground_origin_is_the_same_ground(tmp_path, lattice, far, nprocs):
+    """Shifting the origin by whole lattice periods leaves the lattice as it is: grains resting
+    on a ground whose origin is `far` along B move exactly as on one whose origin is far reduced
+    by the period (computed here with Python's fmod).  Before, int(ceil(...)) overflowed at such
+    an origin and the grains fell through."""
+    spacing = 0.5
+    # the period along B as fix meso/ground computes it: two rows of a hex lattice, one square
+    period = 2.0 * (spacing * math.sqrt(3.0) / 2.0) if lattice == "hex" else spacing
+    head, up = grains(3)
+    common = head + "fix move all nve\nfix fall all gravity 1.0 vector 0 0 -1\n"
+    floor = f"fix floor all meso/ground {up} 0.0 {spacing} 2000 0.75 5 0.75 lattice {lattice} origin 0.1 {{}}\n"
+    near = final_positions(tmp_path, "near", common + floor.format(repr(math.fmod(far, period))), nprocs)
+    away = final_positions(tmp_path, "far", common + floor.format(repr(far)), nprocs)
+    z = near[:, 3]
+    assert z.min() > 0.2, "the grains must rest on the ground, not fall through"
+    np.testing.assert_allclose(away[:, 1:], near[:, 1:], atol=1e-7)
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_a_piecewise_ground_law_takes_keywords_after_it(tmp_path, nprocs):
+    """The documented form 'law keyword ...': the parser says where the law ends."""
+    for dimension in (2, 3):
+        script = ground_case("fix floor all meso/ground UP 0.0 0.5 elastic 2000 0.75 0 0.75 "
+                             "viscous 5 0 0.75 dtcheck warn 0.5 1.0 lattice square\nrun 10",
+                             dimension=dimension)
+        result = run_lmp_meso(script, tmp_path / f"d{dimension}", nprocs=nprocs,
+                              timeout=TIME_BOUND)
+        assert result.returncode == 0, (result.stdout + result.stderr)[-2000:]
+
+
+DEPOSIT = """
+units lj
+atom_style atomic
+atom_modify map array
+boundary p p f
+region box block 0 10 0 10 0 20
+create_box 1 box
+mass 1 1.0
+pair_style zero 1.0
+pair_coeff * *
+region slab block 1 9 1 9 12 14
+fix add all deposit 20 1 10 4767 region slab vz -3.0 -3.0 near 1.0
+fix fall all gravity 1.0 vector 0 0 -1
+fix move all {integrator}
+timestep 0.005
+dump out all custom 400 final.dump id x y z vx vy vz
+dump_modify out format float %.17g sort id
+run 400
+"""
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_atoms_inserted_mid_step_keep_their_velocity_with_meso_nve(tmp_path, nprocs):
+    """fix deposit inserts between the two halves of a step.  With no force that depends on
+    velocity, fix meso/nve must move every atom exactly as fix nve does (before, inserted atoms
+    took a stale half-step velocity)."""
+    runs = {}
+    for integrator in ("nve", "meso/nve"):
+        work = tmp_path / integrator.replace("/", "_")
+        result = run_lmp_meso(DEPOSIT.format(integrator=integrator), work, nprocs=nprocs,
+                              timeout=TIME_BOUND)
+        assert result.returncode == 0, (result.stdout + result.stderr)[-2000:]
+        frames = read_dump(work / "final.dump")
+        runs[integrator] = frames[max(frames)]
+    assert len(runs["nve"]) == 20
+    assert np.all(runs["nve"][:, 6] < -3.0)    # fell from -3 under gravity
+    np.testing.assert_allclose(runs["meso/nve"], runs["nve"], rtol=0, atol=1e-10)
+
+
+TWO_ATOMS = """
+units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 2 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 2 single 0.8 0 0 units box
+mass * 1.0
+pair_style meso/visco-elastic
+"""
+
+
+def force_after(script, tmp_path, tag, nprocs=1):
+    """The x force on atom 2 at `run 0` after the script, printed by LAMMPS itself."""
+    work = tmp_path / tag
+    result = run_lmp_meso(script + "\nrun 0\nprint \"FORCE $(fx[2]:%.15g)\"\n", work,
+                          nprocs=nprocs, timeout=TIME_BOUND)
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]
+    lines = [l for l in (work / "log.lammps").read_text().splitlines() if l.startswith("FORCE")]
+    return float(lines[-1].split()[1]), work
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_restart_and_data_files_keep_the_law_in_force_after_fix_adapt(tmp_path, nprocs):
+    """fix adapt (reset no) doubles K of 1 1 and 2 2; the mixed pair follows.  A restart file and
+    the default data file must bring back the doubled K: F = K (D - De) at D = 0.8, De = 1."""
+    adapted = TWO_ATOMS + """
+pair_coeff 1 1 1000 1.0 0 0
+pair_coeff 2 2 1000 1.0 0 0
+variable k equal 2000
+fix ad all adapt 1 pair meso/visco-elastic K 1 1 v_k pair meso/visco-elastic K 2 2 v_k reset no
+run 1
+unfix ad
+write_restart adapted.restart
+write_data adapted.data
+"""
+    force, work = force_after(adapted, tmp_path, "adapt", nprocs)
+    assert force == pytest.approx(2000 * 0.2)
+    restart = f"read_restart {work / 'adapted.restart'}\n"
+    assert force_after(restart, tmp_path, "restart", nprocs)[0] == pytest.approx(2000 * 0.2)
+    data = TWO_ATOMS.split("region box")[0] + \
+        f"pair_style meso/visco-elastic\nread_data {work / 'adapted.data'}\n"
+    assert force_after(data, tmp_path, "data", nprocs)[0] == pytest.approx(2000 * 0.2)
+
+
+LONG_LAW = ("elastic 2000.123456789012 1.0000000000000002 0 1.0000000000000002 "
+            "elastic -300.98765432109876 1.2000000000000002 1.0000000000000002 1.3000000000000003 "
+            "elastic 50.111111111111114 1.4000000000000004 1.3000000000000003 1.5000000000000004 "
+            "viscous 5.123456789012345 0 1.1000000000000001 viscous 0.31415926535897931 "
+            "1.1000000000000001 1.6000000000000005")
+
+
+def test_a_law_too_long_for_read_data_is_left_out_with_a_warning(tmp_path):
+    """29Sep2021's read_data cuts lines after 254 characters without a word, which turned K
+    2000 into 1600.  write_data now leaves such laws out and says so; the restart keeps them."""
+    script = TWO_ATOMS + f"pair_coeff * * {LONG_LAW}\n" + "write_data long.data\nwrite_restart long.restart\n"
+    force, work = force_after(script, tmp_path, "long")
+    log = (work / "log.lammps").read_text()
+    assert "longer than a read_data line" in log
+    assert "Pair Coeffs" not in (work / "long.data").read_text()
+    assert force_after(f"read_restart {work / 'long.restart'}\ncomm_modify vel yes\n", tmp_path,
+                       "restart")[0] == \
+        pytest.approx(force, rel=1e-12)
+    # read_data then works, and the law comes from pair_coeff as the warning says
+    data = TWO_ATOMS.split("region box")[0] + \
+        f"pair_style meso/visco-elastic\nread_data {work / 'long.data'}\npair_coeff * * {LONG_LAW}\n"
+    assert force_after(data, tmp_path, "data")[0] == pytest.approx(force, rel=1e-12)
+
+
+def test_a_piecewise_pair_that_ii_data_cannot_hold_is_named(tmp_path):
+    script = TWO_ATOMS + """
+pair_coeff 1 1 elastic 1000 1.0 0 1.0
+pair_coeff 2 2 elastic 1000 1.0 0 1.0
+pair_coeff 1 2 elastic 500 1.0 0 1.0
+write_data two.data
+write_data two-ij.data pair ij
+"""
+    force, work = force_after(script, tmp_path, "two")
+    assert force == pytest.approx(500 * 0.2)
+    assert "cannot hold pair 1 2" in (work / "log.lammps").read_text()
+    data = TWO_ATOMS.split("region box")[0] + \
+        f"pair_style meso/visco-elastic\nread_data {work / 'two-ij.data'}\n"
+    assert force_after(data, tmp_path, "ij")[0] == pytest.approx(force)
