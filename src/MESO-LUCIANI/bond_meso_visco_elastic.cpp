@@ -126,6 +126,39 @@ void BondMesoViscoElastic::refresh_flags()
   }
 }
 
+// bond_style meso/visco-elastic [dtcheck POLICY [WARN ERROR]]: the time-step advice of the
+// pair style, for the links.
+void BondMesoViscoElastic::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "dtcheck") == 0)
+      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
+    else
+      error->all(FLERR, "{}: unknown keyword '{}', expected dtcheck", STYLE, arg[iarg]);
+  }
+}
+
+// The stiffest bond type, between the two lightest atoms, sets the critical time step.
+void BondMesoViscoElastic::report_timestep()
+{
+  if (update->whichflag != 1) return; // dynamics only (create_bonds, minimize also call init)
+  const double mu = 0.5 * MesoTimestepCheck::smallest_mass(lmp, 1);
+  double dt_critical = INFINITY;
+  std::string origin;
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    if (!setflag[i]) continue;
+    const BondCoeff c = coeff_in_force(i);
+    const double dt_type = MesoLuciani::critical_timestep(c.K, c.Z, mu);
+    if (dt_type < dt_critical) {
+      dt_critical = dt_type;
+      origin = fmt::format("bond type {}: K = {:.6g}, Z = {:.6g}, mu = {:.6g}", i, c.K, c.Z, mu);
+    }
+  }
+  dtcheck.report(lmp, STYLE, dt_critical, origin,
+                 std::isfinite(mu) ? "no stiffness or viscosity" : "no atoms yet to give a mass");
+}
+
 void BondMesoViscoElastic::init_style()
 {
   // fix adapt changes k, d0 and z behind bond_coeff's back (and calls init through reinit):
@@ -136,6 +169,7 @@ void BondMesoViscoElastic::init_style()
         error->all(FLERR, "{}: bond type {} (after fix adapt?): {}", STYLE, i, msg);
       });
   refresh_flags();
+  report_timestep();
   if (any_viscous && !comm->ghost_velocity)
     error->all(FLERR,
                "{}: Z > 0 needs the velocities of ghost atoms; add 'comm_modify vel yes' to the "
@@ -165,6 +199,13 @@ void BondMesoViscoElastic::init_style()
 void BondMesoViscoElastic::find_or_create_state()
 {
   int ifix = modify->find_fix(STATE_ID);
+  // `state` is set only by this instance: if it was made and is gone now, it was unfixed
+  if (ifix < 0 && state)
+    error->all(FLERR,
+               "{}: its internal fix {} was removed (unfix), and with it the plastic rest "
+               "lengths and the count of broken bonds; it must stay while the bond style is in "
+               "use (a new bond_style command starts afresh)",
+               STYLE, STATE_ID);
   if (ifix < 0) {
     modify->add_fix(fmt::format("{} all {}", STATE_ID, STATE_ID));
     ifix = modify->find_fix(STATE_ID);
@@ -339,6 +380,9 @@ void BondMesoViscoElastic::write_restart(FILE *fp)
     const BondCoeff c = coeff_in_force(i);
     record.insert(record.end(), {c.K, c.D0, c.Z, c.Dbreak, c.Dyield, c.rate});
   }
+  // the dtcheck settings, as the pair style keeps them
+  record.insert(record.end(),
+                {double(dtcheck.policy), dtcheck.warn_fraction, dtcheck.error_fraction});
   fwrite(record.data(), sizeof(double), record.size(), fp);
 }
 
@@ -346,7 +390,7 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nbondtypes;
-  std::vector<double> record(size_t(RECORD) * n);
+  std::vector<double> record(size_t(RECORD) * n + 3);
   if (comm->me == 0)
     utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
   MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
@@ -361,6 +405,10 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
     c.rate = q[5];
     setflag[i] = 1;
   }
+  const double *settings = &record[size_t(RECORD) * n];
+  dtcheck.policy = int(settings[0]);
+  dtcheck.warn_fraction = settings[1];
+  dtcheck.error_fraction = settings[2];
   refresh_flags();
   // The state fix is made in init_style: made now, it would miss its restart data, which
   // LAMMPS reads after the force fields.

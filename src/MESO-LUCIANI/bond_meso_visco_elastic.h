@@ -18,6 +18,7 @@ BondStyle(meso/visco-elastic,BondMesoViscoElastic);
 #define LMP_BOND_MESO_VISCO_ELASTIC_H
 
 #include "bond.h"
+#include "meso_timestep_check.h"
 
 #include <memory>
 
@@ -32,6 +33,7 @@ class BondMesoViscoElastic : public Bond {
   BondMesoViscoElastic(class LAMMPS *);
   ~BondMesoViscoElastic() override;
   void compute(int, int) override;
+  void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
   double equilibrium_distance(int) override;
@@ -48,6 +50,8 @@ class BondMesoViscoElastic : public Bond {
   std::unique_ptr<Coeffs> coeffs;
   bool any_breakable, any_plastic, any_viscous;
   class FixMesoBondState *state;
+  MesoTimestepCheck dtcheck;
+  void report_timestep();
   bigint broken_at_special_build;
 
   void allocate();

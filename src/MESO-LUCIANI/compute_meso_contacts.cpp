@@ -54,9 +54,17 @@ ComputeMesoContacts::~ComputeMesoContacts()
 void ComputeMesoContacts::init()
 {
   pair = dynamic_cast<PairMesoViscoElastic *>(force->pair_match("meso/visco-elastic", 1, 0));
-  if (!pair)
+  if (!pair) {
+    int instances = 0;
+    while (force->pair_match("meso/visco-elastic", 1, instances + 1)) instances++;
+    if (instances > 1)
+      error->all(FLERR,
+                 "{}: pair_style hybrid has {} instances of meso/visco-elastic; this compute "
+                 "counts the contacts of one law and supports a single instance",
+                 STYLE, instances);
     error->all(FLERR, "{}: needs pair_style meso/visco-elastic (alone or in pair_style hybrid)",
                STYLE);
+  }
 }
 
 void ComputeMesoContacts::compute_peratom()

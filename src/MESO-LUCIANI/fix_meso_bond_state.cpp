@@ -10,6 +10,7 @@
 #include "fix_meso_bond_state.h"
 
 #include "atom.h"
+#include "atom_vec.h"
 #include "comm.h"
 #include "error.h"
 #include "memory.h"
@@ -26,8 +27,13 @@ FixMesoBondState::FixMesoBondState(LAMMPS *lmp, int narg, char **arg) :
     broken_here(0), broken_total(0)
 {
   if (narg != 3) error->all(FLERR, "{}: takes no arguments", STYLE);
-  if (!atom->molecular || atom->bond_per_atom < 1)
-    error->all(FLERR, "{}: the atom style has no bonds", STYLE);
+  if (!atom->molecular || !atom->avec->bonds_allow)
+    error->all(FLERR, "{}: atom style {} has no bonds", STYLE, atom->atom_style);
+  if (atom->bond_per_atom < 1)
+    error->all(FLERR,
+               "{}: the atoms have no bond slots; give them some, for example with create_box "
+               "... extra/bond/per/atom N or read_data ... extra/bond/per/atom N",
+               STYLE);
   slots = atom->bond_per_atom;
   restart_global = 1;
   restart_peratom = 1;

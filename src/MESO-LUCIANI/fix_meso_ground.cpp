@@ -182,7 +182,11 @@ void FixMesoGround::setup(int vflag)
   MesoLuciani::stiffest(ground->law, k, z);
   const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
   dtcheck.report(lmp, STYLE, MesoLuciani::critical_timestep(k, z, mass),
-                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, m = {:.6g}", k, z, mass));
+                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, m = {:.6g}", k, z, mass),
+                 std::isfinite(mass) ? "no stiffness or viscosity" : "its group has no atoms yet");
+  if (!law_checked && dtcheck.policy != MesoTimestepCheck::NO)
+    MesoTimestepCheck::warn_about_energy(lmp, STYLE, "the atom-ground law", ground->law);
+  law_checked = true;
 
   if (utils::strmatch(update->integrate_style, "^verlet")) {
     post_force(vflag);

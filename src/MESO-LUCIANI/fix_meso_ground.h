@@ -60,6 +60,7 @@ class FixMesoGround : public Fix {
   double cut;
   int ilevel_respa;
   MesoTimestepCheck dtcheck;
+  bool law_checked = false; // warn_about_energy() said its piece once
 
   double energy_local, dissipated_local, dissipated_total;
   double force_local[4]; // force on the ground (3) and contact count

@@ -70,6 +70,16 @@ struct PairLaw {
       if (p.kind == kind && p.k != 0.0 && p.lo <= r && r < p.hi) return true;
     return false;
   }
+  bool same_pieces(const PairLaw &other) const
+  {
+    if (pieces.size() != other.pieces.size()) return false;
+    for (size_t n = 0; n < pieces.size(); n++) {
+      const Piece &a = pieces[n], &b = other.pieces[n];
+      if (a.kind != b.kind || a.k != b.k || a.d0 != b.d0 || a.lo != b.lo || a.hi != b.hi)
+        return false;
+    }
+    return true;
+  }
   bool has_viscous() const { return has(PieceKind::Viscous); }
   bool has_elastic() const { return has(PieceKind::Elastic); }
   // A pair without any non-zero coefficient exerts no force at all and needs no neighbours.
@@ -561,9 +571,62 @@ inline double critical_timestep(double K, double Z, double mu)
   Z = std::max(Z, 0.0);
   if (!(mu > 0.0) || (K == 0.0 && Z == 0.0)) return INFINITY;
   if (K == 0.0) return 2.0 * mu / Z;
-  const double omega = std::sqrt(K / mu);
-  const double zeta = Z / (2.0 * std::sqrt(K * mu));
-  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+  // square roots taken apart, and sqrt(1 + zeta^2) - zeta as 1 / (hypot(1, zeta) + zeta): no
+  // overflow or cancellation for any finite K, Z and mu (K = 1e308 has a tiny dt_c, not 0)
+  const double omega = std::sqrt(K) / std::sqrt(mu);
+  const double zeta = Z / (2.0 * std::sqrt(K) * std::sqrt(mu));
+  return 2.0 / omega / (std::hypot(1.0, zeta) + zeta);
+}
+
+// The smallest total slope of elastic pieces acting at the same distance, and where: below 0
+// the pair is unstable there (it runs apart or together exponentially, with no time step that
+// follows it).  Returns false if no distance has a negative total.
+inline bool softest(const PairLaw &law, double &K, double &lo, double &hi)
+{
+  K = 0.0;
+  bool negative = false;
+  for (const Piece &at : law.pieces) {
+    double k = 0.0, next = INFINITY;
+    for (const Piece &p : law.pieces) {
+      if (p.kind == PieceKind::Elastic && at.lo >= p.lo && at.lo < p.hi) k += p.k;
+      if (p.lo > at.lo) next = std::min(next, p.lo);
+      if (p.hi > at.lo) next = std::min(next, p.hi);
+    }
+    if (k < K) {
+      K = k;
+      lo = at.lo;
+      hi = next;
+      negative = true;
+    }
+  }
+  return negative;
+}
+
+// The largest jump of the force at a threshold (from inside to outside), and where: each
+// crossing of a jump changes the energy by up to |jump| |dD/dt| dt, so the energy is kept only
+// to first order in dt.  Elastic forces only: viscous pieces dissipate anyway.
+inline double largest_force_jump(const PairLaw &law, double &at)
+{
+  double worst = 0.0;
+  at = 0.0;
+  auto elastic_force_at = [&](double D, bool inside) {
+    double F = 0.0;
+    for (const Piece &p : law.pieces)
+      if (p.kind == PieceKind::Elastic &&
+          (inside ? (D > p.lo && D <= p.hi) : (D >= p.lo && D < p.hi)))
+        F += p.k * (D - p.d0);
+    return F;
+  };
+  for (const Piece &p : law.pieces)
+    for (double D : {p.lo, p.hi}) {
+      if (D <= 0.0) continue;
+      const double jump = std::fabs(elastic_force_at(D, true) - elastic_force_at(D, false));
+      if (jump > worst) {
+        worst = jump;
+        at = D;
+      }
+    }
+  return worst;
 }
 
 // The largest total slope of elastic pieces, and of viscous pieces, acting at the same

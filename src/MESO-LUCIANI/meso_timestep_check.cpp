@@ -39,11 +39,16 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   else
     error->all(FLERR, "{}: unknown dtcheck policy '{}', expected warn, error or no", style, word);
   iarg += 2;
-  double value;
-  if (iarg < narg && MesoLuciani::parse_number(arg[iarg], value)) {
-    if (iarg + 1 >= narg || !MesoLuciani::parse_number(arg[iarg + 1], error_fraction))
-      error->all(FLERR, "{}: dtcheck thresholds come in pairs: WARN ERROR", style);
-    warn_fraction = value;
+  if (iarg < narg && MesoLuciani::looks_numeric(arg[iarg])) {
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "{}: dtcheck thresholds come in pairs: WARN ERROR, got only '{}'", style,
+                 arg[iarg]);
+    if (!MesoLuciani::parse_number(arg[iarg], warn_fraction) ||
+        !MesoLuciani::parse_number(arg[iarg + 1], error_fraction))
+      error->all(FLERR,
+                 "{}: dtcheck thresholds WARN ERROR must be finite decimal numbers, got "
+                 "'{}' '{}'",
+                 style, arg[iarg], arg[iarg + 1]);
     if (!(warn_fraction > 0.0) || !(error_fraction >= warn_fraction))
       error->all(FLERR, "{}: dtcheck needs 0 < WARN <= ERROR, got {} {}", style, arg[iarg],
                  arg[iarg + 1]);
@@ -53,7 +58,7 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
 }
 
 void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
-                               const std::string &origin)
+                               const std::string &origin, const std::string &unlimited)
 {
   if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
   const double dt = lmp->update->dt;
@@ -62,7 +67,7 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   reported_critical = dt_critical;
   const bool me0 = lmp->comm->me == 0;
   if (!std::isfinite(dt_critical)) {
-    if (me0) utils::logmesg(lmp, "{}: no stiffness or viscosity, no time-step limit\n", style);
+    if (me0) utils::logmesg(lmp, "{}: {}, no time-step limit\n", style, unlimited);
     return;
   }
   const double fraction = dt / dt_critical;
@@ -87,6 +92,26 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
     lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}", style,
                         dt, fraction, warn_fraction);
   }
+}
+
+void MesoTimestepCheck::warn_about_energy(LAMMPS *lmp, const char *style, const std::string &what,
+                                          const MesoLuciani::PairLaw &law)
+{
+  if (lmp->comm->me != 0) return;
+  double K, lo, hi, at;
+  if (MesoLuciani::softest(law, K, lo, hi))
+    lmp->error->warning(FLERR,
+                        "{}: {} has a net stiffness K = {:.6g} for {:.6g} <= D < {:.6g}: there the "
+                        "two run apart or together exponentially, and no time step conserves the "
+                        "energy",
+                        style, what, K, lo, hi);
+  const double jump = MesoLuciani::largest_force_jump(law, at);
+  if (jump > 0.0)
+    lmp->error->warning(FLERR,
+                        "{}: {}: the force jumps by {:.6g} at D = {:.6g}: each crossing there "
+                        "changes the energy by up to {:.6g} |dD/dt| dt, so the energy is kept "
+                        "only to first order in dt",
+                        style, what, jump, at, jump);
 }
 
 double MesoTimestepCheck::smallest_mass(LAMMPS *lmp, int groupbit)

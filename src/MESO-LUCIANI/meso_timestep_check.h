@@ -15,6 +15,10 @@
 
 #include <string>
 
+namespace MesoLuciani {
+struct PairLaw;
+}
+
 namespace LAMMPS_NS {
 
 class MesoTimestepCheck {
@@ -30,7 +34,14 @@ class MesoTimestepCheck {
 
   // Prints (rank 0) the smallest critical time step, where it comes from and dt as a
   // fraction of it, whenever one of them changed, and applies the policy.
-  void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin);
+  // `unlimited` says why there is no limit when dt_critical is infinite.
+  void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin,
+              const std::string &unlimited = "no stiffness or viscosity");
+
+  // Warns (rank 0) where `law` (of `what`: "pair 1 2", "the ground") is one that no time step
+  // integrates faithfully: a net negative stiffness, or a force that jumps at a threshold.
+  static void warn_about_energy(class LAMMPS *lmp, const char *style, const std::string &what,
+                                const MesoLuciani::PairLaw &law);
 
   // The smallest atom mass: per type or per atom (rmass), over `groupbit`'s atoms on all ranks.
   static double smallest_mass(class LAMMPS *lmp, int groupbit);

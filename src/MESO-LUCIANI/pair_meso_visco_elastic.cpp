@@ -36,6 +36,10 @@ struct PairMesoViscoElastic::Laws {
   std::vector<PairLaw> coeff_law;  // as pair_coeff said (i <= j; mirrored)
   std::vector<PairLaw> active_law; // in force after mixing and fix adapt
   MesoLuciani::PackedTable table;  // built from active_law
+  std::vector<PairLaw> warned_law; // the laws warn_about_energy() last looked at
+  // K De Z Dv last given to each mixed pair (NaN: none yet).  Values that differ from them were
+  // set by someone else (fix adapt), and are kept rather than mixed over.
+  std::vector<double> mixed_given;
 };
 
 static const char *const STYLE = "pair_style meso/visco-elastic";
@@ -80,6 +84,7 @@ void PairMesoViscoElastic::allocate()
     }
   laws->coeff_law.assign(size_t(n + 1) * (n + 1), PairLaw());
   laws->active_law.assign(size_t(n + 1) * (n + 1), PairLaw());
+  laws->mixed_given.assign(4 * size_t(n + 1) * (n + 1), std::numeric_limits<double>::quiet_NaN());
   table_stale = true;
 }
 
@@ -138,6 +143,19 @@ void PairMesoViscoElastic::coeff(int narg, char **arg)
                    ntypes);
     }
   }
+  // "2*1" names no type; LAMMPS's own bounds check would only say "out of bounds (1-N)"
+  for (int a = 0; a < 2; a++) {
+    const std::string range = arg[a];
+    const size_t star = range.find('*');
+    if (star == std::string::npos || star == 0 || star + 1 == range.size()) continue;
+    double lo, hi;
+    if (MesoLuciani::parse_number(range.substr(0, star), lo) &&
+        MesoLuciani::parse_number(range.substr(star + 1), hi) && lo > hi)
+      error->all(FLERR,
+                 "pair_coeff {} {} meso/visco-elastic: the type range '{}' is empty (its "
+                 "lower bound is above its upper bound)",
+                 arg[0], arg[1], range);
+  }
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, ntypes, jlo, jhi, error);
@@ -175,6 +193,17 @@ void PairMesoViscoElastic::store_coeff(int i, int j, const PairLaw &law)
 PairLaw PairMesoViscoElastic::current_law(int i, int j)
 {
   if (i > j) std::swap(i, j);
+  // The four-parameter values of pair i j as they stand, checked as pair_coeff checks them.
+  auto four_parameter_in_force = [&](const char *what) {
+    if (K[i][j] < 0.0 || Z[i][j] < 0.0 || De[i][j] < 0.0 || Dv[i][j] < 0.0 ||
+        (De[i][j] == 0.0 && Dv[i][j] == 0.0) ||
+        !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
+      error->all(FLERR,
+                 "{}: {} {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
+                 "with De or Dv > 0",
+                 STYLE, what, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+    return MesoLuciani::four_parameter_law(K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+  };
   if (setflag[i][j]) {
     const PairLaw &said = laws->coeff_law[index(i, j)];
     if (!said.four_parameter) {
@@ -186,14 +215,19 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
                    STYLE, i, j);
       return said;
     }
-    if (K[i][j] < 0.0 || Z[i][j] < 0.0 || De[i][j] < 0.0 || Dv[i][j] < 0.0 ||
-        (De[i][j] == 0.0 && Dv[i][j] == 0.0) ||
-        !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
-      error->all(FLERR,
-                 "{}: pair {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
-                 "with De or Dv > 0",
-                 STYLE, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
-    return MesoLuciani::four_parameter_law(K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+    return four_parameter_in_force("pair");
+  }
+  // A mixed pair whose values fix adapt changed since they were mixed keeps them.
+  double *given = &laws->mixed_given[4 * index(i, j)];
+  double *now[4] = {&K[i][j], &De[i][j], &Z[i][j], &Dv[i][j]};
+  auto remember = [&]() {
+    for (int v = 0; v < 4; v++) given[v] = *now[v];
+  };
+  if (!std::isnan(given[0]) &&
+      (*now[0] != given[0] || *now[1] != given[1] || *now[2] != given[2] || *now[3] != given[3])) {
+    const PairLaw adapted = four_parameter_in_force("mixed pair (changed by fix adapt)");
+    remember();
+    return adapted;
   }
   PairLaw mixed;
   if (!MesoLuciani::mix(current_law(i, i), current_law(j, j), mixed))
@@ -208,6 +242,7 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
   De[i][j] = mixed.De;
   Z[i][j] = mixed.Z;
   Dv[i][j] = mixed.Dv;
+  remember();
   return mixed;
 }
 
@@ -292,10 +327,14 @@ void PairMesoViscoElastic::setup()
   const double smallest = atom->rmass_flag ? MesoTimestepCheck::smallest_mass(lmp, 1) : 0.0;
   double dt_critical = INFINITY;
   std::string origin;
+  bool any_stiffness = false;
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
+      const PairLaw &law = laws->active_law[index(i, j)];
       double k, z;
-      MesoLuciani::stiffest(laws->active_law[index(i, j)], k, z);
+      MesoLuciani::stiffest(law, k, z);
+      any_stiffness = any_stiffness || k > 0.0 || z > 0.0;
+      warn_about_energy(i, j, law);
       const double mu = atom->rmass_flag ? 0.5 * smallest
                                          : MesoLuciani::reduced_mass(atom->mass[i], atom->mass[j]);
       const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
@@ -304,7 +343,18 @@ void PairMesoViscoElastic::setup()
         origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, mu = {:.6g}", i, j, k, z, mu);
       }
     }
-  dtcheck.report(lmp, STYLE, dt_critical, origin);
+  dtcheck.report(lmp, STYLE, dt_critical, origin,
+                 any_stiffness ? "no atoms yet to give a mass" : "no stiffness or viscosity");
+  laws->warned_law = laws->active_law;
+}
+
+// Laws that no time step integrates faithfully: said once for each law in force.
+void PairMesoViscoElastic::warn_about_energy(int i, int j, const PairLaw &law)
+{
+  if (dtcheck.policy == MesoTimestepCheck::NO) return;
+  if (index(i, j) < laws->warned_law.size() && laws->warned_law[index(i, j)].same_pieces(law))
+    return;
+  MesoTimestepCheck::warn_about_energy(lmp, STYLE, fmt::format("pair {} {}", i, j), law);
 }
 
 void PairMesoViscoElastic::write_restart_settings(FILE *fp)

@@ -72,6 +72,7 @@ class PairMesoViscoElastic : public Pair {
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
   void refresh_table();
   void check_data_lines();
+  void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();
 
   // The effects a kernel is compiled with; init picks the fewest the coefficients need.

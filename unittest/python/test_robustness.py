@@ -105,10 +105,63 @@ ERROR_CASES = [
     ("fix adapt makes a rest length negative",
      BONDED_PAIR + "variable d equal -1\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
      "rest length D0 must be >= 0, got -1"),
+    # messages that say what is wrong
+    ("dtcheck threshold not a finite number",
+     ground_case("pair_style meso/visco-elastic dtcheck warn 0.5 inf\npair_coeff * * 2000 1 5 1\nrun 1"),
+     "dtcheck thresholds WARN ERROR must be finite decimal numbers, got '0.5' 'inf'"),
+    ("empty type range", ground_case("pair_coeff 2*1 1 2000 1.0 5 1.0\nrun 1"),
+     "the type range '2*1' is empty"),
+    ("compute meso/contacts with two instances in hybrid",
+     ground_case("pair_style hybrid/overlay meso/visco-elastic meso/visco-elastic\n"
+                 "pair_coeff * * meso/visco-elastic 1 2000 1.0 5 1.0\n"
+                 "pair_coeff * * meso/visco-elastic 2 10 1.5 0 0\n"
+                 "compute c all meso/contacts\ndump d all custom 1 c.dump id c_c[1]\nrun 1"),
+     "pair_style hybrid has 2 instances of meso/visco-elastic"),
+    ("bond style without bond slots",
+     BONDED_PAIR.split("create_box")[0] + "create_box 1 box bond/types 1\n"
+     "create_atoms 1 single 0 0 0 units box\nmass 1 1.0\npair_style zero 1.0\npair_coeff * *\n"
+     "bond_style meso/visco-elastic\nbond_coeff 1 300 1.0 0\nrun 1",
+     "the atoms have no bond slots"),
+    ("a bond too stiff for the time step, dtcheck error",
+     BONDED_PAIR.replace("bond_style meso/visco-elastic", "bond_style meso/visco-elastic dtcheck error")
+     + "bond_coeff 1 1e7 1.0 0\ntimestep 0.005\nrun 10",
+     "above the error threshold 1 (dtcheck error)"),
+    ("unfix of the bond style's internal state",
+     BONDED_PAIR + "bond_coeff 1 300 1.0 2.0 plastic 0.01 1.0\nrun 2\nunfix MESO_BOND_STATE\nrun 2",
+     "its internal fix MESO_BOND_STATE was removed (unfix)"),
     ("fix adapt moves the rest length past Dbreak",
      BONDED_PAIR + "variable d equal 1.6\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
      "break needs Dbreak > D0, got Dbreak=1.5 D0=1.6"),
 ]
+
+
+# Warnings that must appear (and runs that must go on): (name, script, text of the message).
+WARNING_CASES = [
+    ("a stiffness beyond double precision's time steps",
+     ground_case("pair_coeff * * 1e308 1.0 5 1.0\ntimestep 1e-160\nfix move all nve\nrun 1"),
+     "dt_c = 1.41421e-154"),    # 2 sqrt(mu / K) with mu = 1/2: tiny, not 0
+    ("a ground whose group is empty",
+     ground_case("group nobody empty\nfix floor nobody meso/ground UP 0.0 0.5 2000 0.75 5 0.75\n"
+                 "fix move all nve\nrun 1"),
+     "its group has no atoms yet, no time-step limit"),
+    ("a bond too stiff for the time step",    # dt_c = 2 sqrt(mu / K), mu = m / 2
+     BONDED_PAIR + "bond_coeff 1 1e7 1.0 0\ntimestep 0.005\nrun 0",
+     "dt_c = 0.000447214 (bond type 1: K = 1e+07, Z = 0, mu = 0.5)"),
+    ("a net negative stiffness",
+     ground_case("pair_coeff * * elastic -90 1.0 0 1.0\nfix move all nve\nrun 1"),
+     "has a net stiffness K = -90 for 0 <= D < 1"),
+    ("a force that jumps at the cutoff",
+     ground_case("pair_coeff * * elastic 200 -1 0 1.1\nfix move all nve\nrun 1"),
+     "the force jumps by 420 at D = 1.1"),    # 200 (1.1 - (-1))
+]
+
+
+@pytest.mark.parametrize("name,script,expected", WARNING_CASES, ids=[c[0] for c in WARNING_CASES])
+def test_questionable_input_is_said_and_runs_on(tmp_path, name, script, expected):
+    result = run_lmp_meso(script, tmp_path, timeout=TIME_BOUND)
+    log = (tmp_path / "log.lammps").read_text()
+    assert result.returncode == 0, log[-2000:]
+    assert expected in log, log[-3000:]
 
 
 def error_lines(result, workdir):
@@ -258,6 +311,20 @@ write_data adapted.data
     data = TWO_ATOMS.split("region box")[0] + \
         f"pair_style meso/visco-elastic\nread_data {work / 'adapted.data'}\n"
     assert force_after(data, tmp_path, "data", nprocs)[0] == pytest.approx(2000 * 0.2)
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_fix_adapt_on_a_mixed_pair_takes_effect(tmp_path, nprocs):
+    """Pair 1 2 is mixed from 1 1 and 2 2 (K = 1000); fix adapt sets its K to 3000.  Before,
+    the next mixing overwrote it without a word."""
+    script = TWO_ATOMS + """
+pair_coeff 1 1 1000 1.0 0 0
+pair_coeff 2 2 1000 1.0 0 0
+variable k equal 3000
+fix ad all adapt 1 pair meso/visco-elastic K 1 2 v_k reset no
+run 1
+"""
+    assert force_after(script, tmp_path, "mixed", nprocs)[0] == pytest.approx(3000 * 0.2)
 
 
 LONG_LAW = ("elastic 2000.123456789012 1.0000000000000002 0 1.0000000000000002 "
