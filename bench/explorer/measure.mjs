@@ -26,15 +26,15 @@ const server = spawn("/usr/bin/python3", ["-m", "meso_luciani.explorer", "--port
                                           "--particles", String(PARTICLES), "--workdir", workdir],
                      { env: { ...process.env, PYTHONPATH: path.join(root, "python") },
                        stdio: ["ignore", "pipe", "inherit"] });
-const url = await new Promise((resolve) => {
+const [url, token] = await new Promise((resolve) => {
   let text = "";
   server.stdout.on("data", (chunk) => {
     text += chunk;
-    const match = text.match(/(http:\/\/127\.0\.0\.1:\d+\/)/);
-    if (match) resolve(match[1]);
+    const match = text.match(/(http:\/\/127\.0\.0\.1:\d+\/)\?token=([\w-]+)/);
+    if (match) resolve([match[1], match[2]]);
   });
 });
-const state = async () => (await fetch(`${url}api/state`)).json();
+const state = async () => (await fetch(`${url}api/state?token=${token}`)).json();
 
 // steps/s over a window, from the worker's step counter
 async function stepsPerSecond(seconds) {
@@ -58,7 +58,7 @@ let attached, pageFps = 0;
 for (let round = 0; round < ROUNDS; round++) {
   without.push((await stepsPerSecond(WINDOW)).rate);
   const page = await browser.newPage({ viewport: { width: 1400, height: 760 } });
-  await page.goto(url);
+  await page.goto(`${url}?token=${token}`);
   await sleep(2000);
   attached = await stepsPerSecond(WINDOW);
   withPage.push(attached.rate);

@@ -37,18 +37,18 @@ const server = spawn("/usr/bin/python3", ["-m", "meso_luciani.explorer", "--port
                                           "--workdir", workdir],
                      { env: { ...process.env, PYTHONPATH: path.join(root, "python") },
                        stdio: ["ignore", "pipe", "inherit"] });
-const url = await new Promise((resolve, reject) => {
+const [url, token] = await new Promise((resolve, reject) => {
   let text = "";
   const timer = setTimeout(() => reject(new Error("the server printed no URL in 30 s")), 30000);
   server.stdout.on("data", (chunk) => {
     text += chunk;
-    const match = text.match(/(http:\/\/127\.0\.0\.1:\d+\/)/);
-    if (match) { clearTimeout(timer); resolve(match[1]); }
+    const match = text.match(/(http:\/\/127\.0\.0\.1:\d+\/)\?token=([\w-]+)/);
+    if (match) { clearTimeout(timer); resolve([match[1], match[2]]); }
   });
   server.on("exit", (code) => reject(new Error(`the server exited with ${code}`)));
 });
 console.log(`server at ${url}`);
-const state = async () => (await fetch(`${url}api/state`)).json();
+const state = async () => (await fetch(`${url}api/state?token=${token}`)).json();
 
 let browser;
 let failed = false;
@@ -60,7 +60,7 @@ try {
   });
   const page = await browser.newPage({ viewport: { width: 1400, height: 800 } });
   page.on("pageerror", (error) => { console.log(`page error: ${error}`); failed = true; });
-  await page.goto(url);
+  await page.goto(`${url}?token=${token}`);
   await page.waitForFunction(() => document.querySelectorAll("#scene option").length >= 5);
 
   // pick the granular column (the server started with the pour, so this is a fresh start)
@@ -112,7 +112,7 @@ try {
                              null, { timeout: 20000 });
   const message = await page.textContent("#message");
   const atBlowup = await pixels();
-  check(/time step is too large for K = /.test(message) && /dt_c = /.test(message),
+  check(/time step is too large for K = |something else pushed/.test(message) && /dt_c = /.test(message),
         `the page explains: "${message.slice(0, 140)}..."`);
   await page.screenshot({ path: path.join(out, "3-blow-up.png") });
   // the scene runs again, with its own parameters
@@ -132,6 +132,29 @@ try {
   const fourth = await pixels();
   check(third !== atBlowup && third !== fourth, "the canvas shows the scene moving again");
   await page.screenshot({ path: path.join(out, "4-running-again.png") });
+
+  // a page of another origin, even one that knows the token, cannot connect or read
+  const foreign = await browser.newPage();
+  await foreign.goto("data:text/html,<title>elsewhere</title>");
+  const attempt = await foreign.evaluate(async ([base, secret]) => {
+    const socket = await new Promise((resolve) => {
+      const ws = new WebSocket(`${base.replace("http", "ws")}ws?token=${secret}`);
+      ws.onopen = () => { ws.close(); resolve("open"); };
+      ws.onerror = () => resolve("refused");
+      setTimeout(() => resolve("timeout"), 5000);
+    });
+    let read = "refused";
+    try {
+      const response = await fetch(`${base}api/state?token=${secret}`);
+      read = `read ${response.status}`;
+    } catch (error) {
+      read = "refused";
+    }
+    return { socket, read };
+  }, [url, token]);
+  check(attempt.socket === "refused", `a foreign page's websocket is refused (${attempt.socket})`);
+  check(attempt.read === "refused", `a foreign page cannot read the state (${attempt.read})`);
+  await foreign.close();
 } catch (error) {
   console.log(String(error.stack || error));
   failed = true;

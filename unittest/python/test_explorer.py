@@ -13,6 +13,7 @@ import signal
 import socket
 import subprocess
 import time
+import urllib.error
 import urllib.request
 
 import numpy as np
@@ -20,6 +21,7 @@ import pytest
 
 from conftest import BUILD, ROOT, TARGET
 from meso_luciani.explorer import protocol
+from meso_luciani.explorer import server as server_module
 from meso_luciani.explorer.scenes import PARAMETERS, SCENES
 from meso_luciani.explorer.worker import pack_frame, unpack_frame
 
@@ -127,11 +129,12 @@ def server(tmp_path):
                                 "--workdir", str(tmp_path)],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     line = process.stdout.readline()
-    match = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
+    match = re.search(r"(http://127\.0\.0\.1:(\d+)/)\?token=([\w-]+)", line)
     assert match, line
-    url = match.group(0)
+    url = match.group(1)
+    TOKENS[url] = match.group(3)
     wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
-    yield url, int(match.group(1)), process
+    yield url, int(match.group(2)), process
     process.send_signal(signal.SIGINT)
     try:
         process.wait(timeout=10)
@@ -139,8 +142,15 @@ def server(tmp_path):
         process.kill()
 
 
+TOKENS = {}    # the access token each server printed, by its base URL
+
+
+def endpoint(url, path, token=None):
+    return f"{url}{path}?token={TOKENS[url] if token is None else token}"
+
+
 def state(url):
-    with urllib.request.urlopen(url + "api/state", timeout=5) as response:
+    with urllib.request.urlopen(endpoint(url, "api/state"), timeout=5) as response:
         return json.loads(response.read())
 
 
@@ -202,7 +212,7 @@ async def talk(url, messages, read_for=2.0):
     """Send `messages` (text) over the websocket; return (texts, frames) received."""
     texts, frames = [], []
     async with aiohttp.ClientSession() as session:
-        async with session.ws_connect(url + "ws") as ws:
+        async with session.ws_connect(endpoint(url, "ws")) as ws:
             for message in messages:
                 if isinstance(message, bytes):
                     await ws.send_bytes(message)
@@ -275,7 +285,7 @@ def test_colouring_and_recording_do_what_the_page_asks(server, tmp_path):
                                                   "folder": "three"})], read_for=3.0))
     reply = [t for t in texts if t.get("cmd") == "record"][0]
     folder = tmp_path / "recordings" / "three"
-    assert str(folder) in reply["message"]
+    assert "recordings/three" in reply["message"] and str(tmp_path) not in reply["message"]
     wait_for(lambda: len(list(folder.glob("frame.*.png"))) == 3)
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in folder.glob("*.png"))
 
@@ -290,3 +300,170 @@ def test_the_error_line_of_a_dead_worker_is_read_from_its_log(tmp_path):
     assert last_error(tmp_path / "missing.log") is None
     cells = read_map()["cells"]
     assert len(cells) == 36 and {c["zone"] for c in cells} <= {"A1", "A2", "A3", "B1", "B2", "B3"}
+
+
+# -- what a hostile page or client tries ------------------------------------------------------
+
+def http_status(url, headers=None):
+    request = urllib.request.Request(url, headers=headers or {})
+    try:
+        with urllib.request.urlopen(request, timeout=5) as response:
+            return response.status, response.read().decode(errors="replace")
+    except urllib.error.HTTPError as error:
+        return error.code, error.read().decode(errors="replace")
+
+
+@debian_only
+def test_only_this_explorers_page_with_its_token_gets_in(server):
+    url, port, _ = server
+    # the printed URL works; the page's scripts need no token (they hold no data)
+    assert http_status(endpoint(url, ""))[0] == 200
+    assert http_status(url + "static/explorer.js")[0] == 200
+    # no token, a wrong one, a foreign Host (DNS rebinding), a foreign Origin: refused, said why
+    for path in ("", "api/state", "api/map", "map.png", "ws"):
+        code, text = http_status(url + path)
+        assert code == 403 and "access token" in text, (path, code)
+        assert http_status(endpoint(url, path, token="guess"))[0] == 403
+    code, text = http_status(endpoint(url, "api/state"), {"Host": f"evil.example:{port}"})
+    assert code == 403 and "is not this explorer" in text
+    code, text = http_status(endpoint(url, "api/state"), {"Origin": "http://evil.example"})
+    assert code == 403 and "Origin" in text
+    assert http_status(endpoint(url, "api/state"), {"Origin": f"http://127.0.0.1:{port}"})[0] == 200
+
+
+async def handshake(url, headers):
+    async with aiohttp.ClientSession() as session:
+        try:
+            async with session.ws_connect(endpoint(url, "ws"), headers=headers):
+                return "open"
+        except aiohttp.WSServerHandshakeError as error:
+            return error.status
+
+
+@debian_only
+def test_a_websocket_from_another_origin_is_refused(server):
+    url, port, _ = server
+    assert asyncio.run(handshake(url, {"Origin": "http://evil.example"})) == 403
+    assert asyncio.run(handshake(url, {"Host": f"evil.example:{port}"})) == 403
+    assert asyncio.run(handshake(url, {"Origin": f"http://127.0.0.1:{port}"})) == "open"
+
+
+@debian_only
+def test_malformed_messages_are_answered_with_why(server):
+    url, _, _ = server
+    bad = [json.dumps({"cmd": "set", "name": ["K"], "value": 1}),
+           json.dumps({"cmd": "set", "name": "K", "value": 10 ** 400}),
+           "[" * 2000 + "]" * 2000,
+           json.dumps({"cmd": ["scene"]}),
+           json.dumps({"cmd": "colour", "value": {"a": 1}})]
+    texts, _ = asyncio.run(talk(url, bad, read_for=1.5))
+    rejected = [t for t in texts if t.get("type") == "rejected"]
+    assert len(rejected) == len(bad), texts
+    assert any("must be a string" in t["message"] for t in rejected)
+    assert any("400 digits" in t["message"] or "digits" in t["message"] for t in rejected)
+    assert any("nested so deeply" in t["message"] for t in rejected)
+    # and the server goes on serving
+    steps = state(url)["status"]["steps"]
+    wait_for(lambda: state(url)["status"]["steps"] > steps)
+
+
+@debian_only
+def test_a_burst_of_restarts_neither_blocks_nor_piles_up(server):
+    """20 resets at once: every page keeps its answers flowing (the event loop never waits on
+    a worker), and the worker restarts a few times, not 20."""
+    url, _, _ = server
+    before = state(url)["restarts"]
+    started = time.time()
+    texts, _ = asyncio.run(talk(url, [json.dumps({"cmd": "reset"})] * 20, read_for=1.0))
+    assert sum(t.get("cmd") == "reset" for t in texts) == 20
+    assert time.time() - started < 5.0
+    answered = time.time()
+    state(url)
+    assert time.time() - answered < 1.0        # /api/state answers at once meanwhile
+    wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+    pids = set()
+    for _ in range(5):
+        pids.add(state(url)["worker_pid"])
+        time.sleep(0.5)
+    assert len(pids - {None}) <= 2             # settled on one worker (two while switching)
+
+
+@debian_only
+def test_recordings_refuse_existing_folders_and_links(server, tmp_path):
+    url, _, _ = server
+    record = lambda name: json.dumps({"cmd": "record", "frames": 2, "folder": name})
+    (tmp_path / "recordings").mkdir(exist_ok=True)
+    (tmp_path / "recordings" / "taken").mkdir()
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (tmp_path / "recordings" / "link").symlink_to(outside)
+    texts, _ = asyncio.run(talk(url, [record("taken"), record("link"), record("fresh")],
+                                read_for=2.0))
+    replies = [t for t in texts if t.get("cmd") == "record" or t.get("type") == "rejected"]
+    assert "recordings/taken exists" in replies[0]["message"]
+    assert "recordings/link exists" in replies[1]["message"]
+    assert replies[2]["type"] == "ok" and str(tmp_path) not in replies[2]["message"]
+    assert not any(outside.iterdir())
+    wait_for(lambda: len(list((tmp_path / "recordings" / "fresh").glob("*.png"))) == 2)
+
+
+@debian_only
+def test_too_many_pages_at_once_are_refused(server):
+    url, _, _ = server
+
+    async def crowd():
+        async with aiohttp.ClientSession() as session:
+            sockets, refused = [], 0
+            for _ in range(server_module.MAX_CLIENTS + 2):
+                try:
+                    sockets.append(await session.ws_connect(endpoint(url, "ws")))
+                except aiohttp.WSServerHandshakeError as error:
+                    refused += error.status == 503
+            for ws in sockets:
+                await ws.close()
+            return len(sockets), refused
+    opened, refused = asyncio.run(crowd())
+    assert opened == server_module.MAX_CLIENTS and refused == 2
+
+
+def test_old_worker_logs_are_removed(tmp_path):
+    """Logs of the last KEPT_LOGS workers stay; older ones go."""
+    for n in range(1, 9):
+        (tmp_path / f"worker-{n}.log").write_text("x")
+    server_module.remove_stale_log(tmp_path, 9)
+    kept = sorted(int(p.stem.split("-")[1]) for p in tmp_path.glob("worker-*.log"))
+    assert kept == [n for n in range(1, 9) if n != 9 - server_module.KEPT_LOGS]
+    for n in range(10, 14):
+        server_module.remove_stale_log(tmp_path, n)
+    kept = sorted(int(p.stem.split("-")[1]) for p in tmp_path.glob("worker-*.log"))
+    assert kept == [1, 2, 3]
+
+
+def test_blowups_name_their_cause():
+    from meso_luciani.explorer.worker import blowup_message
+    params = {"K": 5.0, "Z": 0.05, "dt": 0.01}
+    inside = blowup_message("3 particles were lost", params, {"dt_c": 2.39, "fraction": 0.004,
+                                                             "suggested": 0.478})
+    assert "too large" not in inside and "something else" in inside
+    outside = blowup_message("3 particles were lost", dict(params, dt=0.05),
+                             {"dt_c": 0.03, "fraction": 1.7, "suggested": 0.006})
+    assert "too large" in outside
+
+
+@debian_only
+def test_safe_dt_stays_within_what_set_allows(server):
+    """A soft law has a dt_c far above the largest dt the slider allows: safe_dt stops there."""
+    url, _, _ = server
+    low_K = 2.0                    # Z = 0: dt_c = 2 sqrt(mu / K) = 1, and 0.2 dt_c > 0.1
+    asyncio.run(talk(url, [json.dumps({"cmd": "set", "name": "K", "value": low_K}),
+                           json.dumps({"cmd": "set", "name": "Z", "value": 0.0}),
+                           json.dumps({"cmd": "safe_dt"})], read_for=1.5))
+    # the column may then blow up under gravity at that dt; its message names the dt too
+    top = PARAMETERS["dt"][1]
+
+    def capped():
+        now = state(url)
+        params, message = now["status"].get("params", {}), (now["message"] or {}).get("text", "")
+        return (params.get("K") == low_K and params.get("dt") == top) or \
+            f"(dt = {top:g}, dt_c = 1)" in message
+    wait_for(capped)

@@ -23,10 +23,21 @@ class Rejected(ValueError):
 
 def number(value, name):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise Rejected(f"{name} must be a number, got {value!r}")
-    value = float(value)
+        raise Rejected(f"{name} must be a number, got {str(value)[:40]!r}")
+    try:
+        value = float(value)
+    except OverflowError:        # an integer of hundreds of digits
+        raise Rejected(f"{name} must be a finite number, got an integer of "
+                       f"{len(str(value))} digits") from None
     if not math.isfinite(value):
         raise Rejected(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def text(value, what):
+    """A string field, or Rejected (a list or an object cannot name anything)."""
+    if not isinstance(value, str):
+        raise Rejected(f"{what} must be a string, got {type(value).__name__}")
     return value
 
 
@@ -35,13 +46,15 @@ def check(message):
     if not isinstance(message, dict):
         raise Rejected("a message must be a JSON object")
     cmd = message.get("cmd")
+    if not isinstance(cmd, str):
+        raise Rejected(f"unknown command {str(cmd)[:40] if cmd is not None else None!r}")
     if cmd == "scene":
-        name = message.get("name")
+        name = text(message.get("name"), "the scene name")
         if name not in SCENES:
             raise Rejected(f"unknown scene {name!r}; the scenes are {', '.join(SCENES)}")
         return {"cmd": "scene", "name": name}
     if cmd == "set":
-        name = message.get("name")
+        name = text(message.get("name"), "the parameter name")
         if name not in PARAMETERS:
             raise Rejected(f"unknown parameter {name!r}; the parameters are "
                            f"{', '.join(PARAMETERS)}")
@@ -62,7 +75,7 @@ def check(message):
         return {"cmd": "step", "steps": steps}
     if cmd == "colour":
         value = message.get("value")
-        if value not in COLOURS:
+        if not isinstance(value, str) or value not in COLOURS:
             raise Rejected(f"colour by one of {', '.join(COLOURS)}, not {value!r}")
         return {"cmd": "colour", "value": value}
     if cmd in ("reset", "safe_dt"):

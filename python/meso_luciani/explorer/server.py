@@ -2,8 +2,12 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The explorer's web server: one page, one websocket, one simulation worker.
 
-It binds to 127.0.0.1 only.  The simulation runs in a worker process (worker.py); when the
-worker blows up or dies, the server tells the page why, in words, and starts the scene again.
+It binds to 127.0.0.1 only, and trusts nothing a client sends: every request must name this
+server as its Host (no DNS rebinding), a browser's Origin must be this server's own page (no
+other web page can drive it), and every route but the page's scripts needs the random token
+of the URL it prints.  The simulation runs in a worker process (worker.py); when the worker
+blows up or dies, the server tells the page why, in words, and starts the scene again, at most
+once a second whoever asks, without ever waiting on the event loop.
 """
 
 import asyncio
@@ -14,6 +18,7 @@ import os
 import pathlib
 import pickle
 import re
+import secrets
 import time
 
 from aiohttp import WSMsgType, web
@@ -26,6 +31,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAP_CSV = ROOT / "examples" / "behaviour-map" / "behaviour-map.csv"
 MAP_PNG = ROOT / "examples" / "behaviour-map" / "behaviour-map.png"
 HOST = "127.0.0.1"
+MAX_CLIENTS = 8                     # websockets at once
+GLOBAL_RATE = (120.0, 240)          # messages per second and burst, all clients together
+RESTART_INTERVAL = 1.0              # seconds between two worker restarts, at least
+KEPT_LOGS = 5                       # worker logs kept (older ones are removed)
+RECORDING_QUOTA = 200 * 1024 * 1024 # bytes under workdir/recordings, all recordings together
+PUBLIC = re.compile(r"/static/[a-z]+\.(js|css)")   # the page's own scripts need no token
 
 
 class Explorer:
@@ -50,13 +61,38 @@ class Explorer:
         self.worker_count = 0
         self.log_path = None
         self.loop = None
+        self.token = secrets.token_urlsafe(18)
+        self.port = None
+        self.budget = protocol.RateLimit(*GLOBAL_RATE)
+        self.pending_scene = None          # a restart asked for and not made yet
+        self.restart_task = None
+        self.last_restart = -1e9
 
     # -- the worker ------------------------------------------------------------------
+    def request_restart(self, scene=None):
+        """Restart the worker on `scene` soon: requests coalesce (the last scene wins), and
+        restarts are at least RESTART_INTERVAL apart, however many clients ask how often."""
+        self.pending_scene = scene or self.pending_scene or self.scene
+        if self.restart_task is None or self.restart_task.done():
+            self.restart_task = asyncio.ensure_future(self._restart_when_due())
+
+    async def _restart_when_due(self):
+        wait = self.last_restart + RESTART_INTERVAL - time.monotonic()
+        if wait > 0:
+            await asyncio.sleep(wait)
+        scene, self.pending_scene = self.pending_scene, None
+        self.last_restart = time.monotonic()
+        old = self.detach_worker()
+        if old is not None:   # waited for in a thread: the event loop never blocks on it
+            await self.loop.run_in_executor(None, end_process, old)
+        self.start_worker(scene)
+
     def start_worker(self, scene=None, params=None):
-        self.stop_worker()
+        end_process(self.detach_worker())
         self.scene = scene or self.scene
         self.worker_count += 1
         self.log_path = self.workdir / f"worker-{self.worker_count}.log"
+        remove_stale_log(self.workdir, self.worker_count)
         context = multiprocessing.get_context("spawn")
         parent, child = context.Pipe()
         self.process = context.Process(target=worker.main, daemon=True,
@@ -70,7 +106,8 @@ class Explorer:
         self.status = {"scene": self.scene}
         self.loop.add_reader(parent.fileno(), self.on_worker_data)
 
-    def stop_worker(self):
+    def detach_worker(self):
+        """Tell the worker to stop and forget it; returns its process, for end_process()."""
         if self.conn is not None:
             self.loop.remove_reader(self.conn.fileno())
             try:
@@ -79,12 +116,11 @@ class Explorer:
                 pass
             self.conn.close()
             self.conn = None
-        if self.process is not None:
-            self.process.join(timeout=2.0)
-            if self.process.is_alive():
-                self.process.kill()
-                self.process.join(timeout=2.0)
-            self.process = None
+        process, self.process = self.process, None
+        return process
+
+    def stop_worker(self):
+        end_process(self.detach_worker())
 
     def on_worker_data(self):
         try:
@@ -120,7 +156,7 @@ class Explorer:
             self.tell(f"The simulation stopped ({'LAMMPS: ' + error if error else f'exit code {code}'})."
                       "  The scene restarts with its own parameters.")
         self.restarts += 1
-        self.start_worker(self.scene)
+        self.request_restart(self.scene)
 
     def tell(self, text):
         self.message = {"text": text, "time": time.time()}
@@ -162,6 +198,8 @@ class Explorer:
             state["busy"] = False
 
     async def handle_ws(self, request):
+        if len(self.clients) >= MAX_CLIENTS:
+            raise web.HTTPServiceUnavailable(text=f"at most {MAX_CLIENTS} pages at once")
         ws = web.WebSocketResponse(max_msg_size=protocol.MAX_MESSAGE_BYTES, heartbeat=20)
         await ws.prepare(request)
         self.clients[ws] = {"busy": False}
@@ -185,36 +223,80 @@ class Explorer:
         return ws
 
     def handle_text(self, text, limit):
+        """The reply to one text message: every malformed one gets "rejected" and why."""
         if not limit.allow():
             return {"type": "rejected", "message": "too many messages: slow down"}
+        if not self.budget.allow():
+            return {"type": "rejected", "message": "the server is busy: too many messages from "
+                                                   "all pages together"}
+        if len(text) > protocol.MAX_MESSAGE_BYTES:    # fragments add up past the frame limit
+            return {"type": "rejected", "message": f"a message is at most "
+                                                   f"{protocol.MAX_MESSAGE_BYTES} bytes"}
         try:
             command = protocol.check(json.loads(text))
         except json.JSONDecodeError:
             return {"type": "rejected", "message": "a message must be JSON"}
+        except RecursionError:
+            return {"type": "rejected", "message": "a message must not be nested so deeply"}
         except protocol.Rejected as error:
             return {"type": "rejected", "message": str(error)}
         kind = command["cmd"]
         if kind == "scene":
             self.message = None
-            self.start_worker(command["name"])
+            self.request_restart(command["name"])
             return {"type": "ok", "cmd": "scene", "scene": command["name"]}
         if kind == "reset":
             self.message = None
-            self.start_worker(self.scene)
+            self.request_restart(self.scene)
             return {"type": "ok", "cmd": "reset"}
         if kind == "report":
             self.client_fps = command["fps"]
             return None
         if kind == "record":
-            folder = self.workdir / "recordings" / command["folder"]
-            command = dict(command, folder=str(folder))
-            self.send(command)
-            return {"type": "ok", "cmd": "record",
-                    "message": f"recording {command['frames']} frames as PNG files in {folder}"}
+            return self.start_recording(command)
         self.send(command)
         return {"type": "ok", "cmd": kind}
 
+    def start_recording(self, command):
+        """A new folder under workdir/recordings, never an existing one or a link, and a quota
+        on what all recordings there may take."""
+        recordings = self.workdir / "recordings"
+        name = command["folder"]
+        if recordings.is_symlink():
+            return {"type": "rejected", "message": "recordings/ is a symbolic link: refused"}
+        recordings.mkdir(exist_ok=True)
+        used = folder_bytes(recordings)
+        if used >= RECORDING_QUOTA:
+            return {"type": "rejected", "message": f"the recordings take {used / 1e6:.0f} MB, "
+                                                   f"their quota: remove some first"}
+        folder = recordings / name
+        try:
+            folder.mkdir()           # fails on anything already there, a link included
+        except FileExistsError:
+            return {"type": "rejected", "message": f"recordings/{name} exists: choose another "
+                                                   f"name"}
+        self.send(dict(command, folder=str(folder), quota=RECORDING_QUOTA - used))
+        return {"type": "ok", "cmd": "record",
+                "message": f"recording {command['frames']} frames as PNG files in "
+                           f"recordings/{name}"}
+
     # -- HTTP ------------------------------------------------------------------------
+    @web.middleware
+    async def guard(self, request, handler):
+        """Host names this server; a browser's Origin is this server's page; a token for all
+        but the page's scripts.  Anything else gets 403 and the reason."""
+        allowed = {f"{HOST}:{self.port}", f"localhost:{self.port}"}
+        if request.host not in allowed:
+            raise web.HTTPForbidden(text=f"Host {request.host!r} is not this explorer")
+        origin = request.headers.get("Origin")
+        if origin is not None and origin not in {f"http://{h}" for h in allowed}:
+            raise web.HTTPForbidden(text=f"Origin {origin!r} is not this explorer's page")
+        if not PUBLIC.fullmatch(request.path) and \
+                not secrets.compare_digest(request.query.get("token", ""), self.token):
+            raise web.HTTPForbidden(text="open the URL the explorer printed: it holds the "
+                                         "access token")
+        return await handler(request)
+
     async def index(self, request):
         return web.FileResponse(STATIC / "index.html")
 
@@ -244,7 +326,7 @@ class Explorer:
         return web.FileResponse(MAP_PNG)
 
     def app(self):
-        application = web.Application()
+        application = web.Application(middlewares=[self.guard])
         application.router.add_get("/", self.index)
         application.router.add_get("/static/{name}", self.static)
         application.router.add_get("/ws", self.handle_ws)
@@ -259,6 +341,31 @@ class Explorer:
         for ws in list(self.clients):
             await ws.close()
         self.stop_worker()
+
+
+def end_process(process):
+    """Wait a little for a worker told to stop, then kill it (blocking: run it in a thread)."""
+    if process is None:
+        return
+    process.join(timeout=2.0)
+    if process.is_alive():
+        process.kill()
+        process.join(timeout=2.0)
+
+
+def remove_stale_log(workdir, count):
+    """Before worker number `count` starts: remove the log of worker count - KEPT_LOGS."""
+    stale = pathlib.Path(workdir) / f"worker-{count - KEPT_LOGS}.log"
+    if stale.is_file() and not stale.is_symlink():
+        stale.unlink()
+
+
+def folder_bytes(folder):
+    total = 0
+    for path in pathlib.Path(folder).rglob("*"):
+        if path.is_file() and not path.is_symlink():
+            total += path.stat().st_size
+    return total
 
 
 def scene_list():
@@ -296,7 +403,8 @@ async def serve(port=0, scene="granular-column", particles=None, workdir=None, r
     site = web.TCPSite(runner, HOST, port)
     await site.start()
     bound = runner.addresses[0]
-    url = f"http://{bound[0]}:{bound[1]}/"
+    explorer.port = bound[1]
+    url = f"http://{bound[0]}:{bound[1]}/?token={explorer.token}"
     explorer.start_worker(scene)
     if ready:
         ready(url)

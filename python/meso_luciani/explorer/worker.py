@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-from .scenes import SCENES, ambient_fix, gravity_fix, make_scenes, pair_coeff
+from .scenes import PARAMETERS, SCENES, ambient_fix, gravity_fix, make_scenes, pair_coeff
 
 FRAME_MAGIC = b"MESO"
 # a frame: magic, count N, then N float32 x, N float32 y, N float32 colour values,
@@ -135,10 +135,16 @@ class Simulation:
 
 
 def blowup_message(problem, params, advice):
-    return (f"The simulation blew up: {problem}.  The time step is too large for K = "
-            f"{params['K']:g}, Z = {params['Z']:g}: dt = {params['dt']:g}, but the stability "
-            f"limit is dt_c = {advice['dt_c']:.3g} (a safe dt is about {advice['suggested']:.3g}).  "
-            f"The scene restarts with its own parameters.")
+    if advice["fraction"] > 0.5:
+        cause = (f"The time step is too large for K = {params['K']:g}, Z = {params['Z']:g}: "
+                 f"dt = {params['dt']:g}, but the stability limit is dt_c = "
+                 f"{advice['dt_c']:.3g} (a safe dt is about {advice['suggested']:.3g}).")
+    else:
+        cause = (f"The time step is well inside the two-body limit (dt = {params['dt']:g}, "
+                 f"dt_c = {advice['dt_c']:.3g}), so something else pushed too hard: a strong "
+                 f"gravity or ambient force, or particles packed so densely that many contacts "
+                 f"add up; try weaker forcing or a smaller dt.")
+    return f"The simulation blew up: {problem}.  {cause}  The scene restarts with its own parameters."
 
 
 def main(conn, scene_name, params, log_path, particles=None, frame_rate=30.0, time_scale=10.0):
@@ -162,6 +168,7 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
     window_steps, window_start = 0, time.perf_counter()
     steps_per_second = 0.0
     record = None               # (folder, frames left, index)
+    recorded_bytes, quota = 0, 0
     # the status (with the heap's shape, which costs a pass over the particles) goes out a
     # few times a second, not with every frame
     status_interval, last_status = 0.2, 0.0
@@ -181,11 +188,12 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
             elif kind == "colour":
                 sim.colour = message["value"]
             elif kind == "safe_dt":
-                sim.set("dt", max(1e-5, sim.advice()["suggested"]))
+                low, high = PARAMETERS["dt"]    # within what "set" allows
+                sim.set("dt", min(high, max(low, sim.advice()["suggested"])))
             elif kind == "record":
-                folder = message["folder"]
-                os.makedirs(folder, exist_ok=True)
-                record = [folder, int(message["frames"]), 0]
+                # the server made the folder (new, not a link); frames stop at the quota
+                record = [message["folder"], int(message["frames"]), 0]
+                recorded_bytes, quota = 0, int(message.get("quota", 0))
         now = time.perf_counter()
         if not paused or pending_steps > 0:
             chunk = steps_per_chunk if not paused else min(pending_steps, steps_per_chunk)
@@ -224,10 +232,16 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
                 window_steps, window_start = 0, now
             if record:
                 folder, left, index = record
-                sim.lmp.command(f"write_dump all image {folder}/frame.{index:05d}.png type type "
+                path = os.path.join(folder, f"frame.{index:05d}.png")
+                sim.lmp.command(f"write_dump all image {path} type type "
                                 "zoom 2.0 size 800 400 modify backcolor white boxcolor gray")
+                recorded_bytes += os.path.getsize(path) if os.path.exists(path) else 0
                 record = [folder, left - 1, index + 1] if left > 1 else None
-                if not record:
+                if quota and recorded_bytes >= quota and record:
+                    record = None
+                    conn.send(("status", {"recorded": folder, "frames": index + 1,
+                                          "stopped": "the recordings reached their disk quota"}))
+                elif not record:
                     conn.send(("status", {"recorded": folder, "frames": index + 1}))
             if now - last_status < status_interval:
                 continue

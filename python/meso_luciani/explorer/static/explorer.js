@@ -12,7 +12,9 @@ const state = { params: {}, dragging: null, paused: false, frames: 0, lastFrame:
 
 const canvas = document.getElementById("canvas");
 const ctx = canvas.getContext("2d");
-const ws = new WebSocket(`ws://${location.host}/ws`);
+// The access token of the URL the server printed; every request but the scripts needs it.
+const token = encodeURIComponent(new URLSearchParams(location.search).get("token") || "");
+const ws = new WebSocket(`ws://${location.host}/ws?token=${token}`);
 ws.binaryType = "arraybuffer";
 
 function send(message) {
@@ -91,11 +93,13 @@ function draw(buffer) {
   const kind = document.getElementById("colour").value;
   let top = kind === "speed" ? 1e-9 : 6;
   if (kind === "speed") for (let i = 0; i < n; i++) top = Math.max(top, c[i]);
-  const radius = Math.max(1, 0.5 * scale);
+  // discs of the particles' size, De (the distance of contact), as dump image draws them
+  const radius = Math.max(1, 0.5 * (state.params.De || 1.0) * scale);
   for (let i = 0; i < n; i++) {
     ctx.fillStyle = colourOf(kind, c[i], top);
-    ctx.fillRect(x[i] * scale - radius, canvas.height - y[i] * scale - radius, 2 * radius,
-                 2 * radius);
+    ctx.beginPath();
+    ctx.arc(x[i] * scale, canvas.height - y[i] * scale, radius, 0, 2 * Math.PI);
+    ctx.fill();
   }
   state.frames += 1;
 }
@@ -164,7 +168,7 @@ setInterval(() => {
 // The behaviour map: the cells of examples/behaviour-map, log K across, Rs up.
 const mapCanvas = document.getElementById("map");
 const mapCtx = mapCanvas.getContext("2d");
-fetch("/api/map").then((r) => r.json()).then((data) => { state.map = data.cells; drawMap(); });
+fetch(`/api/map?token=${token}`).then((r) => r.json()).then((data) => { state.map = data.cells; drawMap(); });
 
 function mapAxes() {
   const Ks = [...new Set(state.map.map((c) => c.K))].sort((a, b) => a - b);
