@@ -128,18 +128,20 @@ def server(tmp_path):
     process = subprocess.Popen(["/usr/bin/python3", "-m", "meso_luciani.explorer", "--port", "0",
                                 "--workdir", str(tmp_path)],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    line = process.stdout.readline()
-    match = re.search(r"(http://127\.0\.0\.1:(\d+)/)\?token=([\w-]+)", line)
-    assert match, line
-    url = match.group(1)
-    TOKENS[url] = match.group(3)
-    wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
-    yield url, int(match.group(2)), process
-    process.send_signal(signal.SIGINT)
-    try:
-        process.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        process.kill()
+    try:    # the server goes whatever happens, a failed start included
+        line = process.stdout.readline()
+        match = re.search(r"(http://127\.0\.0\.1:(\d+)/)\?token=([\w-]+)", line)
+        assert match, line
+        url = match.group(1)
+        TOKENS[url] = match.group(3)
+        wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+        yield url, int(match.group(2)), process
+    finally:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            process.kill()
 
 
 TOKENS = {}    # the access token each server printed, by its base URL
@@ -467,3 +469,57 @@ def test_safe_dt_stays_within_what_set_allows(server):
         return (params.get("K") == low_K and params.get("dt") == top) or \
             f"(dt = {top:g}, dt_c = 1)" in message
     wait_for(capped)
+
+
+def masked_frame(opcode, payload, fin):
+    """One client frame (RFC 6455), masked as a browser masks it."""
+    mask = os.urandom(4)
+    head = bytes([(0x80 if fin else 0) | opcode])
+    n = len(payload)
+    head += bytes([0x80 | n]) if n < 126 else bytes([0x80 | 126]) + n.to_bytes(2, "big")
+    return head + mask + bytes(b ^ mask[k % 4] for k, b in enumerate(payload))
+
+
+@debian_only
+def test_fragments_cannot_add_up_past_the_message_limit(server):
+    """A 64 kB text message in 2 kB fragments, each under the 4 kB limit: the server closes
+    the socket with 1009 (message too big) instead of assembling it."""
+    url, port, _ = server
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as sock:
+        sock.sendall((f"GET /ws?token={TOKENS[url]} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+                      "Upgrade: websocket\r\nConnection: Upgrade\r\n"
+                      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+                      "Sec-WebSocket-Version: 13\r\n\r\n").encode())
+        answer = b""
+        while b"\r\n\r\n" not in answer:
+            answer += sock.recv(4096)
+        assert answer.startswith(b"HTTP/1.1 101"), answer[:200]
+        chunk = b"x" * 2048
+        try:
+            for k in range(32):
+                sock.sendall(masked_frame(1 if k == 0 else 0, chunk, fin=k == 31))
+        except (BrokenPipeError, ConnectionResetError):
+            pass                            # closed already, mid-message
+        received = b""
+        try:
+            while True:
+                data = sock.recv(65536)
+                if not data:
+                    break
+                received += data
+        except (ConnectionResetError, socket.timeout):
+            pass
+    # walk the server's (unmasked) frames to its close frame, opcode 8
+    at, code = 0, None
+    while at + 2 <= len(received):
+        opcode, length = received[at] & 0x0F, received[at + 1] & 0x7F
+        at += 2
+        if length == 126:
+            length, at = int.from_bytes(received[at:at + 2], "big"), at + 2
+        elif length == 127:
+            length, at = int.from_bytes(received[at:at + 8], "big"), at + 8
+        if opcode == 8:
+            code = int.from_bytes(received[at:at + 2], "big")
+            break
+        at += length
+    assert code == 1009, received[:300]
