@@ -126,6 +126,10 @@ ERROR_CASES = [
      BONDED_PAIR.replace("bond_style meso/visco-elastic", "bond_style meso/visco-elastic dtcheck error")
      + "bond_coeff 1 1e7 1.0 0\ntimestep 0.005\nrun 10",
      "above the error threshold 1 (dtcheck error)"),
+    ("unknown bond_style keyword",
+     BONDED_PAIR.replace("bond_style meso/visco-elastic", "bond_style meso/visco-elastic dtchek no")
+     + "run 1",
+     "unknown keyword 'dtchek', expected dtcheck"),
     ("unfix of the bond style's internal state",
      BONDED_PAIR + "bond_coeff 1 300 1.0 2.0 plastic 0.01 1.0\nrun 2\nunfix MESO_BOND_STATE\nrun 2",
      "its internal fix MESO_BOND_STATE was removed (unfix)"),
