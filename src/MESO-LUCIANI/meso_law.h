@@ -579,8 +579,8 @@ inline double critical_timestep(double K, double Z, double mu)
 }
 
 // The smallest total slope of elastic pieces acting at the same distance, and where: below 0
-// the pair is unstable there (it runs apart or together exponentially, with no time step that
-// follows it).  Returns false if no distance has a negative total.
+// the pair is unstable there (it accelerates apart or together instead of oscillating), which
+// no critical time step describes.  Returns false if no distance has a negative total.
 inline bool softest(const PairLaw &law, double &K, double &lo, double &hi)
 {
   K = 0.0;

@@ -101,9 +101,9 @@ void MesoTimestepCheck::warn_about_energy(LAMMPS *lmp, const char *style, const 
   double K, lo, hi, at;
   if (MesoLuciani::softest(law, K, lo, hi))
     lmp->error->warning(FLERR,
-                        "{}: {} has a net stiffness K = {:.6g} for {:.6g} <= D < {:.6g}: there the "
-                        "two run apart or together exponentially, and no time step conserves the "
-                        "energy",
+                        "{}: {} has a net stiffness K = {:.6g} for {:.6g} <= D < {:.6g}: there two "
+                        "atoms accelerate apart or together instead of oscillating, and the "
+                        "time-step advice, made from the positive stiffness, does not cover it",
                         style, what, K, lo, hi);
   const double jump = MesoLuciani::largest_force_jump(law, at);
   if (jump > 0.0)
