@@ -163,6 +163,36 @@ struct ArgumentReader {
   }
 };
 
+// The shortest decimal text that reads back as exactly `value` (0.05, not 0.050000000000000003).
+inline std::string exact_text(double value)
+{
+  char buf[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
+// The one check of four-parameter values, for pair_coeff and fix adapt alike.
+inline bool check_four_parameter(double K, double De, double Z, double Dv, const ErrorSink &error)
+{
+  auto fail = [&](const std::string &msg) {
+    error(msg);
+    return false;
+  };
+  if (!std::isfinite(K + De + Z + Dv))
+    return fail("K, De, Z and Dv must be finite, got " + exact_text(K) + " " + exact_text(De) +
+                " " + exact_text(Z) + " " + exact_text(Dv));
+  if (K < 0.0) return fail("K must be >= 0 in the four-parameter form, got " + exact_text(K));
+  if (De < 0.0) return fail("threshold De must be >= 0, got " + exact_text(De));
+  if (Z < 0.0)
+    return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + exact_text(Z));
+  if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + exact_text(Dv));
+  if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
+  return true;
+}
+
 // A word that can only have been meant as a number: 'nan', 'inf', '0x10', '1.5.2'.
 inline bool looks_numeric(const std::string &word)
 {
@@ -207,12 +237,7 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
     double K, De, Z, Dv;
     if (!number(0, "K", K) || !number(1, "De", De) || !number(2, "Z", Z) || !number(3, "Dv", Dv))
       return false;
-    if (K < 0.0) return fail("K must be >= 0 in the four-parameter form, got " + args[0]);
-    if (De < 0.0) return fail("threshold De must be >= 0, got " + args[1]);
-    if (Z < 0.0)
-      return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + args[2]);
-    if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + args[3]);
-    if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
+    if (!check_four_parameter(K, De, Z, Dv, error)) return false;
     law = four_parameter_law(K, De, Z, Dv);
     return true;
   }
@@ -245,17 +270,6 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
     law.pieces.push_back(p);
   }
   return true;
-}
-
-// The shortest decimal text that reads back as exactly `value` (0.05, not 0.050000000000000003).
-inline std::string exact_text(double value)
-{
-  char buf[40];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof(buf), "%.*g", digits, value);
-    if (std::strtod(buf, nullptr) == value) break;
-  }
-  return buf;
 }
 
 // The arguments that make parse_law() rebuild `law` exactly (for write_data).

@@ -195,13 +195,10 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
   if (i > j) std::swap(i, j);
   // The four-parameter values of pair i j as they stand, checked as pair_coeff checks them.
   auto four_parameter_in_force = [&](const char *what) {
-    if (K[i][j] < 0.0 || Z[i][j] < 0.0 || De[i][j] < 0.0 || Dv[i][j] < 0.0 ||
-        (De[i][j] == 0.0 && Dv[i][j] == 0.0) ||
-        !std::isfinite(K[i][j] + Z[i][j] + De[i][j] + Dv[i][j]))
-      error->all(FLERR,
-                 "{}: {} {} {} got K={} De={} Z={} Dv={}; all must be finite and >= 0, "
-                 "with De or Dv > 0",
-                 STYLE, what, i, j, K[i][j], De[i][j], Z[i][j], Dv[i][j]);
+    MesoLuciani::check_four_parameter(
+        K[i][j], De[i][j], Z[i][j], Dv[i][j], [&](const std::string &msg) {
+          error->all(FLERR, "{}: {} {} {} (after fix adapt?): {}", STYLE, what, i, j, msg);
+        });
     return MesoLuciani::four_parameter_law(K[i][j], De[i][j], Z[i][j], Dv[i][j]);
   };
   if (setflag[i][j]) {

@@ -68,7 +68,7 @@ CASES = {
                                       "beyond the 1 the neighbour lists were built for"),
     "adapt negative K": (dict(coeffs=GOOD, extra="variable k equal -1\n"
                                                  "fix ad all adapt 1 pair meso/visco-elastic K 1 1 v_k"),
-                         "all must be finite and >= 0"),
+                         "(after fix adapt?): K must be >= 0"),
 }
 
 
