@@ -471,36 +471,44 @@ def test_safe_dt_stays_within_what_set_allows(server):
     wait_for(capped)
 
 
-def masked_frame(opcode, payload, fin):
-    """One client frame (RFC 6455), masked as a browser masks it."""
-    mask = os.urandom(4)
+def client_frame(opcode, payload, fin=True, masked=True):
+    """One client frame (RFC 6455), masked as a browser masks it unless `masked` is False."""
     head = bytes([(0x80 if fin else 0) | opcode])
-    n = len(payload)
-    head += bytes([0x80 | n]) if n < 126 else bytes([0x80 | 126]) + n.to_bytes(2, "big")
+    n, mask_bit = len(payload), 0x80 if masked else 0
+    if n < 126:
+        head += bytes([mask_bit | n])
+    elif n < 65536:
+        head += bytes([mask_bit | 126]) + n.to_bytes(2, "big")
+    else:
+        head += bytes([mask_bit | 127]) + n.to_bytes(8, "big")
+    if not masked:
+        return head + payload
+    mask = os.urandom(4)
     return head + mask + bytes(b ^ mask[k % 4] for k, b in enumerate(payload))
 
 
-@debian_only
-def test_fragments_cannot_add_up_past_the_message_limit(server):
-    """A 64 kB text message in 2 kB fragments, each under the 4 kB limit: the server closes
-    the socket with 1009 (message too big) instead of assembling it."""
+def raw_websocket_close_code(server, frames, with_handshake=False):
+    """Open the websocket by hand, send `frames` (bytes) and return the close code of the
+    server's close frame (None when it sent none).  With `with_handshake` the frames go out in
+    the same packet as the upgrade request, before the server has answered it."""
     url, port, _ = server
+    upgrade = (f"GET /ws?token={TOKENS[url]} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+               "Upgrade: websocket\r\nConnection: Upgrade\r\n"
+               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+               "Sec-WebSocket-Version: 13\r\n\r\n").encode()
     with socket.create_connection(("127.0.0.1", port), timeout=10) as sock:
-        sock.sendall((f"GET /ws?token={TOKENS[url]} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
-                      "Upgrade: websocket\r\nConnection: Upgrade\r\n"
-                      "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
-                      "Sec-WebSocket-Version: 13\r\n\r\n").encode())
-        answer = b""
-        while b"\r\n\r\n" not in answer:
-            answer += sock.recv(4096)
-        assert answer.startswith(b"HTTP/1.1 101"), answer[:200]
-        chunk = b"x" * 2048
+        sock.sendall(upgrade + (b"".join(frames) if with_handshake else b""))
+        received = b""
+        while b"\r\n\r\n" not in received:
+            received += sock.recv(4096)
+        assert received.startswith(b"HTTP/1.1 101"), received[:200]
+        received = received.split(b"\r\n\r\n", 1)[1]
         try:
-            for k in range(32):
-                sock.sendall(masked_frame(1 if k == 0 else 0, chunk, fin=k == 31))
+            if not with_handshake:
+                for frame in frames:
+                    sock.sendall(frame)
         except (BrokenPipeError, ConnectionResetError):
             pass                            # closed already, mid-message
-        received = b""
         try:
             while True:
                 data = sock.recv(65536)
@@ -510,7 +518,7 @@ def test_fragments_cannot_add_up_past_the_message_limit(server):
         except (ConnectionResetError, socket.timeout):
             pass
     # walk the server's (unmasked) frames to its close frame, opcode 8
-    at, code = 0, None
+    at = 0
     while at + 2 <= len(received):
         opcode, length = received[at] & 0x0F, received[at + 1] & 0x7F
         at += 2
@@ -519,7 +527,53 @@ def test_fragments_cannot_add_up_past_the_message_limit(server):
         elif length == 127:
             length, at = int.from_bytes(received[at:at + 8], "big"), at + 8
         if opcode == 8:
-            code = int.from_bytes(received[at:at + 2], "big")
-            break
+            return int.from_bytes(received[at:at + 2], "big")
         at += length
-    assert code == 1009, received[:300]
+    return None
+
+
+@debian_only
+def test_fragments_cannot_add_up_past_the_message_limit(server):
+    """A 64 kB text message in 2 kB fragments, each under the 4 kB limit: the server closes
+    the socket with 1009 (message too big) instead of assembling it."""
+    chunk = b"x" * 2048
+    frames = [client_frame(1 if k == 0 else 0, chunk, fin=k == 31) for k in range(32)]
+    assert raw_websocket_close_code(server, frames) == 1009
+
+
+@debian_only
+@pytest.mark.parametrize("with_handshake", [False, True], ids=["after-upgrade", "with-upgrade"])
+def test_unmasked_client_frames_close_the_connection(server, with_handshake):
+    """RFC 6455 5.1: a server must close the connection on an unmasked client frame.  The
+    masked frame before it is a valid message; the unmasked one ends the connection (1002)."""
+    hello = json.dumps({"cmd": "pause", "value": True}).encode()
+    frames = [client_frame(1, hello), client_frame(1, hello, masked=False)]
+    assert raw_websocket_close_code(server, frames, with_handshake) == 1002
+
+
+@debian_only
+def test_masked_frames_of_every_length_class_pass(server):
+    """The scanner must follow frame boundaries through the 7-bit, 16-bit and 64-bit length
+    forms: masked binary frames of each form are answered ("binary messages are not
+    accepted") and the connection stays up; then a close frame gets the normal 1000."""
+    frames = [client_frame(2, b"b" * n) for n in (0, 125, 126, 3000)]
+    frames.append(client_frame(8, (1000).to_bytes(2, "big")))
+    assert raw_websocket_close_code(server, frames) == 1000
+
+
+@pytest.mark.parametrize("chunk", [1, 3, 7, 1 << 20], ids=lambda n: f"chunks-of-{n}")
+def test_the_frame_scanner_follows_boundaries_in_any_chunking(chunk):
+    from meso_luciani.explorer.protocol import ClientFrameScanner
+    masked = b"".join(client_frame(op, b"p" * n, fin=fin)
+                      for op, n, fin in [(1, 0, True), (1, 125, False), (0, 126, False),
+                                         (0, 70000, True), (9, 4, True)])
+    for tail, expected in [(b"", True), (client_frame(1, b"x", masked=False), False)]:
+        stream, scanner = masked + tail, ClientFrameScanner()
+        starts = range(0, len(stream), chunk)
+        first_refusal = next((at for at in starts if not scanner.feed(stream[at:at + chunk])),
+                             None)
+        if expected:
+            assert first_refusal is None
+        else:   # refused in the chunk that holds the unmasked frame's second byte, not before
+            assert first_refusal is not None
+            assert first_refusal <= len(masked) + 1 < first_refusal + chunk

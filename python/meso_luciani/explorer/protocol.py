@@ -112,3 +112,39 @@ class RateLimit:
             self.tokens -= 1.0
             return True
         return False
+
+
+class ClientFrameScanner:
+    """Follows the frame boundaries of a client's websocket byte stream and says whether every
+    frame is masked, as RFC 6455 (section 5.1) requires of a client.  A browser always masks;
+    an unmasked frame comes from a hand-made client, and the server must close the connection.
+    aiohttp 3.8 accepts such frames and offers no setting to refuse them, so the stream is read
+    here before aiohttp parses it."""
+
+    def __init__(self):
+        self._header = bytearray()
+        self._payload_left = 0
+
+    def feed(self, data):
+        """False as soon as a frame header without the mask bit has arrived."""
+        at = 0
+        while at < len(data):
+            if self._payload_left:
+                step = min(self._payload_left, len(data) - at)
+                self._payload_left -= step
+                at += step
+                continue
+            self._header.append(data[at])
+            at += 1
+            if len(self._header) < 2:
+                continue
+            if not self._header[1] & 0x80:
+                return False
+            length_flag = self._header[1] & 0x7F
+            extended = {126: 2, 127: 8}.get(length_flag, 0)
+            if len(self._header) < 2 + extended + 4:      # + the 4-byte masking key
+                continue
+            self._payload_left = (int.from_bytes(self._header[2:2 + extended], "big")
+                                  if extended else length_flag)
+            self._header.clear()
+        return True

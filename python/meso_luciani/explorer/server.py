@@ -21,7 +21,8 @@ import re
 import secrets
 import time
 
-from aiohttp import WSMsgType, web
+from aiohttp import WSCloseCode, WSMsgType, web
+from aiohttp.http_websocket import WebSocketError
 
 from . import protocol, worker
 from .scenes import SCENES
@@ -37,6 +38,44 @@ RESTART_INTERVAL = 1.0              # seconds between two worker restarts, at le
 KEPT_LOGS = 5                       # worker logs kept (older ones are removed)
 RECORDING_QUOTA = 200 * 1024 * 1024 # bytes under workdir/recordings, all recordings together
 PUBLIC = re.compile(r"/static/[a-z]+\.(js|css)")   # the page's own scripts need no token
+
+
+class MaskedFramesOnly:
+    """Stands in front of aiohttp's websocket parser and closes the connection with 1002
+    (protocol error) at the first unmasked client frame."""
+
+    def __init__(self, parser):
+        self._parser = parser
+        self._scanner = protocol.ClientFrameScanner()
+        self._refused = False
+
+    def feed_data(self, data):
+        if self._refused:
+            return True, data
+        if not self._scanner.feed(data):
+            self._refused = True
+            self._parser.queue.set_exception(WebSocketError(
+                WSCloseCode.PROTOCOL_ERROR, "a client's websocket frames must be masked"))
+            return True, b""
+        return self._parser.feed_data(data)
+
+    def feed_eof(self):
+        self._parser.feed_eof()
+
+
+class MaskedOnlyWebSocket(web.WebSocketResponse):
+    """aiohttp's websocket, with its parser behind MaskedFramesOnly.  aiohttp 3.8 installs its
+    parser in _post_start, feeding it at once the bytes that came with the handshake; those
+    are held back here and fed through the wrapper, so that the scanner sees every frame from
+    the first byte.  test_explorer.py sends unmasked frames both ways."""
+
+    def _post_start(self, request, ws_protocol, writer):
+        handler = request.protocol
+        early_bytes, handler._message_tail = handler._message_tail, b""
+        super()._post_start(request, ws_protocol, writer)
+        handler._payload_parser = MaskedFramesOnly(handler._payload_parser)
+        if early_bytes:
+            handler._payload_parser.feed_data(early_bytes)
 
 
 class Explorer:
@@ -200,7 +239,7 @@ class Explorer:
     async def handle_ws(self, request):
         if len(self.clients) >= MAX_CLIENTS:
             raise web.HTTPServiceUnavailable(text=f"at most {MAX_CLIENTS} pages at once")
-        ws = web.WebSocketResponse(max_msg_size=protocol.MAX_MESSAGE_BYTES, heartbeat=20)
+        ws = MaskedOnlyWebSocket(max_msg_size=protocol.MAX_MESSAGE_BYTES, heartbeat=20)
         await ws.prepare(request)
         self.clients[ws] = {"busy": False}
         limit = protocol.RateLimit()
