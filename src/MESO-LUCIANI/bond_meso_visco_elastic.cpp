@@ -140,6 +140,7 @@ void BondMesoViscoElastic::settings(int narg, char **arg)
 }
 
 // The stiffest bond type, between the two lightest atoms, sets the critical time step.
+// Made again when atoms arrive during a run (compute()).
 void BondMesoViscoElastic::report_timestep()
 {
   if (update->whichflag != 1) return; // dynamics only (create_bonds, minimize also call init)
@@ -152,7 +153,9 @@ void BondMesoViscoElastic::report_timestep()
     const double dt_type = MesoLuciani::critical_timestep(c.K, c.Z, mu);
     if (dt_type < dt_critical) {
       dt_critical = dt_type;
-      origin = fmt::format("bond type {}: K = {:.6g}, Z = {:.6g}, mu = {:.6g}", i, c.K, c.Z, mu);
+      origin = fmt::format("bond type {}: K = {:.6g}, Z = {:.6g}, between two of the lightest "
+                           "atoms, reduced mass {:.6g}",
+                           i, c.K, c.Z, mu);
     }
   }
   dtcheck.report(lmp, STYLE, dt_critical, origin,
@@ -254,6 +257,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (!state) error->all(FLERR, "{}: compute() before init", STYLE);
+  if (dtcheck.atoms_changed(lmp)) report_timestep();
 
   double **x = atom->x;
   double **v = atom->v;

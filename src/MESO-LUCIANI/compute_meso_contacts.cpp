@@ -40,7 +40,7 @@ ComputeMesoContacts::ComputeMesoContacts(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg != 3)
     error->all(FLERR, "{}: takes no arguments after 'compute ID group meso/contacts', got {}",
-               STYLE, narg - 3);
+               fmt::format("{} {}", STYLE, id), narg - 3);
   peratom_flag = 1;
   size_peratom_cols = 2;
   comm_reverse = 2;
@@ -61,9 +61,9 @@ void ComputeMesoContacts::init()
       error->all(FLERR,
                  "{}: pair_style hybrid has {} instances of meso/visco-elastic; this compute "
                  "counts the contacts of one law and supports a single instance",
-                 STYLE, instances);
+                 fmt::format("{} {}", STYLE, id), instances);
     error->all(FLERR, "{}: needs pair_style meso/visco-elastic (alone or in pair_style hybrid)",
-               STYLE);
+               fmt::format("{} {}", STYLE, id));
   }
 }
 
@@ -83,7 +83,8 @@ void ComputeMesoContacts::compute_peratom()
 
   const NeighList *list = pair->list;
   if (!list)
-    error->all(FLERR, "{}: the pair style has no neighbour list yet; use it after a run", STYLE);
+    error->all(FLERR, "{}: the pair style has no neighbour list yet; use it after a run",
+               fmt::format("{} {}", STYLE, id));
   double **x = atom->x;
   const int *type = atom->type;
   const int *mask = atom->mask;

@@ -17,6 +17,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "group.h"
 #include "memory.h"
 #include "region.h"
 #include "respa.h"
@@ -35,13 +36,14 @@ struct FixMesoGround::Law {
   MesoLuciani::PackedTable table;
 };
 
-static const char *const STYLE = "fix meso/ground";
-
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), ground(new Law()), cut(0.0),
     ilevel_respa(0), energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0),
     sums_current(false), ground_force(nullptr)
 {
+  // Two floors are two fixes: every message says which one speaks.
+  label = fmt::format("fix meso/ground {}", id);
+  const char *const STYLE = label.c_str();
   if (narg < 7)
     error->all(FLERR,
                "{}: expected 'fix ID group meso/ground AXIS POS SPACING K De Z Dv "
@@ -167,7 +169,7 @@ void FixMesoGround::init()
   region = nullptr;
   if (!region_id.empty()) {
     region = MesoCompat::find_region(domain, region_id);
-    if (!region) error->all(FLERR, "{}: region '{}' does not exist", STYLE, region_id);
+    if (!region) error->all(FLERR, "{}: region '{}' does not exist", label, region_id);
   }
   if (utils::strmatch(update->integrate_style, "^respa")) {
     ilevel_respa = ((Respa *) update->integrate)->nlevels - 1;
@@ -177,17 +179,7 @@ void FixMesoGround::init()
 
 void FixMesoGround::setup(int vflag)
 {
-  // Ground points have infinite mass: the reduced mass is the atom's own.
-  double k, z;
-  MesoLuciani::stiffest(ground->law, k, z);
-  const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
-  dtcheck.report(lmp, STYLE, MesoLuciani::critical_timestep(k, z, mass),
-                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, m = {:.6g}", k, z, mass),
-                 std::isfinite(mass) ? "no stiffness or viscosity" : "its group has no atoms yet");
-  if (!law_checked && dtcheck.policy != MesoTimestepCheck::NO)
-    MesoTimestepCheck::warn_about_energy(lmp, STYLE, "the atom-ground law", ground->law);
-  law_checked = true;
-
+  advise_timestep();
   if (utils::strmatch(update->integrate_style, "^verlet")) {
     post_force(vflag);
   } else {
@@ -196,6 +188,23 @@ void FixMesoGround::setup(int vflag)
     post_force_respa(vflag, ilevel_respa, 0);
     respa->copy_f_flevel(ilevel_respa);
   }
+}
+
+// Ground points have infinite mass: the reduced mass is the atom's own, the lightest of the
+// group now in the box.  Made again when atoms arrive during a run (post_force()).
+void FixMesoGround::advise_timestep()
+{
+  double k, z;
+  MesoLuciani::stiffest(ground->law, k, z);
+  const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
+  dtcheck.report(lmp, label.c_str(), MesoLuciani::critical_timestep(k, z, mass),
+                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, lightest atom of group {}: "
+                             "m = {:.6g}",
+                             k, z, group->names[igroup], mass),
+                 std::isfinite(mass) ? "no stiffness or viscosity" : "its group has no atoms yet");
+  if (!law_checked && dtcheck.policy != MesoTimestepCheck::NO)
+    MesoTimestepCheck::warn_about_energy(lmp, label.c_str(), "the atom-ground law", ground->law);
+  law_checked = true;
 }
 
 void FixMesoGround::min_setup(int vflag)
@@ -215,6 +224,7 @@ void FixMesoGround::post_force_respa(int vflag, int ilevel, int)
 
 void FixMesoGround::post_force(int vflag)
 {
+  if (dtcheck.atoms_changed(lmp)) advise_timestep();
   v_init(vflag);
   energy_local = 0.0;
   force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
@@ -267,7 +277,7 @@ void FixMesoGround::prepare_step()
                  "{}: the ground lattice is anchored at {} = {:.6g}, {:.3g} lattice periods from "
                  "0, where round-off loses its position (origin and velocity x time must stay "
                  "below 2^52 = 4.5e15 periods)",
-                 STYLE, name[d], anchor, std::fabs(anchor) / period[d]);
+                 label, name[d], anchor, std::fabs(anchor) / period[d]);
     step.anchor[d] = std::fmod(anchor, period[d]);
     double across = 2.0 * cut / spacing + 1.0;
     const double far = std::max(std::fabs(domain->boxlo[dir[d]]), std::fabs(domain->boxhi[dir[d]]));
@@ -287,7 +297,7 @@ void FixMesoGround::prepare_step()
                "{}: an atom would visit about {:.3g} ground points and periodic images (at most "
                "{:.0f}): the cutoff {} is too large for SPACING {} or for the periodic box, or "
                "the box reaches too far for lattice indices",
-               STYLE, work, max_points_per_atom, cut, spacing);
+               label, work, max_points_per_atom, cut, spacing);
   step.tally = update->setupflag == 0;
 }
 

@@ -59,7 +59,9 @@ class FixMesoGround : public Fix {
   std::unique_ptr<Law> ground;
   double cut;
   int ilevel_respa;
+  std::string label; // "fix meso/ground ID", the start of every message
   MesoTimestepCheck dtcheck;
+  void advise_timestep();
   bool law_checked = false; // warn_about_energy() said its piece once
 
   double energy_local, dissipated_local, dissipated_total;

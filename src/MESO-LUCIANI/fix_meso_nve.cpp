@@ -42,13 +42,15 @@ FixMesoNVE::FixMesoNVE(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (strcmp(arg[iarg], "lambda") == 0) {
       if (iarg + 1 >= narg || !MesoLuciani::parse_number(arg[iarg + 1], lambda))
-        error->all(FLERR, "{}: 'lambda' needs a number, got '{}'", STYLE,
+        error->all(FLERR, "{}: 'lambda' needs a number, got '{}'", fmt::format("{} {}", STYLE, id),
                    iarg + 1 < narg ? arg[iarg + 1] : "nothing");
       if (lambda < 0.0 || lambda > 1.0)
-        error->all(FLERR, "{}: lambda must be in [0, 1], got {}", STYLE, arg[iarg + 1]);
+        error->all(FLERR, "{}: lambda must be in [0, 1], got {}", fmt::format("{} {}", STYLE, id),
+                   arg[iarg + 1]);
       iarg += 2;
     } else {
-      error->all(FLERR, "{}: unknown keyword '{}', expected 'lambda'", STYLE, arg[iarg]);
+      error->all(FLERR, "{}: unknown keyword '{}', expected 'lambda'",
+                 fmt::format("{} {}", STYLE, id), arg[iarg]);
     }
   }
   time_integrate = 1;

@@ -14,6 +14,7 @@
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
+#include "neighbor.h"
 #include "update.h"
 #include "utils.h"
 
@@ -61,36 +62,47 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
                                const std::string &origin, const std::string &unlimited)
 {
   if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
+  checked_natoms = double(lmp->atom->natoms);
   const double dt = lmp->update->dt;
-  if (dt == reported_dt && dt_critical == reported_critical) return;
+  const bool limited = std::isfinite(dt_critical);
+  const double fraction = limited ? dt / dt_critical : 0.0;
+  const int level = fraction > error_fraction ? 2 : fraction > warn_fraction ? 1 : 0;
+  // Said again only when it is news: another dt, another verdict, or a limit that moved by
+  // more than 10% (a fix adapt ramp would otherwise repeat it every step).
+  const bool same_limit =
+      limited ? std::fabs(dt_critical - reported_critical) <= 0.1 * reported_critical
+              : !std::isfinite(reported_critical);
+  if (dt == reported_dt && level == reported_level && same_limit) return;
   reported_dt = dt;
   reported_critical = dt_critical;
+  reported_level = level;
   const bool me0 = lmp->comm->me == 0;
-  if (!std::isfinite(dt_critical)) {
-    if (me0) utils::logmesg(lmp, "{}: {}, no time-step limit\n", style, unlimited);
+  const std::string when =
+      lmp->update->setupflag ? "" : fmt::format(" (step {})", lmp->update->ntimestep);
+  if (!limited) {
+    if (me0) utils::logmesg(lmp, "{}{}: {}, no time-step limit\n", style, when, unlimited);
     return;
   }
-  const double fraction = dt / dt_critical;
   if (me0)
     utils::logmesg(lmp,
-                   "{}: critical velocity-Verlet time step dt_c = {:.6g} ({}); dt = {:.6g} is "
+                   "{}{}: critical velocity-Verlet time step dt_c = {:.6g} ({}); dt = {:.6g} is "
                    "{:.3g} dt_c.\n  Dense packings with n contacts per atom lower the limit by "
                    "about sqrt(n).\n",
-                   style, dt_critical, origin, dt, fraction);
-  if (fraction > error_fraction) {
+                   style, when, dt_critical, origin, dt, fraction);
+  if (level == 2) {
     if (policy == ERROR)
       lmp->error->all(FLERR,
-                      "{}: dt = {:.6g} is {:.3g} dt_c, above the error threshold {} "
+                      "{}{}: dt = {:.6g} is {:.3g} dt_c, above the error threshold {} "
                       "(dtcheck error): the run would be unstable; use dt <= {:.6g}",
-                      style, dt, fraction, error_fraction, warn_fraction * dt_critical);
+                      style, when, dt, fraction, error_fraction, warn_fraction * dt_critical);
     if (me0)
       lmp->error->warning(FLERR,
-                          "{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
+                          "{}{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
                           "unstable; use dt <= {:.6g}",
-                          style, dt, fraction, error_fraction, warn_fraction * dt_critical);
-  } else if (fraction > warn_fraction && me0) {
-    lmp->error->warning(FLERR, "{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}", style,
-                        dt, fraction, warn_fraction);
+                          style, when, dt, fraction, error_fraction, warn_fraction * dt_critical);
+  } else if (level == 1 && me0) {
+    lmp->error->warning(FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}",
+                        style, when, dt, fraction, warn_fraction);
   }
 }
 
@@ -112,6 +124,29 @@ void MesoTimestepCheck::warn_about_energy(LAMMPS *lmp, const char *style, const 
                         "changes the energy by up to {:.6g} |dD/dt| dt, so the energy is kept "
                         "only to first order in dt",
                         style, what, jump, at, jump);
+}
+
+bool MesoTimestepCheck::atoms_changed(LAMMPS *lmp)
+{
+  // natoms and the reneighbouring step are the same on every rank, so all ranks answer alike
+  // and the advice that follows may use collectives.
+  return policy != NO && lmp->update->whichflag == 1 && lmp->neighbor->ago == 0 &&
+         double(lmp->atom->natoms) != checked_natoms;
+}
+
+std::vector<double> MesoTimestepCheck::smallest_mass_per_type(LAMMPS *lmp, int groupbit)
+{
+  Atom *atom = lmp->atom;
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int t = atom->type[i];
+    local[t] = std::min(local[t], atom->rmass_flag ? atom->rmass[i] : atom->mass[t]);
+  }
+  std::vector<double> global(local);
+  MPI_Allreduce(local.data(), global.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, lmp->world);
+  return global;
 }
 
 double MesoTimestepCheck::smallest_mass(LAMMPS *lmp, int groupbit)

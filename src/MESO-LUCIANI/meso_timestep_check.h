@@ -14,6 +14,7 @@
 #include "pointers.h"
 
 #include <string>
+#include <vector>
 
 namespace MesoLuciani {
 struct PairLaw;
@@ -33,7 +34,8 @@ class MesoTimestepCheck {
   int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg);
 
   // Prints (rank 0) the smallest critical time step, where it comes from and dt as a
-  // fraction of it, whenever one of them changed, and applies the policy.
+  // fraction of it, whenever that is news, and applies the policy.  `style` names the style,
+  // or the fix and its ID, that speaks.
   // `unlimited` says why there is no limit when dt_critical is infinite.
   void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin,
               const std::string &unlimited = "no stiffness or viscosity");
@@ -43,11 +45,21 @@ class MesoTimestepCheck {
   static void warn_about_energy(class LAMMPS *lmp, const char *style, const std::string &what,
                                 const MesoLuciani::PairLaw &law);
 
+  // True, on all ranks alike, in a force evaluation of a run right after atoms came or went
+  // (fix pour, fix deposit, fix evaporate, lost atoms): the advice must be made again, from
+  // the atoms now there, before the step they would take with a dt that is too large.
+  // Asked only on reneighbouring steps, when atoms can change, and costs nothing otherwise.
+  bool atoms_changed(class LAMMPS *lmp);
+
   // The smallest atom mass: per type or per atom (rmass), over `groupbit`'s atoms on all ranks.
   static double smallest_mass(class LAMMPS *lmp, int groupbit);
+  // The same per atom type (index 1..ntypes); infinite for a type with no atoms in the group.
+  static std::vector<double> smallest_mass_per_type(class LAMMPS *lmp, int groupbit);
 
  private:
   double reported_dt = -1.0, reported_critical = -1.0;
+  int reported_level = -1;
+  double checked_natoms = -1.0; // atoms in the system when the advice was last made
 };
 
 } // namespace LAMMPS_NS

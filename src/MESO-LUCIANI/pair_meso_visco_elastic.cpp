@@ -27,6 +27,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using MesoLuciani::PackedPair;
@@ -314,14 +315,25 @@ void PairMesoViscoElastic::reinit()
                    STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
     }
   refresh_table();
+  advise_timestep();
+}
+
+void PairMesoViscoElastic::setup()
+{
+  advise_timestep();
 }
 
 // The stiffest type pair sets the critical time step (meso_law.h derives it for velocity
-// Verlet).  Per-atom masses (atom_style sphere) give every pair the two smallest masses.
-void PairMesoViscoElastic::setup()
+// Verlet).  With per-atom masses (atom_style sphere) a pair's reduced mass is that of the
+// lightest atoms of its two types now in the box, and a type with no atoms yet sets no
+// limit: so the advice is made again whenever atoms arrive (compute()) or fix adapt changes
+// a coefficient (reinit()).
+void PairMesoViscoElastic::advise_timestep()
 {
   const int n = atom->ntypes;
-  const double smallest = atom->rmass_flag ? MesoTimestepCheck::smallest_mass(lmp, 1) : 0.0;
+  const bool per_atom = atom->rmass_flag;
+  const std::vector<double> lightest =
+      per_atom ? MesoTimestepCheck::smallest_mass_per_type(lmp, 1) : std::vector<double>();
   double dt_critical = INFINITY;
   std::string origin;
   bool any_stiffness = false;
@@ -332,12 +344,17 @@ void PairMesoViscoElastic::setup()
       MesoLuciani::stiffest(law, k, z);
       any_stiffness = any_stiffness || k > 0.0 || z > 0.0;
       warn_about_energy(i, j, law);
-      const double mu = atom->rmass_flag ? 0.5 * smallest
-                                         : MesoLuciani::reduced_mass(atom->mass[i], atom->mass[j]);
+      const double mi = per_atom ? lightest[i] : atom->mass[i];
+      const double mj = per_atom ? lightest[j] : atom->mass[j];
+      if (!std::isfinite(mi) || !std::isfinite(mj)) continue; // no such atoms yet
+      const double mu = MesoLuciani::reduced_mass(mi, mj);
       const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
       if (dt_pair < dt_critical) {
         dt_critical = dt_pair;
-        origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, mu = {:.6g}", i, j, k, z, mu);
+        origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, {} {:.6g} and {:.6g}, "
+                             "reduced mass {:.6g}",
+                             i, j, k, z, per_atom ? "lightest per-atom masses" : "per-type masses",
+                             mi, mj, mu);
       }
     }
   dtcheck.report(lmp, STYLE, dt_critical, origin,
@@ -397,6 +414,7 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (table_stale) refresh_table();
+  if (dtcheck.atoms_changed(lmp)) advise_timestep();
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
 

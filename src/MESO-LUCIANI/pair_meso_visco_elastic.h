@@ -72,6 +72,7 @@ class PairMesoViscoElastic : public Pair {
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
   void refresh_table();
   void check_data_lines();
+  void advise_timestep();
   void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();
 

@@ -150,7 +150,8 @@ WARNING_CASES = [
      "its group has no atoms yet, no time-step limit"),
     ("a bond too stiff for the time step",    # dt_c = 2 sqrt(mu / K), mu = m / 2
      BONDED_PAIR + "bond_coeff 1 1e7 1.0 0\ntimestep 0.005\nrun 0",
-     "dt_c = 0.000447214 (bond type 1: K = 1e+07, Z = 0, mu = 0.5)"),
+     "dt_c = 0.000447214 (bond type 1: K = 1e+07, Z = 0, between two of the lightest atoms, "
+     "reduced mass 0.5)"),
     ("a net negative stiffness",
      ground_case("pair_coeff * * elastic -90 1.0 0 1.0\nfix move all nve\nrun 1"),
      "has a net stiffness K = -90 for 0 <= D < 1"),

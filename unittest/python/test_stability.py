@@ -7,6 +7,8 @@ The critical step dt_c quoted in the scenes is the velocity-Verlet limit derived
 src/MESO-LUCIANI/meso_law.h (doc/accuracy.md), recomputed in Python, independently of the C++.
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -328,7 +330,8 @@ def test_dtcheck_no_is_silent(tmp_path, policy, printed):
 
 
 def test_per_atom_masses_use_the_smallest_mass(tmp_path):
-    """atom_style sphere: mu is half the smallest per-atom mass, on all ranks."""
+    """atom_style sphere: the reduced mass of the lightest atoms of the pair's types, on all
+    ranks."""
     script = """units lj
 atom_style sphere
 atom_modify map array
@@ -347,4 +350,104 @@ timestep 0.001
 """
     _, log, _ = run_case(tmp_path, 2, script, 10)
     # mu = 2.0 / 2: dt_c = 2 / sqrt(100 / 1)
-    assert "dt_c = 0.2 (types 1 1: K = 100, Z = 0, mu = 1)" in log
+    assert ("dt_c = 0.2 (types 1 1: K = 100, Z = 0, lightest per-atom masses 2 and 2, "
+            "reduced mass 1)") in log
+
+
+def poured_scene(dt, policy):
+    """Grains of diameter 1 and density 1 (mass pi/6, fix pour's own rule in 3d) poured onto a
+    meso/ground floor and a second, higher shelf: the box is empty when the run starts."""
+    return f"""units lj
+atom_style sphere
+boundary p p f
+comm_modify vel yes
+region box block 0 8 0 8 0 20
+create_box 1 box
+pair_style meso/visco-elastic {policy}
+pair_coeff 1 1 2000 1.0 10 1.0
+neighbor 0.3 bin
+neigh_modify delay 0 every 1 check yes
+region slab block 0 8 0 8 12 19 units box
+fix gravity all gravity 1.0 vector 0 0 -1
+fix ins all pour 60 1 4767548 region slab diam one 1.0 dens 1.0 1.0 vol 0.2 50
+fix floor all meso/ground z 0 1.0 2000 1.0 10 1.0 {policy}
+fix shelf all meso/ground z -5 1.0 2000 1.0 10 1.0 {policy}
+fix move all nve
+timestep {dt}
+"""
+
+
+GRAIN_MASS = np.pi / 6                   # density 1 x the volume of a sphere of diameter 1
+POURED_DT_C = critical_timestep(2000.0, 10.0, GRAIN_MASS / 2)    # two grains in contact
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_poured_scene_advice_follows_the_atoms_that_arrive(tmp_path, nprocs):
+    """At setup the box is empty, so there is no limit yet; when fix pour inserts its grains
+    (step 1) the advice is made again from their per-atom mass and warns at 1.4 dt_c, each
+    line naming who speaks: the pair style and each floor by its fix ID."""
+    dt = 1.4 * POURED_DT_C
+    _, log, _ = run_case(tmp_path, nprocs, poured_scene(dt, "dtcheck warn"), 60, expect_ok=True)
+    assert "pair_style meso/visco-elastic: no atoms yet to give a mass" in log
+    assert "fix meso/ground floor: its group has no atoms yet" in log
+    advice = re.search(r"pair_style meso/visco-elastic \(step 1\): critical velocity-Verlet "
+                       r"time step dt_c = (\S+) \(types 1 1: K = 2000, Z = 10, lightest "
+                       r"per-atom masses (\S+) and (\S+), reduced mass (\S+)\)", log)
+    assert advice, log[-3000:]
+    dt_c, m1, m2, mu = (float(v) for v in advice.groups())
+    np.testing.assert_allclose([m1, m2, mu], [GRAIN_MASS, GRAIN_MASS, GRAIN_MASS / 2], rtol=1e-5)
+    np.testing.assert_allclose(dt_c, POURED_DT_C, rtol=1e-5)
+    assert re.search(r"WARNING: pair_style meso/visco-elastic \(step 1\): dt = \S+ is 1\.4 dt_c",
+                     log), log[-3000:]
+    for floor in ("floor", "shelf"):    # a grain on the ground alone: the reduced mass is m
+        line = re.search(rf"fix meso/ground {floor} \(step 1\): critical velocity-Verlet time "
+                         rf"step dt_c = (\S+) \(one contact: .*m = (\S+)\)", log)
+        assert line, (floor, log[-3000:])
+        np.testing.assert_allclose(float(line.group(1)),
+                                   critical_timestep(2000.0, 10.0, GRAIN_MASS), rtol=1e-5)
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_poured_scene_under_dtcheck_error_stops_before_an_unstable_step(tmp_path, nprocs):
+    """Under dtcheck error the run stops in the force evaluation of the step the grains arrive
+    (step 1), before they take a single step with dt = 1.4 dt_c; on 2 ranks both stop."""
+    dt = 1.4 * POURED_DT_C
+    _, log, result = run_case(tmp_path, nprocs, poured_scene(dt, "dtcheck error"), 60,
+                              expect_ok=False)
+    assert result.returncode != 0
+    output = log + result.stdout + result.stderr
+    assert re.search(r"ERROR.*pair_style meso/visco-elastic \(step 1\): dt = \S+ is 1\.4 dt_c, "
+                     r"above the error threshold 1 \(dtcheck error\)", output), output[-3000:]
+
+
+@pytest.mark.parametrize("policy", ["dtcheck warn", "dtcheck error"])
+def test_fix_adapt_that_stiffens_past_the_limit_is_caught_during_the_run(tmp_path, policy):
+    """fix adapt ramps K from 100 to 25000 over 1000 steps at a dt fine for K = 100: the
+    advice is made again as K grows, said only when it is news (not every step), and the
+    warning (or error) comes at the step where dt first exceeds dt_c, within a step."""
+    K0, K1, steps = 100.0, 25000.0, 1000
+    dt = 0.5 * critical_timestep(5000.0, 0.0, 0.5)      # 1.0 dt_c at K = 20000, step 799
+    # apart, so that the ramp pumps no energy into a contact: the advice is about the law
+    script = plane2d(10, 10) + f"""create_atoms 1 single 2.5 5 0 units box
+create_atoms 1 single 7.5 5 0 units box
+mass 1 1.0
+pair_style meso/visco-elastic {policy}
+pair_coeff 1 1 {K0} 1.0 0 0
+variable K equal {K0}+({K1}-{K0})*step/{steps}
+fix ramp all adapt 1 pair meso/visco-elastic K 1 1 v_K
+fix move all nve
+fix flat all enforce2d
+timestep {dt}
+"""
+    table, log, result = run_case(tmp_path, 1, script, steps, expect_ok=(policy == "dtcheck warn"))
+    # dt = dt_c(K) where 2 sqrt(mu/K) = dt, mu = 1/2: K = 2 / dt^2
+    crossing_step = int(np.ceil((2.0 / dt ** 2 - K0) / (K1 - K0) * steps))
+    said = re.findall(r"pair_style meso/visco-elastic \(step (\d+)\): critical", log)
+    assert 3 <= len(said) < 100, f"the advice was said {len(said)} times"
+    above = re.search(r"(WARNING|ERROR).*pair_style meso/visco-elastic \(step (\d+)\): dt = \S+ "
+                      r"is (\S+) dt_c, above (the error threshold )?1\b",
+                      log + result.stdout + result.stderr)
+    assert above, log[-3000:]
+    assert abs(int(above.group(2)) - crossing_step) <= 1, (above.group(0), crossing_step)
+    if policy == "dtcheck error":
+        assert result.returncode != 0 and above.group(1) == "ERROR"
