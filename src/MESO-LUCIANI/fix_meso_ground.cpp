@@ -180,6 +180,8 @@ void FixMesoGround::init()
 void FixMesoGround::setup(int vflag)
 {
   advise_timestep();
+  if (!faces_checked) warn_about_fixed_faces();
+  faces_checked = true;
   if (utils::strmatch(update->integrate_style, "^verlet")) {
     post_force(vflag);
   } else {
@@ -187,6 +189,44 @@ void FixMesoGround::setup(int vflag)
     respa->copy_flevel_f(ilevel_respa);
     post_force_respa(vflag, ilevel_respa, 0);
     respa->copy_f_flevel(ilevel_respa);
+  }
+}
+
+// A grain resting on the ground settles at the centre of the lattice cell under it.  Next to
+// a fixed ('f') face, the cell that holds the face may have its centre on the face or beyond
+// it: a grain there is drawn out of the box and lost.  Said once, with what to do.
+void FixMesoGround::warn_about_fixed_faces()
+{
+  if (comm->me != 0) return;
+  const int dir[2] = {dir_a, dir_b};
+  const char *const side_name[2] = {"lower", "upper"};
+  const char *const axis_name = "xyz";
+  const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
+  for (int d = 0; d < 2; d++) {
+    const int k = dir[d];
+    if (k < 0 || domain->periodicity[k]) continue;
+    const double pitch = d == 0 ? spacing : row;
+    // along A, the odd rows of a hex lattice are shifted by half a spacing
+    const int nshift = d == 0 && hex && dir_b >= 0 ? 2 : 1;
+    for (int side = 0; side < 2; side++) {
+      if (domain->boundary[k][side] != 1) continue; // only a fixed face loses atoms
+      const double face = side == 0 ? domain->boxlo[k] : domain->boxhi[k];
+      double worst = HUGE_VAL;
+      for (int sh = 0; sh < nshift; sh++) {
+        const double u = (face - origin[d] - sh * 0.5 * spacing) / pitch;
+        // how far inside the box the centre of the face's cell lies, in cell widths
+        const double inside = side == 0 ? std::floor(u) + 0.5 - u : u - std::ceil(u) + 0.5;
+        worst = std::min(worst, inside);
+      }
+      if (worst < 0.05)
+        error->warning(FLERR,
+                       "{}: the {} {} face of the box is fixed (boundary f) and a dimple of the "
+                       "ground lattice lies on it or beyond it ({:.3g} cell widths inside): a "
+                       "grain resting there is drawn out of the box and lost.  Put the face on "
+                       "a lattice point (origin), make that direction periodic or shrink-wrapped, "
+                       "or keep the ground away from it with a region",
+                       label, side_name[side], axis_name[k], worst);
+    }
   }
 }
 

@@ -62,6 +62,8 @@ class FixMesoGround : public Fix {
   std::string label; // "fix meso/ground ID", the start of every message
   MesoTimestepCheck dtcheck;
   void advise_timestep();
+  void warn_about_fixed_faces();
+  bool faces_checked = false;
   bool law_checked = false; // warn_about_energy() said its piece once
 
   double energy_local, dissipated_local, dissipated_total;

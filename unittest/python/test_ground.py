@@ -2,6 +2,8 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """fix meso/ground against the same floor built from real frozen atoms, and its behaviour."""
 
+import re
+
 import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
@@ -361,3 +363,32 @@ def test_respa_gives_the_verlet_trajectory(dim):
         lmp.close()
     np.testing.assert_allclose(trajectories[1], trajectories[0], atol=1e-10)
     assert trajectories[0][2 if dim == 3 else 1] < 1.2, "the grain must have hit the ground"
+
+
+@pytest.mark.parametrize("origin,warned,lost", [(0.0, False, False), (0.3, True, True),
+                                               (0.5, True, None)])
+def test_a_dimple_on_a_fixed_face_is_warned_about_and_loses_its_grain(tmp_path, origin, warned,
+                                                                      lost):
+    """2d, boundary f: a grain thrown towards the lower x face from x = 0.2 settles at the
+    centre of the lattice cell under it.  With the face on a lattice point (origin 0) that
+    centre is x = 0.5, inside; with origin 0.3 it is x = -0.2, outside, and the grain is lost;
+    with origin 0.5 it is x = 0, on the face, where round-off decides.  The fix says so at
+    setup, naming the face, in the last two cases only."""
+    script = ground_box("""fix floor all meso/ground y 0.0 1.0 2000 0.75 20 0.75 origin {} 0
+fix gravity all gravity 1.0 vector 0 -1 0
+velocity all set -0.3 0 0
+fix move all nve
+fix flat all enforce2d
+neigh_modify delay 0 every 100 check no
+thermo_modify lost warn
+thermo 1000
+timestep 0.002
+run 20000
+""".format(origin), [(0.2, 0.7, 0.0)], dim=2, boundary="f f p")
+    result = run_lmp_meso(script, tmp_path)
+    log = (tmp_path / "log.lammps").read_text()
+    assert result.returncode == 0, log[-2000:]
+    message = re.search(r"WARNING: fix meso/ground floor: the lower x face of the box is fixed", log)
+    assert bool(message) == warned, log[-2000:]
+    if lost is not None:
+        assert ("Lost atoms" in log) == lost, log[-2000:]
