@@ -56,6 +56,31 @@ target_link_options(mesolucianiplugin PRIVATE -Wl,--no-undefined)
 add_executable(lmp-meso tools/lmp_meso.cpp $<TARGET_OBJECTS:meso_luciani_objects>)
 target_link_libraries(lmp-meso PRIVATE meso_luciani_objects ${LAMMPS_LIBRARY})
 
+# `make install` (cmake --install): lmp-meso on PATH, the plugin, the examples, and the Python
+# package where Debian's /usr/bin/python3 looks (for the default prefix /usr/local,
+# /usr/local/lib/python3.X/dist-packages), with a file that tells it where the rest went.
+include(GNUInstallDirs)
+execute_process(COMMAND /usr/bin/python3 -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE MESO_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(MESO_PYTHON_INSTALL_DIR "lib/python${MESO_PYTHON_VERSION}/dist-packages" CACHE STRING
+    "Where, under the install prefix, the meso_luciani Python package goes")
+set(MESO_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/meso-luciani")
+# keep the rpath of a LAMMPS outside the system library path (a 29Aug2024 build)
+set_target_properties(lmp-meso mesolucianiplugin PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
+install(TARGETS lmp-meso RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mesolucianiplugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/meso-luciani)
+install(DIRECTORY examples/ DESTINATION ${MESO_DATA_INSTALL_DIR}/examples
+        PATTERN "log.*" EXCLUDE)
+install(DIRECTORY python/meso_luciani DESTINATION ${MESO_PYTHON_INSTALL_DIR}
+        PATTERN "__pycache__" EXCLUDE PATTERN "node_modules" EXCLUDE)
+install(CODE "
+  set(prefix \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}\")
+  file(WRITE \"\${prefix}/${MESO_PYTHON_INSTALL_DIR}/meso_luciani/_installed.py\"
+    \"# Written by make install: where the installed package finds the rest.\\n\"
+    \"PLUGIN = '\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/meso-luciani/mesolucianiplugin.so'\\n\"
+    \"EXAMPLES = '\${CMAKE_INSTALL_PREFIX}/${MESO_DATA_INSTALL_DIR}/examples'\\n\")
+")
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest)

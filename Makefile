@@ -13,7 +13,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build demo test figures gallery clean format plugin-lammps intree-lammps \
+.PHONY: all setup configure build install demo test figures gallery clean format plugin-lammps intree-lammps \
         lammps-2024 \
         browser-deps explorer-bench
 
@@ -32,6 +32,12 @@ configure: setup
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# lmp-meso on PATH, the plugin, the examples, and the Python package where Debian's
+# /usr/bin/python3 finds it (CMakeLists.txt says where each goes).
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
 demo: build
 	@mkdir -p $(BUILD)/demo
 	cd $(BUILD)/demo && $(abspath $(BUILD))/lmp-meso -in $(CURDIR)/examples/demo/in.demo -log log.lammps -screen none
@@ -44,7 +50,7 @@ figures: build demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
 
-# Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 8 minutes on 2 cores).
+# Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 10 minutes on 2 cores).
 gallery: build
 	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 

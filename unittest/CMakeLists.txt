@@ -36,6 +36,12 @@ foreach(figure force_law ground_dimple)
     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR}")
 endforeach()
 
+# `make install` into a temporary prefix; its commands run from a temporary folder.
+add_test(NAME install_from_anywhere
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/from-anywhere.sh ${CMAKE_BINARY_DIR}
+                 ${MESO_PYTHON_INSTALL_DIR})
+set_tests_properties(install_from_anywhere PROPERTIES TIMEOUT 300)
+
 find_program(VALGRIND valgrind)
 if(VALGRIND)
   add_test(NAME memcheck_scenes

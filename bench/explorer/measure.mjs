@@ -6,7 +6,7 @@
 // doc/figures/explorer.png.   Run: make explorer-bench (or node bench/explorer/measure.mjs).
 
 import { spawn } from "node:child_process";
-import { mkdtempSync, writeFileSync } from "node:fs";
+import { mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { createRequire } from "node:module";
 import { tmpdir, cpus } from "node:os";
 import path from "node:path";
@@ -22,7 +22,7 @@ const ROUNDS = Number(process.env.ROUNDS || 3);
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
 const workdir = mkdtempSync(path.join(tmpdir(), "explorer-bench-"));
-const server = spawn("/usr/bin/python3", ["-m", "meso_luciani.explorer", "--port", "0", "--time-scale", "0",
+const server = spawn("/usr/bin/python3", ["-m", "meso_luciani.explorer", "--port", "0", "--time-scale", "0", "--run-unwatched",
                                           "--particles", String(PARTICLES), "--workdir", workdir],
                      { env: { ...process.env, PYTHONPATH: path.join(root, "python") },
                        stdio: ["ignore", "pipe", "inherit"] });
@@ -85,44 +85,17 @@ const result = { atoms, without, with_page: withPage, ratio, frames_delivered_pe
 console.log(JSON.stringify(result, null, 1));
 
 const f = (v, d = 0) => v.toFixed(d);
-writeFileSync(path.join(root, "doc", "explorer.md"), `# The live parameter explorer
-
-\`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.explorer\` starts a local server on
-127.0.0.1 (it prints its URL and opens nothing).  In the page you pick a scene, the short 2d
-form of one of the examples: the granular column, the pour on the ground, fluid to granular,
-the paste extrusion or the Kelvin-Helmholtz shear layer.  Then you watch it move, and change
-K, Z, De, Dv, the ambient viscosity, gravity and the time step while it runs.  The changes
-are re-issued \`pair_coeff\`, \`fix gravity\`, \`fix viscous\` and \`timestep\` commands,
-with no restart.
-
-![the explorer with a ${atoms}-particle granular column](figures/explorer.png)
-
-- **Advice.**  The page shows the two-body critical time step for the current K and Z, and
-  "Use the advised time step" sets dt to a fifth of it.
-- **The map.**  The behaviour map of \`examples/behaviour-map\` (its CSV) is drawn as a grid of
-  its zones.  A click sets K and Dv = Rs De of that cell, and a ring marks where the
-  parameters are.
-- **Recording.**  "Record" writes the next 100 frames as PNG files (\`write_dump image\`) into
-  \`explorer-output/recordings/<name>\` under the directory the server was started from (or
-  \`--workdir\`).  The page names the folder.
-- **When it blows up.**  The simulation runs in a worker process, because Debian's LAMMPS ends
-  its process on any error.  When particles are lost or positions become NaN, the page says
-  why, in words: "The time step is too large for K = ...: dt = ..., but the stability limit
-  is dt_c = ...".  The scene then restarts with its own parameters.  A worker that LAMMPS
-  stopped, or that was killed, is restarted the same way, and the page shows the ERROR line
-  from its log.
-- **Bad input.**  Everything the page sends is checked before it reaches LAMMPS.  Numbers must
-  be finite and in range, scene names and folder names come from fixed sets, and at most
-  about 40 messages a second are taken (\`meso_luciani/explorer/protocol.py\`).  The server
-  binds to 127.0.0.1 only.
-
+// Only the measured section of doc/explorer.md is written here; the rest of the page is prose.
+const page = path.join(root, "doc", "explorer.md");
+const measured = `<!-- measured: written by bench/explorer/measure.mjs (make explorer-bench) -->
 ## Measured
 
 \`make explorer-bench\` (\`bench/explorer/measure.mjs\`) runs the granular column with
-${atoms} particles and no limit on its speed (\`--time-scale 0\`).  It measures the worker's
-steps per second in ${WINDOW} s windows, alternately without a page and with the page open in
-headless chromium, ${ROUNDS} times each plus a last window without.  Everything runs in one run,
-on a ${result.cores}-core machine shared by the server, the worker and chromium.
+${atoms} particles and no limit on its speed (\`--time-scale 0\`, \`--run-unwatched\`).  It
+measures the worker's steps per second in ${WINDOW} s windows, alternately without a page and
+with the page open in headless chromium, ${ROUNDS} times each plus a last window without.
+Everything runs in one run, on a ${result.cores}-core machine shared by the server, the worker
+and chromium.
 
 | | steps/s, window by window | mean |
 |---|---|---|
@@ -133,11 +106,8 @@ on a ${result.cores}-core machine shared by the server, the worker and chromium.
 While attached, the server delivered **${f(delivered, 1)} frames per second** of ${atoms}
 particles (positions and colours, binary over the websocket), and the page counted
 ${pageFps} frames drawn in its last second.
-
-Tests: \`unittest/browser/explorer_e2e.mjs\` (ctest \`browser_explorer\`: chromium through
-playwright-core; it picks the column, watches the canvas move, lowers K and sees the heap
-flatten, provokes a blow-up and sees the explanation and the restart) and
-\`unittest/python/test_explorer.py\` (validation, loopback-only binding, worker restart after
-a kill, framing, a flood of messages and an oversized one).
-`);
+<!-- /measured -->
+`;
+writeFileSync(page, readFileSync(page, "utf8").replace(
+  /<!-- measured:[\s\S]*?<!-- \/measured -->\n/, () => measured));
 process.exit(0);

@@ -2,7 +2,7 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Runs every scene in full, measures it, and writes doc/gallery.md with the pictures.
 
-    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 8 minutes on 2 cores)
+    PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 10 minutes on 2 cores)
 
 Each scene's last frame goes to examples/<scene>/<scene>.png (its README shows it) and to the
 gallery.  The verdict lines are computed from the measured numbers, so they stay true when the
@@ -30,6 +30,9 @@ from meso_luciani.analysis import (avalanches, contact_force_statistics, count_e
                                    thread_gaps, velocity_field, vorticity)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+# the 3D silo measures itself (examples/silo-3d/analyse.py, also run alone)
+sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
+import analyse as silo_3d  # noqa: E402
 
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
@@ -812,6 +815,7 @@ def main():
         out += solid_impact(tmp, figures)
         out += melting(tmp, figures)
         out += evaporation(tmp, figures)
+        out += silo_3d.silo_section(ROOT / "examples" / "silo-3d") + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

@@ -8,36 +8,63 @@
     meso_luciani.load(lmp)          # registers pair_style meso/visco-elastic, ...
 
 LAMMPS rebuilds its style tables on ``clear`` (29Sep2021 and 29Aug2024 alike); call ``load(lmp)`` again after a
-``clear``.  Calling it twice is harmless.
+``clear`` (an "Unrecognized ... style 'meso/...'" error then says so).  Calling it twice is
+harmless.  Under LAMMPS 29Sep2021 (Debian) any LAMMPS error ends the Python process: there is
+no exception to catch.
 """
 
 import ctypes
+import functools
 import os
+import re
+import sys
 
-__all__ = ["bond_solid", "compiled_for", "load", "plugin_path", "run_scene", "solid_commands", "styles", "SCENES"]
+try:
+    import lammps as _lammps_module   # noqa: F401  (load() needs an instance of it)
+except ImportError as _error:
+    raise ImportError(
+        f"meso_luciani needs the LAMMPS Python module 'lammps', which this interpreter "
+        f"({sys.executable}) cannot import.  Debian's python3-lammps (LAMMPS 29Sep2021) works "
+        f"only with /usr/bin/python3: run that.  Or use LAMMPS 29Aug2024's module (plain ctypes, "
+        f"any python3): PYTHONPATH=<lammps-29Aug2024>/python, with its liblammps.so on "
+        f"LD_LIBRARY_PATH and MESO_LUCIANI_PLUGIN set to the plugin built for it "
+        f"('make plugin-lammps' builds both).") from _error
+
+try:
+    from . import _installed          # written by `make install`
+except ImportError:
+    _installed = None
+
+__all__ = ["bond_solid", "compiled_for", "examples_dir", "load", "plugin_path", "run_scene",
+           "solid_commands", "styles", "SCENES"]
 
 _library = None
+_SOURCE_ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+
+
+def examples_dir():
+    """The shipped examples: installed beside the package by `make install`, else this checkout's."""
+    return _installed.EXAMPLES if _installed else os.path.join(_SOURCE_ROOT, "examples")
+
 
 # The shipped scenes (input scripts driven by index variables), by name.
 SCENES = {
-    "column-collapse": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                    "examples", "demo", "in.demo"),
-    "ground-rest": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                "examples", "ground-rest", "in.ground-rest"),
-    "ground-slide": os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                 "examples", "ground-slide", "in.ground-slide"),
+    "column-collapse": os.path.join(examples_dir(), "demo", "in.demo"),
+    "ground-rest": os.path.join(examples_dir(), "ground-rest", "in.ground-rest"),
+    "ground-slide": os.path.join(examples_dir(), "ground-slide", "in.ground-slide"),
 }
 
 
 def plugin_path():
-    """The mesolucianiplugin.so to use: $MESO_LUCIANI_PLUGIN, else the build/ folder of this
-    checkout (or $MESO_LUCIANI_BUILD)."""
+    """The mesolucianiplugin.so to use: $MESO_LUCIANI_PLUGIN, else $MESO_LUCIANI_BUILD's, else
+    the installed one (`make install`), else the build/ folder of this checkout."""
     explicit = os.environ.get("MESO_LUCIANI_PLUGIN")
     if explicit:
         return explicit
     build = os.environ.get("MESO_LUCIANI_BUILD")
-    if not build:
-        build = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build")
+    if not build and _installed:
+        return _installed.PLUGIN
+    build = build or os.path.join(_SOURCE_ROOT, "build")
     return os.path.normpath(os.path.join(build, "mesolucianiplugin.so"))
 
 
@@ -80,7 +107,33 @@ def load(lmp):
     if not handle:
         raise TypeError("meso_luciani.load() needs an open lammps.lammps instance")
     _open().meso_luciani_register_styles(handle)
+    _add_the_load_hint(lmp)
     return lmp
+
+
+UNKNOWN_MESO_STYLE = re.compile(r"Unrecogni[sz]ed \w+ style '?meso/")
+LOAD_HINT = ("meso_luciani: the MESO-LUCIANI styles are registered in one LAMMPS instance and "
+             "'clear' forgets them: call meso_luciani.load(lmp) again after a clear")
+
+
+def _add_the_load_hint(lmp):
+    """LAMMPS's "Unrecognized pair style 'meso/...'" gets the hint to call load() again (with
+    C++ exceptions, as in 29Aug2024; 29Sep2021 ends the process on any error instead)."""
+    if getattr(lmp, "_meso_hint", False):
+        return
+    for name in ("command", "commands_list", "commands_string", "file"):
+        original = getattr(lmp, name)
+
+        @functools.wraps(original)
+        def with_hint(*args, _original=original, **kwargs):
+            try:
+                return _original(*args, **kwargs)
+            except Exception as error:
+                if UNKNOWN_MESO_STYLE.search(str(error)) and LOAD_HINT not in str(error):
+                    raise type(error)(f"{error}\n{LOAD_HINT}") from error
+                raise
+        setattr(lmp, name, with_hint)
+    lmp._meso_hint = True
 
 
 def run_scene(lmp, scene, **variables):

@@ -238,6 +238,14 @@ def compression(x, y, De):
 THRESHOLDS = {"CREAMY_LINKS_PER_CONTACT": 2.0, "CREAMY_ASPECT": 0.15, "GRANULAR_SLOPE": 0.12,
               "GRANULAR_ORDER": 0.7, "COMPRESSIBLE": 0.03}
 ZONES = ("A1", "A2", "A3", "B1", "B2")
+# What each zone is, in the words of the criteria above (the explorer's map legend).
+ZONE_MEANINGS = {
+    "A1": "compressible fluid: spreads into a thin layer, its grains squeezed together",
+    "A2": "incompressible fluid: spreads into a thin layer",
+    "A3": "granular: keeps a slope of crystalline sub-piles, grains barely squeezed",
+    "B1": "compressible cream (foam): viscous links hold its shape",
+    "B2": "incompressible cream (dough): viscous links hold its shape",
+}
 
 
 def classify(aspect, slope, contacts, links, squeeze, order, thresholds=THRESHOLDS):

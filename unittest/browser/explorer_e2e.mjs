@@ -62,6 +62,10 @@ try {
   page.on("pageerror", (error) => { console.log(`page error: ${error}`); failed = true; });
   await page.goto(`${url}?token=${token}`);
   await page.waitForFunction(() => document.querySelectorAll("#scene option").length >= 5);
+  await page.waitForFunction(() => document.querySelectorAll("#map-zones li").length >= 5);
+  const legend = await page.evaluate(() => document.getElementById("map-zones").textContent);
+  check(["A1", "A2", "A3", "B1", "B2"].every((zone) => legend.includes(`${zone}: `)) &&
+        /granular/.test(legend), "the map legend says what each zone code means");
 
   // pick the granular column (the server started with the pour, so this is a fresh start)
   await page.selectOption("#scene", "granular-column");

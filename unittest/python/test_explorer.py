@@ -122,11 +122,12 @@ def test_every_scene_builds_and_runs_in_lammps():
 
 # -- a real server ----------------------------------------------------------------------
 
-@pytest.fixture
-def server(tmp_path):
+def start_server(tmp_path, *options):
+    """A real explorer server; yields (its URL, port, process) once its worker runs (or, when
+    it waits for a page, has started), and stops it afterwards whatever happened."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MESO_LUCIANI_BUILD=str(BUILD))
     process = subprocess.Popen(["/usr/bin/python3", "-m", "meso_luciani.explorer", "--port", "0",
-                                "--workdir", str(tmp_path)],
+                                "--workdir", str(tmp_path), *options],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     try:    # the server goes whatever happens, a failed start included
         line = process.stdout.readline()
@@ -134,7 +135,10 @@ def server(tmp_path):
         assert match, line
         url = match.group(1)
         TOKENS[url] = match.group(3)
-        wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+        if "--run-unwatched" in options:
+            wait_for(lambda: state(url)["status"].get("steps", 0) > 0)
+        else:
+            wait_for(lambda: state(url)["worker_pid"] is not None)
         yield url, int(match.group(2)), process
     finally:
         process.send_signal(signal.SIGINT)
@@ -142,6 +146,18 @@ def server(tmp_path):
             process.wait(timeout=10)
         except subprocess.TimeoutExpired:
             process.kill()
+
+
+@pytest.fixture
+def server(tmp_path):
+    """Most tests look at the server with no page open: its worker keeps running."""
+    yield from start_server(tmp_path, "--run-unwatched")
+
+
+@pytest.fixture
+def idle_server(tmp_path):
+    """The explorer as a user starts it: the worker waits until a page connects."""
+    yield from start_server(tmp_path)
 
 
 TOKENS = {}    # the access token each server printed, by its base URL
@@ -577,3 +593,30 @@ def test_the_frame_scanner_follows_boundaries_in_any_chunking(chunk):
         else:   # refused in the chunk that holds the unmasked frame's second byte, not before
             assert first_refusal is not None
             assert first_refusal <= len(masked) + 1 < first_refusal + chunk
+
+
+def cpu_seconds(pid):
+    """User + system CPU time of a process so far, from /proc/PID/stat."""
+    fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@debian_only
+def test_the_worker_waits_without_cpu_while_no_page_is_connected(idle_server):
+    """With no page the worker takes no steps and next to no CPU (< 5% of a core over 2 s);
+    a page that connects wakes it, and its steps advance."""
+    url, _, _ = idle_server
+    pid = state(url)["worker_pid"]
+    time.sleep(1.0)                       # the worker has started and been told
+    steps, cpu = state(url)["status"].get("steps"), cpu_seconds(pid)
+    time.sleep(2.0)
+    assert cpu_seconds(pid) - cpu < 0.1, "the worker used CPU with no page connected"
+    assert state(url)["status"].get("steps") == steps
+
+    async def watch():
+        async with aiohttp.ClientSession() as session:
+            async with session.ws_connect(endpoint(url, "ws")) as ws:
+                await asyncio.sleep(2.0)
+                await ws.close()
+    asyncio.run(watch())
+    assert state(url)["status"]["steps"] > (steps or 0)

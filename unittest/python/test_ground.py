@@ -392,3 +392,19 @@ run 20000
     assert bool(message) == warned, log[-2000:]
     if lost is not None:
         assert ("Lost atoms" in log) == lost, log[-2000:]
+
+
+@pytest.mark.parametrize("lattice", ["square", "hex"])
+def test_ground_points_helper_lays_out_the_fix_lattice(lattice):
+    """meso_luciani.ground.ground_points (for pictures) against the independent layout above,
+    and its region filter."""
+    from meso_luciani.ground import ground_points
+    origin, lo, hi = (0.13, 0.31), (0.0, 0.0), (6.0, 4.0)
+    points = ground_points("z", -1.5, 0.7, lo, hi, lattice=lattice, origin=origin)
+    expected = np.array(lattice_points(3, 0.7, lattice, lo, hi, origin))
+    assert np.all(points[:, 2] == -1.5)
+    key = lambda p: sorted(map(tuple, np.round(p, 9)))
+    assert key(points[:, :2]) == key(expected)
+    holed = ground_points("z", -1.5, 0.7, lo, hi, lattice=lattice, origin=origin,
+                          keep=lambda p: np.hypot(p[:, 0] - 3, p[:, 1] - 2) > 1.0)
+    assert len(holed) == int(np.sum(np.hypot(expected[:, 0] - 3, expected[:, 1] - 2) > 1.0))

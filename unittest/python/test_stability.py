@@ -381,12 +381,12 @@ GRAIN_MASS = np.pi / 6                   # density 1 x the volume of a sphere of
 POURED_DT_C = critical_timestep(2000.0, 10.0, GRAIN_MASS / 2)    # two grains in contact
 
 
-@pytest.mark.parametrize("nprocs", RANKS)
-def test_poured_scene_advice_follows_the_atoms_that_arrive(tmp_path, nprocs):
+@pytest.mark.parametrize("nprocs,fraction", [(1, 1.4), (2, 1.4), (1, 0.1)])
+def test_poured_scene_advice_follows_the_atoms_that_arrive(tmp_path, nprocs, fraction):
     """At setup the box is empty, so there is no limit yet; when fix pour inserts its grains
-    (step 1) the advice is made again from their per-atom mass and warns at 1.4 dt_c, each
-    line naming who speaks: the pair style and each floor by its fix ID."""
-    dt = 1.4 * POURED_DT_C
+    (step 1) the advice is made again from their per-atom mass (and warns at 1.4 dt_c, not at
+    0.1 dt_c), each line naming who speaks: the pair style and each floor by its fix ID."""
+    dt = fraction * POURED_DT_C
     _, log, _ = run_case(tmp_path, nprocs, poured_scene(dt, "dtcheck warn"), 60, expect_ok=True)
     assert "pair_style meso/visco-elastic: no atoms yet to give a mass" in log
     assert "fix meso/ground floor: its group has no atoms yet" in log
@@ -397,8 +397,10 @@ def test_poured_scene_advice_follows_the_atoms_that_arrive(tmp_path, nprocs):
     dt_c, m1, m2, mu = (float(v) for v in advice.groups())
     np.testing.assert_allclose([m1, m2, mu], [GRAIN_MASS, GRAIN_MASS, GRAIN_MASS / 2], rtol=1e-5)
     np.testing.assert_allclose(dt_c, POURED_DT_C, rtol=1e-5)
-    assert re.search(r"WARNING: pair_style meso/visco-elastic \(step 1\): dt = \S+ is 1\.4 dt_c",
-                     log), log[-3000:]
+    warned = re.search(r"WARNING: pair_style meso/visco-elastic \(step 1\): dt = \S+ is 1\.4 "
+                       r"dt_c", log)
+    assert bool(warned) == (fraction > 1.0), log[-3000:]
+    assert ("WARNING" in log) == (fraction > 1.0), log[-3000:]
     for floor in ("floor", "shelf"):    # a grain on the ground alone: the reduced mass is m
         line = re.search(rf"fix meso/ground {floor} \(step 1\): critical velocity-Verlet time "
                          rf"step dt_c = (\S+) \(one contact: .*m = (\S+)\)", log)

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """python3 -m meso_luciani.explorer [--port N] [--scene NAME] [--particles N] [--workdir DIR]
-[--time-scale T]"""
+[--time-scale T] [--run-unwatched]"""
 
 import argparse
 import asyncio
@@ -23,6 +23,9 @@ def main(argv=None):
                         help="where worker logs and recordings go (default: ./explorer-output)")
     parser.add_argument("--time-scale", type=float, default=10.0,
                         help="at most this much simulated time per second (0: no limit)")
+    parser.add_argument("--run-unwatched", action="store_true",
+                        help="keep simulating while no page is connected (by default the "
+                             "worker waits, using no CPU, until a page connects)")
     args = parser.parse_args(argv)
     if not 0 <= args.port <= 65535:
         parser.error("--port must be 0-65535")
@@ -32,7 +35,7 @@ def main(argv=None):
 
     try:
         asyncio.run(serve(args.port, args.scene, args.particles, args.workdir, ready,
-                          max(0.0, args.time_scale)))
+                          max(0.0, args.time_scale), args.run_unwatched))
     except KeyboardInterrupt:
         pass
     return 0

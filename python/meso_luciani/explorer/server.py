@@ -24,13 +24,14 @@ import time
 from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
+from .. import examples_dir
+from ..analysis import ZONE_MEANINGS
 from . import protocol, worker
 from .scenes import SCENES
 
 STATIC = pathlib.Path(__file__).resolve().parent / "static"
-ROOT = pathlib.Path(__file__).resolve().parents[3]
-MAP_CSV = ROOT / "examples" / "behaviour-map" / "behaviour-map.csv"
-MAP_PNG = ROOT / "examples" / "behaviour-map" / "behaviour-map.png"
+MAP_CSV = pathlib.Path(examples_dir()) / "behaviour-map" / "behaviour-map.csv"
+MAP_PNG = pathlib.Path(examples_dir()) / "behaviour-map" / "behaviour-map.png"
 HOST = "127.0.0.1"
 MAX_CLIENTS = 8                     # websockets at once
 GLOBAL_RATE = (120.0, 240)          # messages per second and burst, all clients together
@@ -80,7 +81,8 @@ class MaskedOnlyWebSocket(web.WebSocketResponse):
 
 class Explorer:
     def __init__(self, scene="granular-column", particles=None, workdir=None, frame_rate=30.0,
-                 time_scale=10.0):
+                 time_scale=10.0, run_unwatched=False):
+        self.run_unwatched = run_unwatched   # keep simulating with no page (benchmarks)
         self.scene = scene
         self.time_scale = time_scale
         self.particles = particles
@@ -141,6 +143,7 @@ class Explorer:
         self.process.start()
         child.close()
         self.conn = parent
+        self.tell_worker_if_watched()
         self.expected_exit = False
         self.status = {"scene": self.scene}
         self.loop.add_reader(parent.fileno(), self.on_worker_data)
@@ -242,6 +245,7 @@ class Explorer:
         ws = MaskedOnlyWebSocket(max_msg_size=protocol.MAX_MESSAGE_BYTES, heartbeat=20)
         await ws.prepare(request)
         self.clients[ws] = {"busy": False}
+        self.tell_worker_if_watched()
         limit = protocol.RateLimit()
         await ws.send_str(json.dumps({"type": "hello", "scenes": scene_list(),
                                       "parameters": protocol.PARAMETERS,
@@ -259,7 +263,12 @@ class Explorer:
                     break
         finally:
             self.clients.pop(ws, None)
+            self.tell_worker_if_watched()
         return ws
+
+    def tell_worker_if_watched(self):
+        """The worker runs only while a page is connected (or always, with run_unwatched)."""
+        self.send({"cmd": "watched", "value": self.run_unwatched or bool(self.clients)})
 
     def handle_text(self, text, limit):
         """The reply to one text message: every malformed one gets "rejected" and why."""
@@ -415,11 +424,11 @@ def scene_list():
 def read_map(path=MAP_CSV):
     """The behaviour map's cells: K and Rs of each, and its zone."""
     if not pathlib.Path(path).is_file():
-        return {"cells": []}
+        return {"cells": [], "zones": ZONE_MEANINGS}
     with open(path) as handle:
         cells = [{"K": float(row["K"]), "Rs": float(row["Rs"]), "zone": row["zone"]}
                  for row in csv.DictReader(handle)]
-    return {"cells": cells}
+    return {"cells": cells, "zones": ZONE_MEANINGS}
 
 
 def last_error(log_path):
@@ -433,9 +442,10 @@ def last_error(log_path):
 
 
 async def serve(port=0, scene="granular-column", particles=None, workdir=None, ready=None,
-                time_scale=10.0):
+                time_scale=10.0, run_unwatched=False):
     """Run the explorer until cancelled; `ready(url)` is called once it listens."""
-    explorer = Explorer(scene, particles, workdir, time_scale=time_scale)
+    explorer = Explorer(scene, particles, workdir, time_scale=time_scale,
+                        run_unwatched=run_unwatched)
     explorer.loop = asyncio.get_running_loop()
     runner = web.AppRunner(explorer.app())
     await runner.setup()

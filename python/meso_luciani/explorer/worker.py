@@ -161,6 +161,7 @@ def main(conn, scene_name, params, log_path, particles=None, frame_rate=30.0, ti
 def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
     sim = Simulation(scene_name, params, log_path, particles)
     paused = False
+    watched = True              # a page is connected (the server says when none is)
     pending_steps = 0
     steps_per_chunk = 10
     frame_interval = 1.0 / frame_rate
@@ -183,6 +184,8 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
                 sim.set(message["name"], message["value"])
             elif kind == "pause":
                 paused = bool(message["value"])
+            elif kind == "watched":
+                watched = bool(message["value"])
             elif kind == "step":
                 pending_steps += int(message.get("steps", 10))
             elif kind == "colour":
@@ -194,6 +197,11 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
                 # the server made the folder (new, not a link); frames stop at the quota
                 record = [message["folder"], int(message["frames"]), 0]
                 recorded_bytes, quota = 0, int(message.get("quota", 0))
+        if not watched and not record:
+            # nobody looks: no steps, no frames, and no CPU (woken by the next command)
+            conn.poll(1.0)
+            clock_start, simulated, next_frame = time.perf_counter(), 0.0, 0.0
+            continue
         now = time.perf_counter()
         if not paused or pending_steps > 0:
             chunk = steps_per_chunk if not paused else min(pending_steps, steps_per_chunk)

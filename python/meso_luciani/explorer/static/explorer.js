@@ -168,7 +168,25 @@ setInterval(() => {
 // The behaviour map: the cells of examples/behaviour-map, log K across, Rs up.
 const mapCanvas = document.getElementById("map");
 const mapCtx = mapCanvas.getContext("2d");
-fetch(`/api/map?token=${token}`).then((r) => r.json()).then((data) => { state.map = data.cells; drawMap(); });
+fetch(`/api/map?token=${token}`).then((r) => r.json()).then((data) => {
+  state.map = data.cells;
+  drawMap();
+  drawZoneLegend(data.zones || {});
+});
+
+// What the codes on the map mean (Luciani 2000, Figure 13), as the classifier defines them.
+function drawZoneLegend(zones) {
+  const list = document.getElementById("map-zones");
+  list.replaceChildren();
+  for (const [zone, meaning] of Object.entries(zones)) {
+    const item = document.createElement("li");
+    const swatch = document.createElement("span");
+    swatch.className = "swatch";
+    swatch.style.background = ZONE_COLOURS[zone] || "#ccc";
+    item.append(swatch, `${zone}: ${meaning}`);   // text, never HTML
+    list.append(item);
+  }
+}
 
 function mapAxes() {
   const Ks = [...new Set(state.map.map((c) => c.K))].sort((a, b) => a - b);
