@@ -13,7 +13,7 @@ SETUP := cmake/setup-debian.sh
 # Written by the set-up step: the LAMMPS source tree whose headers match the installed liblammps.
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
-.PHONY: all setup configure build install demo test figures gallery clean format plugin-lammps intree-lammps \
+.PHONY: all setup configure build install check-install demo test figures gallery clean format plugin-lammps intree-lammps \
         lammps-2024 \
         browser-deps explorer-bench
 
@@ -37,6 +37,12 @@ build: configure
 PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# The real install, then the README's commands from a temporary folder with no PYTHONPATH
+# (CI runs it after `make test`; the test suite checks the same on a temporary prefix).
+check-install: install
+	unittest/install/from-anywhere.sh $(BUILD) \
+	  $$(sed -n 's/^MESO_PYTHON_INSTALL_DIR:STRING=//p' $(BUILD)/CMakeCache.txt) $(PREFIX)
 
 demo: build
 	@mkdir -p $(BUILD)/demo

@@ -71,7 +71,7 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   // more than 10% (a fix adapt ramp would otherwise repeat it every step).
   const bool same_limit =
       limited ? std::isfinite(reported_critical) &&
-          std::fabs(dt_critical - reported_critical) <= 0.1 * reported_critical
+                    std::fabs(dt_critical - reported_critical) <= 0.1 * reported_critical
               : !std::isfinite(reported_critical);
   if (dt == reported_dt && level == reported_level && same_limit) return;
   reported_dt = dt;

@@ -75,6 +75,44 @@ def test_clear_without_load_loses_the_styles(tmp_path):
     assert "Unrecognized pair style 'meso/visco-elastic'" in result.stdout + result.stderr
 
 
+@pytest.mark.skipif(TARGET != "plugin", reason="29Sep2021 ends the process on any error")
+def test_an_unknown_meso_style_after_clear_carries_the_hint_to_load_again(lmp):
+    """With exceptions (29Aug2024) the error of a meso style lost at `clear` says what to do;
+    other errors are left as LAMMPS wrote them."""
+    meso_luciani.load(lmp)        # the hint comes with the Python load path
+    lmp.command("clear")
+    with pytest.raises(Exception) as error:
+        lmp.command("pair_style meso/visco-elastic")
+    assert "Unrecognized pair style 'meso/visco-elastic'" in str(error.value)
+    assert "call meso_luciani.load(lmp) again after a clear" in str(error.value)
+    with pytest.raises(Exception) as other:
+        lmp.command("pair_style no/such/style")
+    assert "meso_luciani" not in str(other.value)
+    meso_luciani.load(lmp)
+    lmp.commands_string(TWO_ATOMS)
+    assert gathered(lmp, "f")[1][0] == pytest.approx(10 * 0.4)
+
+
+def test_import_under_an_interpreter_without_lammps_says_which_to_use():
+    """`python3 -S` leaves Debian's dist-packages (and so the lammps module) off the path, and
+    the environment holds no PYTHONPATH."""
+    result = subprocess.run(["/usr/bin/python3", "-S", "-c",
+                             f"import sys; sys.path.insert(0, {str(ROOT / 'python')!r}); "
+                             "import meso_luciani"], capture_output=True, text=True, timeout=60,
+                            env={"PATH": "/usr/bin:/bin"})
+    assert result.returncode != 0
+    assert "/usr/bin/python3" in result.stderr and "29Aug2024" in result.stderr, result.stderr
+
+
+def test_the_readmes_3d_input_is_the_shipped_example():
+    """The README shows examples/quickstart-3d/in.quickstart-3d verbatim (its header aside);
+    test_every_example_input_has_a_log checks that it runs."""
+    readme = (ROOT / "README.md").read_text()
+    script = (ROOT / "examples" / "quickstart-3d" / "in.quickstart-3d").read_text()
+    body = script.split("\n", 3)[3].rstrip()
+    assert f"```\n{body}\n```" in readme
+
+
 def test_load_rejects_a_non_lammps_object():
     with pytest.raises(TypeError):
         meso_luciani.load(object())
