@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """What accuracy costs in time: dt swept from near the critical step dt_c down to dt_c/64,
-under LAMMPS's fix nve and under fix meso/nve, for the canonical scenes of the model.
+under LAMMPS's fix nve and under fix meso/nve, with thresholds crossed at the step
+(`crossing off`) and resolved inside it (`crossing resolved`), for the canonical scenes.
 
 For every run: the error of the scene's observable (against an analytic value, or a reference
 run at dt_c/256) and the wall time per simulated time unit, measured in that same run.
@@ -26,6 +27,20 @@ from meso_luciani.analysis import critical_timestep, pile_slope
 FRACTIONS = [0.8, 0.5, 0.25, 0.125, 1 / 16, 1 / 32, 1 / 64]
 REFERENCE = 1 / 256
 INTEGRATORS = ["nve", "meso/nve"]
+CROSSINGS = ["off", "resolved"]
+
+
+def with_crossing(script, crossing):
+    """The scene's input with `crossing` on the pair style and on every ground fix (resolved
+    needs the velocities of ghost atoms)."""
+    lines = []
+    for line in script.splitlines():
+        if line.startswith("pair_style meso/visco-elastic") or " meso/ground " in line:
+            line += f" crossing {crossing}"
+        lines.append(line)
+    if crossing == "resolved":
+        lines.append("comm_modify vel yes")
+    return "\n".join(lines) + "\n"
 
 
 def open_lammps():
@@ -92,12 +107,12 @@ class Scene:
     def measure(self, lmp, dt):
         raise NotImplementedError
 
-    def run(self, fraction, integrator):
+    def run(self, fraction, integrator, crossing="off"):
         dt = fraction * self.dt_c
         steps = int(round(self.time / dt))
         dt = self.time / steps    # land exactly on the scene's end time
         lmp = open_lammps()
-        lmp.commands_string(self.setup(integrator))
+        lmp.commands_string(with_crossing(self.setup(integrator), crossing))
         lmp.command("thermo_modify lost ignore")
         lmp.command(f"timestep {dt}")
         natoms = lmp.get_natoms()
@@ -143,7 +158,9 @@ thermo_style custom step pe c_ke
 
 
 class CollisionIP3(Scene):
-    name, observable, time = "IP3 collision", "restitution coefficient", 1.5
+    """400 head-on collisions whose start gaps differ by 0.1/400: every phase of the crossing
+    within a step occurs, and the error reported is the worst of them."""
+    name, observable, time = "IP3 collision", "restitution coefficient, worst phase", 1.5
     K, mu, zeta = 2000.0, 0.5, 0.3
     Z = zeta * 2 * np.sqrt(K * mu)
     dt_c = critical_timestep(K, Z, mu)
@@ -151,13 +168,23 @@ class CollisionIP3(Scene):
     analytic = float(np.exp(-zeta * np.pi / np.sqrt(1 - zeta ** 2)))
 
     def setup(self, integrator):
-        return pair_copies_scene(f"{self.K} 1.0 {self.Z} 1.0", integrator,
-                                 set_pair_velocities(0.5, -0.5))
+        scene = pair_copies_scene(f"{self.K} 1.0 {self.Z} 1.0", integrator,
+                                  set_pair_velocities(0.5, -0.5))
+        lines, k = [], 0
+        for line in scene.splitlines():   # shift each left-hand atom (x = 6a - 0.6) by its own gap
+            words = line.split()
+            if line.startswith("create_atoms") and float(words[3]) % 6 > 3:
+                words[3] = repr(float(words[3]) + 0.1 * k / COPIES ** 2)
+                k += 1
+                line = " ".join(words)
+            lines.append(line)
+        return "\n".join(lines) + "\n"
 
     def measure(self, lmp, dt, steps):
         wall = timed_run(lmp, steps)
         v = atoms(lmp, "v")
-        return wall, (v[1, 0] - v[0, 0]) / 1.0
+        e = v[1::2, 0] - v[0::2, 0]
+        return wall, e[np.argmax(np.abs(e / self.analytic - 1.0))]
 
 
 class OscillatorIP3(Scene):
@@ -246,13 +273,14 @@ class ColumnCollapse(Scene):
     name, observable, time = "2d column collapse", "heap slope", 30.0
     dt_c = critical_timestep(2000.0, 0.0, 0.5)
 
-    def run(self, fraction, integrator):
+    def run(self, fraction, integrator, crossing="off"):
         dt = fraction * self.dt_c
         steps = int(round(self.time / dt))
         dt = self.time / steps
         lmp = open_lammps()
         meso_luciani.run_scene(lmp, "column-collapse", columns=10, rows=20, width=100,
-                               ground_De=0.5, integrator=integrator, dt=dt, steps=0, image="no")
+                               ground_De=0.5, integrator=integrator, dt=dt, steps=0, image="no",
+                               crossing=crossing)
         lmp.command("thermo_modify lost ignore")
         natoms = lmp.get_natoms()
         wall, value = self.measure(lmp, dt, steps)
@@ -281,24 +309,25 @@ def main(outdir):
     rows = []
     for scene in (GasIP1(), OscillatorIP3(), CollisionIP3(), PasteIP5(), ColumnCollapse(), RunOut()):
         for integrator in INTEGRATORS:
-            truth = scene.analytic
-            if truth is None:
-                truth, _ = scene.run(REFERENCE, integrator)
-            for fraction in FRACTIONS:
-                value, cost = scene.run(fraction, integrator)
-                if not np.isfinite(value):
-                    error = float("inf")
-                elif scene.analytic == 0.0:
-                    error = abs(value)
-                else:
-                    error = abs(value - truth) / abs(truth)
-                rows.append(dict(scene=scene.name, observable=scene.observable,
-                                 integrator=integrator, dt_fraction=fraction,
-                                 dt=fraction * scene.dt_c, value=value, reference=truth,
-                                 error=error, wall_per_time_unit=cost))
-                print(f"{scene.name:20s} {scene.observable:28s} {integrator:9s} "
-                      f"dt = dt_c/{1 / fraction:5.3g}: error {error:.2e}, "
-                      f"{cost:.3g} s per time unit", flush=True)
+            for crossing in CROSSINGS:
+                truth = scene.analytic
+                if truth is None:
+                    truth, _ = scene.run(REFERENCE, integrator, crossing)
+                for fraction in FRACTIONS:
+                    value, cost = scene.run(fraction, integrator, crossing)
+                    if not np.isfinite(value):
+                        error = float("inf")
+                    elif scene.analytic == 0.0:
+                        error = abs(value)
+                    else:
+                        error = abs(value - truth) / abs(truth)
+                    rows.append(dict(scene=scene.name, observable=scene.observable,
+                                     integrator=integrator, crossing=crossing,
+                                     dt_fraction=fraction, dt=fraction * scene.dt_c, value=value,
+                                     reference=truth, error=error, wall_per_time_unit=cost))
+                    print(f"{scene.name:20s} {scene.observable:28s} {integrator:9s} "
+                          f"crossing {crossing:8s} dt = dt_c/{1 / fraction:5.3g}: "
+                          f"error {error:.2e}, {cost:.3g} s per time unit", flush=True)
     write(rows, outdir)
 
 
@@ -313,31 +342,34 @@ def write(rows, outdir):
     groups = {}
     for r in rows:
         groups.setdefault(key(r), []).append(r)
-    lines = ["| scene | observable | integrator | " +
+    lines = ["| scene | observable | integrator | crossing | " +
              " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) + " | 1% error needs dt <= |",
-             "|---|---|---|" + "---|" * len(FRACTIONS) + "---|"]
+             "|---|---|---|---|" + "---|" * len(FRACTIONS) + "---|"]
     for (scene, observable), members in groups.items():
-        for integrator in INTEGRATORS:
-            mine = [r for r in members if r["integrator"] == integrator]
+        for integrator, crossing in [(i, c) for i in INTEGRATORS for c in CROSSINGS]:
+            mine = [r for r in members
+                    if r["integrator"] == integrator and r["crossing"] == crossing]
             # the largest dt whose error, and that of every smaller dt tried, is <= 1%
             best = "none tried"
             for r in sorted(mine, key=lambda r: r["dt_fraction"]):
                 if r["error"] > 0.01:
                     break
                 best = f"dt_c/{1 / r['dt_fraction']:.3g}"
-            lines.append(f"| {scene} | {observable} | {integrator} | " +
+            lines.append(f"| {scene} | {observable} | {integrator} | {crossing} | " +
                          " | ".join(f"{r['error']:.1e}" for r in mine) + f" | {best} |")
     lines.append("")
-    lines.append("Wall time per simulated time unit (s), fix nve; fix meso/nve costs the same "
-                 "within noise (see the CSV):")
+    lines.append("Wall time per simulated time unit (s), fix nve, crossing off and resolved "
+                 "(fix meso/nve costs the same within noise; see the CSV):")
     lines.append("")
-    lines.append("| scene | " + " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) + " |")
-    lines.append("|---|" + "---|" * len(FRACTIONS))
+    lines.append("| scene | crossing | " + " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) + " |")
+    lines.append("|---|---|" + "---|" * len(FRACTIONS))
     for (scene, observable), members in groups.items():
         if observable.startswith("run-out"):
             continue
-        mine = [r for r in members if r["integrator"] == "nve"]
-        lines.append(f"| {scene} | " + " | ".join(f"{r['wall_per_time_unit']:.3g}" for r in mine) + " |")
+        for crossing in CROSSINGS:
+            mine = [r for r in members if r["integrator"] == "nve" and r["crossing"] == crossing]
+            lines.append(f"| {scene} | {crossing} | " +
+                         " | ".join(f"{r['wall_per_time_unit']:.3g}" for r in mine) + " |")
     lines.append("")
     lines.append("Stability of fix meso/nve (lambda = 1/2) on the linear damped oscillator, as the "
                  "largest stable dt over the fix nve limit dt_c:")
@@ -356,10 +388,13 @@ def write(rows, outdir):
     fig, axes = plt.subplots(2, (len(groups) + 1) // 2, figsize=(13, 7.5))
     axes = axes.ravel()
     for ax, ((scene, observable), members) in zip(axes, groups.items()):
-        for integrator, style in zip(INTEGRATORS, ("o-", "s--")):
-            mine = [r for r in members if r["integrator"] == integrator]
+        for (integrator, crossing), style in zip(
+                [(i, c) for i in INTEGRATORS for c in CROSSINGS], ("o-", "o:", "s--", "s-.")):
+            mine = [r for r in members
+                    if r["integrator"] == integrator and r["crossing"] == crossing]
             ax.loglog([r["wall_per_time_unit"] for r in mine],
-                      [max(r["error"], 1e-16) for r in mine], style, label=f"fix {integrator}")
+                      [max(r["error"], 1e-16) for r in mine], style,
+                      label=f"fix {integrator}, crossing {crossing}")
         ax.axhline(0.01, color="0.6", lw=0.8, ls=":")
         ax.set_title(f"{scene}\n{observable}", fontsize=9)
         ax.set_xlabel("wall s per time unit")

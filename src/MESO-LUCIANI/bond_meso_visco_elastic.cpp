@@ -132,10 +132,16 @@ void BondMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "dtcheck") == 0)
+    if (strcmp(arg[iarg], "dtcheck") == 0) {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
-    else
-      error->all(FLERR, "{}: unknown keyword '{}', expected dtcheck", STYLE, arg[iarg]);
+    } else if (strcmp(arg[iarg], "crossing") == 0) {
+      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
+        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "{}: unknown keyword '{}', expected dtcheck or crossing", STYLE, arg[iarg]);
+    }
   }
 }
 
@@ -284,7 +290,10 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     const double delz = x[i1][2] - x[i2][2];
     const double rsq = delx * delx + dely * dely + delz * delz;
     const double r = std::sqrt(rsq);
-    if (r > c.Dbreak) {
+    // crossing resolved: a bond that reaches Dbreak within the step acts for the part of the
+    // step before (its mean force over the swept lengths below Dbreak), then breaks
+    const bool sweep_break = crossing_resolved && c.breakable();
+    if (r > c.Dbreak && !sweep_break) {
       break_bond(i1, i2);
       bondlist[n][2] = 0;
       continue;
@@ -316,7 +325,21 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
       }
     }
 
-    const double fmag = MesoLuciani::bond_force(k[type], rest, z[type], r, rdot);
+    double fmag = MesoLuciani::bond_force(k[type], rest, z[type], r, rdot);
+    if (sweep_break) {
+      const double h = 0.5 * std::fabs(rdot) * dt;
+      if (r > c.Dbreak || (rdot > 0.0 && r + h > c.Dbreak)) {
+        double a, b;
+        const double w = MesoLuciani::swept_fraction(-INFINITY, c.Dbreak, r, h, a, b);
+        // rdot <= 0 beyond Dbreak: the crossing was in an earlier step's sweep, so no force
+        fmag = rdot > 0.0 && w > 0.0
+                   ? w * MesoLuciani::bond_force(k[type], rest, z[type], 0.5 * (a + b), rdot)
+                   : 0.0;
+        break_bond(i1, i2);
+        bondlist[n][2] = 0;
+        if (fmag == 0.0) continue;
+      }
+    }
     const double fx = -fmag * scale * dir[0];
     const double fy = -fmag * scale * dir[1];
     const double fz = -fmag * scale * dir[2];
@@ -385,8 +408,8 @@ void BondMesoViscoElastic::write_restart(FILE *fp)
     record.insert(record.end(), {c.K, c.D0, c.Z, c.Dbreak, c.Dyield, c.rate});
   }
   // the dtcheck settings, as the pair style keeps them
-  record.insert(record.end(),
-                {double(dtcheck.policy), dtcheck.warn_fraction, dtcheck.error_fraction});
+  record.insert(record.end(), {double(dtcheck.policy), dtcheck.warn_fraction,
+                               dtcheck.error_fraction, crossing_resolved ? 1.0 : 0.0});
   fwrite(record.data(), sizeof(double), record.size(), fp);
 }
 
@@ -394,7 +417,7 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nbondtypes;
-  std::vector<double> record(size_t(RECORD) * n + 3);
+  std::vector<double> record(size_t(RECORD) * n + 4);
   if (comm->me == 0)
     utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
   MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
@@ -413,6 +436,7 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
   dtcheck.policy = int(settings[0]);
   dtcheck.warn_fraction = settings[1];
   dtcheck.error_fraction = settings[2];
+  crossing_resolved = settings[3] != 0.0;
   refresh_flags();
   // The state fix is made in init_style: made now, it would miss its restart data, which
   // LAMMPS reads after the force fields.

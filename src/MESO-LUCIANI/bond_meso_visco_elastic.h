@@ -51,6 +51,7 @@ class BondMesoViscoElastic : public Bond {
   bool any_breakable, any_plastic, any_viscous;
   class FixMesoBondState *state;
   MesoTimestepCheck dtcheck;
+  bool crossing_resolved = false; // "crossing resolved": a bond breaks within its step
   void report_timestep();
   bigint broken_at_special_build;
 

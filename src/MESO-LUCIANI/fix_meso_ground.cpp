@@ -105,6 +105,11 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[0] = number(iarg + 1, "velocity VA");
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
+    } else if (word == "crossing") {
+      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
+        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
+      iarg += 2;
     } else if (word == "dtcheck") {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
     } else if (word == "region") {
@@ -345,11 +350,20 @@ void FixMesoGround::visit_contacts(int i, double *fi)
 {
   const double *xi = atom->x[i];
   const double *vi = atom->v[i];
-  const double h = xi[axis] - plane;
-  if (std::fabs(h) >= cut) return;
-  const double reach = std::sqrt(cut * cut - h * h);
   const MesoLuciani::PackedPair &p = ground->table.pair(1, 1);
   const double dt = update->dt;
+  // crossing resolved: a contact is swept over [D - s, D + s], s = |dD/dt| dt / 2, and
+  // |dD/dt| is at most the atom's speed against the ground: so look that much further
+  double atom_cut = cut;
+  if (crossing_resolved) {
+    const double va = vi[dir_a] - ground_velocity[0];
+    const double vb = dir_b >= 0 ? vi[dir_b] - ground_velocity[1] : 0.0;
+    atom_cut += 0.5 * dt * std::sqrt(va * va + vb * vb + vi[axis] * vi[axis]);
+  }
+  const double atom_cutsq = crossing_resolved ? atom_cut * atom_cut : p.cutsq;
+  const double h = xi[axis] - plane;
+  if (std::fabs(h) >= atom_cut) return;
+  const double reach = std::sqrt(atom_cut * atom_cut - h * h);
   const int dims = dir_b < 0 ? 1 : 2;
   const int dir[2] = {dir_a, dir_b};
   const double *anchor = step.anchor;
@@ -402,7 +416,7 @@ void FixMesoGround::visit_contacts(int i, double *fi)
           else
             del[2] = 0.0;
           const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-          if (rsq >= p.cutsq) continue;
+          if (rsq >= atom_cutsq) continue;
           const double r = std::sqrt(rsq);
           double n[3] = {0.0, 0.0, 0.0};
           if (rsq > p.coincident_sq) {
@@ -416,8 +430,15 @@ void FixMesoGround::visit_contacts(int i, double *fi)
           vrel[dir_a] -= ground_velocity[0];
           if (dims == 2) vrel[dir_b] -= ground_velocity[1];
           const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-          const double f_viscous = MesoLuciani::viscous_force<true>(ground->table, p, r, rdot);
-          const double fmag = MesoLuciani::elastic_force<true>(ground->table, p, r) + f_viscous;
+          double f_viscous, fmag;
+          if (crossing_resolved) {
+            fmag = MesoLuciani::swept_force(ground->table, p, r, rdot, 0.5 * std::fabs(rdot) * dt,
+                                            f_viscous);
+          } else {
+            f_viscous = MesoLuciani::viscous_force<true>(ground->table, p, r, rdot);
+            fmag = MesoLuciani::elastic_force<true>(ground->table, p, r) + f_viscous;
+          }
+          if (fmag == 0.0 && r >= cut) continue; // swept clear of every piece: no contact
           const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
           fi[0] += fx;
           fi[1] += fy;

@@ -58,6 +58,7 @@ class FixMesoGround : public Fix {
   struct Law;
   std::unique_ptr<Law> ground;
   double cut;
+  bool crossing_resolved = false; // "crossing resolved": pieces averaged over each step's sweep
   int ilevel_respa;
   std::string label; // "fix meso/ground ID", the start of every message
   MesoTimestepCheck dtcheck;

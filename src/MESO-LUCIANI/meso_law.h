@@ -445,7 +445,8 @@ struct alignas(64) PackedPair {
   double coincident_sq; // below this squared distance the direction comes from the IDs
   double k, de;         // four-parameter elastic piece (zero for piecewise pairs)
   double z, dv;         // four-parameter viscous piece
-  double unused[2];
+  double reach_sq;      // (cutoff + crossing margin)^2: how far "crossing resolved" looks
+  double unused;
 };
 
 // Where a pair's pieces sit in the flat piece array (elastic first, then viscous).
@@ -466,11 +467,12 @@ class PackedTable {
   std::vector<PieceRange> ranges;
   std::vector<PackedPiece> pieces;
 
-  // laws[i * (ntypes+1) + j] for 1 <= i, j <= ntypes.
-  void build(int ntypes, const std::vector<PairLaw> &laws)
+  // laws[i * (ntypes+1) + j] for 1 <= i, j <= ntypes; `crossing_margin` widens the reach of
+  // interacting pairs for "crossing resolved" (swept_force).
+  void build(int ntypes, const std::vector<PairLaw> &laws, double crossing_margin = 0.0)
   {
     stride = ntypes + 1;
-    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, {0, 0}});
+    pairs.assign(size_t(stride) * stride, PackedPair{0, 0, 0, 0, 0, 0, 0, 0});
     ranges.assign(size_t(stride) * stride, PieceRange{0, 0, 0, 0});
     pieces.clear();
     any_elastic = false;
@@ -482,6 +484,7 @@ class PackedTable {
         PackedPair &p = pairs[size_t(i) * stride + j];
         const double cut = law.interacts() ? law.cutoff() : 0.0;
         p.cutsq = cut * cut;
+        p.reach_sq = cut > 0.0 ? (cut + crossing_margin) * (cut + crossing_margin) : 0.0;
         p.coincident_sq = p.cutsq * coincident_fraction * coincident_fraction;
         if (law.four_parameter) {
           p.k = law.De > 0.0 ? law.K : 0.0;
@@ -542,6 +545,62 @@ inline double viscous_force(const PackedTable &t, const PackedPair &p, double r,
   for (int m = 0; m < range.n_viscous; ++m)
     if (r >= q[m].lo && r < q[m].hi) zsum += q[m].k;
   return zsum * rdot;
+}
+
+/* ---------------------------------------------------------------------------
+   Thresholds crossed inside a step ("crossing resolved").  Velocity Verlet
+   kicks with F(t) dt, the force at the step standing for the whole interval
+   [t - dt/2, t + dt/2].  Where a piece switches on or off inside it, that
+   rounds its switching time to a whole step: the impulse is wrong by up to
+   the force's jump times dt, a first-order error whose sign depends on the
+   phase.  Instead each piece gives its mean over the distances the pair
+   sweeps in the interval, D(s) = D + Ddot (s - t), that is over
+   [D - h, D + h] with h = |Ddot| dt / 2.  Inside a piece the mean of a linear
+   force is its value at D, so away from thresholds nothing changes; across
+   one, a piece contributes in proportion to the part of the sweep it covers.
+   D and Ddot are known at the step: no history is kept.  The pair must be
+   visited while D - h < cutoff: the caller widens its cutoff by h.
+--------------------------------------------------------------------------- */
+
+// The setting of the "crossing" keyword (pair, ground and bond styles): false if unknown.
+inline bool parse_crossing(const std::string &setting, bool &resolved)
+{
+  if (setting != "off" && setting != "resolved") return false;
+  resolved = setting == "resolved";
+  return true;
+}
+
+// The part of [lo, hi) that the sweep [r - h, r + h] covers, as [a, b) and as a fraction.
+inline double swept_fraction(double lo, double hi, double r, double h, double &a, double &b)
+{
+  if (!(h > 0.0)) { // no motion: the piece acts or not, as at a point
+    a = b = r;
+    return r >= lo && r < hi ? 1.0 : 0.0;
+  }
+  a = std::max(lo, r - h);
+  b = std::min(hi, r + h);
+  return b > a ? (b - a) / (2.0 * h) : 0.0;
+}
+
+// The mean force of every piece over the sweep, elastic and viscous (the latter returned
+// in `viscous` too, for the dissipation tally).  As h -> 0 it is elastic_force +
+// viscous_force.
+inline double swept_force(const PackedTable &t, const PackedPair &p, double r, double rdot,
+                          double h, double &viscous)
+{
+  const PieceRange &range = t.range(p);
+  const PackedPiece *q = t.pieces.data() + range.first_elastic;
+  double f = 0.0, a, b;
+  for (int m = 0; m < range.n_elastic; ++m) {
+    const double w = swept_fraction(q[m].lo, q[m].hi, r, h, a, b);
+    if (w > 0.0) f += w * q[m].k * (h > 0.0 ? 0.5 * (a + b) - q[m].d0 : r - q[m].d0);
+  }
+  q = t.pieces.data() + range.first_viscous;
+  double zsum = 0.0;
+  for (int m = 0; m < range.n_viscous; ++m)
+    zsum += swept_fraction(q[m].lo, q[m].hi, r, h, a, b) * q[m].k;
+  viscous = zsum * rdot;
+  return f + viscous;
 }
 
 // U(D) = -int_D^cut F_elastic: each piece contributes K/2 [(max(D,lo)-D0)^2 - (hi-D0)^2]

@@ -21,6 +21,7 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "update.h"
 #include "utils.h"
 
 #include <cmath>
@@ -47,7 +48,8 @@ static const char *const STYLE = "pair_style meso/visco-elastic";
 
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     Pair(lmp), laws(new Laws()), table_stale(true), K(nullptr), Z(nullptr), De(nullptr),
-    Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false)
+    Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false), crossing_resolved(false),
+    crossing_margin(0.0), crossing_warned(false)
 {
   writedata = 1;
   reinitflag = 1;
@@ -109,10 +111,15 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
       else
         error->all(FLERR, "{}: 'kernel' needs auto or general, got '{}'", STYLE, kind);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "crossing") == 0) {
+      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
+        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
+      iarg += 2;
     } else {
       error->all(FLERR,
-                 "{}: unknown keyword '{}' (settings are 'dtcheck' and 'kernel'; coefficients "
-                 "go in pair_coeff)",
+                 "{}: unknown keyword '{}' (settings are 'dtcheck', 'kernel' and 'crossing'; "
+                 "coefficients go in pair_coeff)",
                  STYLE, arg[iarg]);
     }
   }
@@ -249,6 +256,8 @@ void PairMesoViscoElastic::init_style()
   if (!atom->tag_enable)
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
   MesoCompat::request_half_list(neighbor, this, instance_me);
+  crossing_margin = 0.5 * neighbor->skin;
+  crossing_warned = false;
   table_stale = true;
   check_data_lines();
 }
@@ -293,8 +302,9 @@ double PairMesoViscoElastic::init_one(int i, int j)
   De[j][i] = De[i][j];
   Dv[j][i] = Dv[i][j];
   table_stale = true;
-  // A pair that exerts no force is left out of the neighbour lists altogether.
-  return law.interacts() ? law.cutoff() : 0.0;
+  // A pair that exerts no force is left out of the neighbour lists altogether; with
+  // "crossing resolved" a pair is seen a margin beyond its last threshold (swept_force).
+  return law.interacts() ? law.cutoff() + (crossing_resolved ? crossing_margin : 0.0) : 0.0;
 }
 
 // fix adapt calls this each time it changes K, Z, De or Dv.  The cutoffs follow the new
@@ -376,6 +386,8 @@ void PairMesoViscoElastic::write_restart_settings(FILE *fp)
   fwrite(&dtcheck.policy, sizeof(int), 1, fp);
   fwrite(&dtcheck.warn_fraction, sizeof(double), 1, fp);
   fwrite(&dtcheck.error_fraction, sizeof(double), 1, fp);
+  const int crossing = crossing_resolved ? 1 : 0;
+  fwrite(&crossing, sizeof(int), 1, fp);
 }
 
 void PairMesoViscoElastic::read_restart_settings(FILE *fp)
@@ -385,18 +397,23 @@ void PairMesoViscoElastic::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &dtcheck.warn_fraction, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &dtcheck.error_fraction, sizeof(double), 1, fp, nullptr, error);
   }
+  int crossing = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &crossing, sizeof(int), 1, fp, nullptr, error);
   MPI_Bcast(&dtcheck.policy, 1, MPI_INT, 0, world);
   MPI_Bcast(&dtcheck.warn_fraction, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&dtcheck.error_fraction, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&crossing, 1, MPI_INT, 0, world);
+  crossing_resolved = crossing != 0;
 }
 
 void PairMesoViscoElastic::refresh_table()
 {
-  laws->table.build(atom->ntypes, laws->active_law);
+  laws->table.build(atom->ntypes, laws->active_law, crossing_resolved ? crossing_margin : 0.0);
   table_stale = false;
   effects = (laws->table.any_elastic ? ELASTIC : 0) | (laws->table.any_viscous ? VISCOUS : 0) |
             (laws->table.all_four_parameter ? 0 : PIECEWISE);
   if (general_kernel) effects = ALL_EFFECTS;
+  if (crossing_resolved && effects) effects = ALL_EFFECTS | CROSSING;
 }
 
 void PairMesoViscoElastic::require_ghost_velocities()
@@ -406,6 +423,33 @@ void PairMesoViscoElastic::require_ghost_velocities()
                "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
                "'comm_modify vel yes' to the input",
                STYLE);
+  if (crossing_resolved && !comm->ghost_velocity)
+    error->all(FLERR,
+               "{}: 'crossing resolved' needs the velocities of ghost atoms (the distance a pair "
+               "sweeps in a step); add 'comm_modify vel yes' to the input",
+               STYLE);
+}
+
+// The cutoff was widened by crossing_margin; a pair is swept over [D - h, D + h] with
+// h = |dD/dt| dt / 2 <= v_max dt, so an atom faster than margin / dt could bring a pair into
+// the sweep from beyond the neighbour lists' reach.  Said once per run, by each rank that sees it.
+void PairMesoViscoElastic::check_crossing_margin()
+{
+  if (crossing_warned) return;
+  const double *const v = atom->v[0];
+  double vmax_sq = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    vmax_sq = std::max(vmax_sq, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
+                                    v[3 * i + 2] * v[3 * i + 2]);
+  const double step = std::sqrt(vmax_sq) * update->dt;
+  if (step > crossing_margin) {
+    crossing_warned = true;
+    error->warning(FLERR,
+                   "{}: crossing resolved: an atom moves {:.3g} in one step, more than the {:.3g} "
+                   "(half the neighbour skin) by which the cutoff is widened, so a pair may "
+                   "enter a threshold's sweep unseen; raise the skin (neighbor command)",
+                   STYLE, step, crossing_margin);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -417,6 +461,7 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   if (dtcheck.atoms_changed(lmp)) advise_timestep();
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
+  if (crossing_resolved) check_crossing_margin();
 
   // Each kernel carries only the terms this scene uses: no velocity reads without
   // viscous pieces, no piece loop when every pair is four-parameter.
@@ -451,6 +496,8 @@ template <int EVFLAG, int NEWTON_PAIR> void PairMesoViscoElastic::eval_dispatch(
     return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE>();
   case VISCOUS | PIECEWISE:
     return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE>();
+  case ALL_EFFECTS | CROSSING:
+    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING>();
   default:
     return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS>();
   }
@@ -461,6 +508,8 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
   constexpr bool HAS_ELASTIC = (EFFECTS & ELASTIC) != 0;
   constexpr bool HAS_VISCOUS = (EFFECTS & VISCOUS) != 0;
   constexpr bool IS_PIECEWISE = (EFFECTS & PIECEWISE) != 0;
+  constexpr bool RESOLVED = (EFFECTS & CROSSING) != 0;
+  const double half_dt = 0.5 * update->dt;
   const int inum = list->inum;
   if (inum == 0) return;
   // Flat views of x, v, f (LAMMPS stores them contiguously): one indirection less per pair.
@@ -495,7 +544,7 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
       const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const PackedPair &p = row[type[j]];
-      if (rsq >= p.cutsq) continue; // no square root beyond the cutoff
+      if (rsq >= (RESOLVED ? p.reach_sq : p.cutsq)) continue; // no square root beyond it
 
       // 1/D as D * (1/D^2): the division runs alongside the square root instead of after it,
       // which shortens the longest dependency chain of a pair (doc/performance.md).
@@ -512,13 +561,19 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
         scale = 1.0;
       }
 
-      double fmag = HAS_ELASTIC ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r) : 0.0;
+      double fmag =
+          HAS_ELASTIC && !RESOLVED ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r) : 0.0;
       if (HAS_VISCOUS) {
         const double rdot =
             ((v[3 * i] - v[3 * j]) * dir[0] + (v[3 * i + 1] - v[3 * j + 1]) * dir[1] +
              (v[3 * i + 2] - v[3 * j + 2]) * dir[2]) *
             scale;
-        fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, r, rdot);
+        if (RESOLVED) {
+          double viscous;
+          fmag = MesoLuciani::swept_force(t, p, r, rdot, std::fabs(rdot) * half_dt, viscous);
+        } else {
+          fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, r, rdot);
+        }
       }
       if (special) fmag *= special_lj[special];
 
@@ -587,6 +642,8 @@ void *PairMesoViscoElastic::extract(const char *name, int &dim)
 
 void PairMesoViscoElastic::write_restart(FILE *fp)
 {
+  // the settings first, as LAMMPS's pair styles do (pair hybrid asks for them alone)
+  write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -601,6 +658,7 @@ void PairMesoViscoElastic::write_restart(FILE *fp)
 
 void PairMesoViscoElastic::read_restart(FILE *fp)
 {
+  read_restart_settings(fp);
   allocate();
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++)

@@ -77,9 +77,14 @@ class PairMesoViscoElastic : public Pair {
   void require_ghost_velocities();
 
   // The effects a kernel is compiled with; init picks the fewest the coefficients need.
-  enum Effect { ELASTIC = 1, VISCOUS = 2, PIECEWISE = 4, ALL_EFFECTS = 7 };
+  // CROSSING: "crossing resolved", each piece averaged over the distances swept in a step.
+  enum Effect { ELASTIC = 1, VISCOUS = 2, PIECEWISE = 4, ALL_EFFECTS = 7, CROSSING = 8 };
   int effects;
-  bool general_kernel; // "kernel general": always all effects (for tests and benchmarks)
+  bool general_kernel;    // "kernel general": always all effects (for tests and benchmarks)
+  bool crossing_resolved; // "crossing resolved"
+  double crossing_margin; // how much the cutoff is widened for it: half the neighbour skin
+  bool crossing_warned;   // an atom moved more than the margin in one step (said once)
+  void check_crossing_margin();
   template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void eval();
   template <int EVFLAG, int NEWTON_PAIR> void eval_dispatch();
 };

@@ -489,3 +489,59 @@ TEST(Parsing, TheLawSaysHowManyWordsItTakes)
   EXPECT_NE(message.find("expected a finite decimal number for K, got 'nan'"), std::string::npos)
       << message;
 }
+
+namespace {
+// The sweep's mean force, computed independently: the point law (elastic_force +
+// viscous_force) averaged over many evenly spaced distances of [r - h, r + h] (midpoint rule).
+double quadrature_mean(const PackedTable &t, const PackedPair &p, double r, double rdot, double h)
+{
+  const int n = 1000000; // a jump inside costs the rule about jump x h / n
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double d = r - h + (k + 0.5) * (2.0 * h / n);
+    sum += elastic_force<true>(t, p, d) + viscous_force<true>(t, p, d, rdot);
+  }
+  return sum / n;
+}
+} // namespace
+
+TEST(Crossing, SweptForceIsTheMeanOfThePointLawOverTheSweep)
+{
+  PairLaw piecewise;
+  ASSERT_TRUE(parse_law({"elastic", "100", "0.5", "0", "1.0", "elastic", "-20", "1.5", "0.8", "1.4",
+                         "viscous", "7", "0", "1.2"},
+                        piecewise, [](const std::string &m) { throw std::runtime_error(m); }));
+  for (const PairLaw &law : {four_parameter_law(2000.0, 1.0, 19.0, 1.0), piecewise}) {
+    PackedTable t;
+    t.build(1, {PairLaw(), PairLaw(), PairLaw(), law}, 0.3);
+    const PackedPair &p = t.pair(1, 1);
+    EXPECT_DOUBLE_EQ(p.reach_sq, (law.cutoff() + 0.3) * (law.cutoff() + 0.3));
+    for (double r : {0.3, 0.79, 0.95, 0.999, 1.0, 1.01, 1.19, 1.21, 1.39, 1.45})
+      for (double h : {0.004, 0.03, 0.1}) {
+        double viscous;
+        const double swept = swept_force(t, p, r, -1.7, h, viscous);
+        EXPECT_NEAR(swept, quadrature_mean(t, p, r, -1.7, h), 1e-5 * (1.0 + std::fabs(swept)))
+            << "r = " << r << ", h = " << h;
+      }
+    // no motion: the point law itself; well inside a piece: the point law too
+    double viscous;
+    EXPECT_DOUBLE_EQ(swept_force(t, p, 0.6, 0.0, 0.0, viscous),
+                     elastic_force<true>(t, p, 0.6) + viscous_force<true>(t, p, 0.6, 0.0));
+    EXPECT_NEAR(swept_force(t, p, 0.6, 2.0, 0.01, viscous),
+                elastic_force<true>(t, p, 0.6) + viscous_force<true>(t, p, 0.6, 2.0), 1e-9);
+    EXPECT_NEAR(viscous, viscous_force<true>(t, p, 0.6, 2.0), 1e-12 * std::fabs(viscous));
+  }
+}
+
+TEST(Crossing, SweptFractionIsThePartOfTheSweepInsideAPiece)
+{
+  double a, b;
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.1, a, b), 0.5); // centred on the edge
+  EXPECT_NEAR(swept_fraction(0.0, 1.0, 1.05, 0.1, a, b), 0.25, 1e-14);
+  EXPECT_DOUBLE_EQ(a, 0.95);
+  EXPECT_DOUBLE_EQ(b, 1.0);
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.2, 0.1, a, b), 0.0); // swept clear of it
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.5, 0.1, a, b), 1.0); // inside
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.0, a, b), 0.0); // at rest: [lo, hi)
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.999, 0.0, a, b), 1.0);
+}

@@ -133,6 +133,21 @@ ERROR_CASES = [
     ("unfix of the bond style's internal state",
      BONDED_PAIR + "bond_coeff 1 300 1.0 2.0 plastic 0.01 1.0\nrun 2\nunfix MESO_BOND_STATE\nrun 2",
      "its internal fix MESO_BOND_STATE was removed (unfix)"),
+    # crossing resolved: its keyword on every style, and the ghost velocities it needs
+    ("pair crossing with an unknown setting",
+     ground_case("pair_style meso/visco-elastic crossing sometimes\npair_coeff * * 2000 1 5 1\nrun 1"),
+     "'crossing' needs off or resolved, got 'sometimes'"),
+    ("ground crossing with an unknown setting",
+     ground_case("fix low all meso/ground UP -1 1.0 2000 1.0 5 1.0 crossing maybe\nrun 1"),
+     "'crossing' needs off or resolved, got 'maybe'"),
+    ("bond crossing without a setting",
+     BONDED_PAIR.replace("bond_style meso/visco-elastic", "bond_style meso/visco-elastic crossing")
+     + "run 1",
+     "'crossing' needs off or resolved, got ''"),
+    ("crossing resolved without ghost velocities",
+     ground_case("pair_style meso/visco-elastic crossing resolved\npair_coeff * * 2000 1.0 0 0\n"
+                 "comm_modify vel no\nrun 1"),
+     "'crossing resolved' needs the velocities of ghost atoms"),
     ("fix adapt moves the rest length past Dbreak",
      BONDED_PAIR + "variable d equal 1.6\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
      "break needs Dbreak > D0, got Dbreak=1.5 D0=1.6"),
