@@ -18,7 +18,9 @@ if [ -z "$prefix" ]; then
   cmake --install "$build" --prefix "$prefix" > /dev/null
   /usr/bin/python3 -c "import sys; p = '/usr/local/$python_dir'; assert p in sys.path, \
     f'{p} is not on the path of Debian python3: {sys.path}'"
-  site="import site; site.addsitedir('$prefix/$python_dir'); "   # what Debian does for /usr/local
+  # where Debian's site puts /usr/local's folder; first, so that an earlier real install of
+  # the package (make check-install) does not shadow this one
+  site="import sys; sys.path.insert(0, '$prefix/$python_dir'); "
 else
   site=""
 fi
