@@ -106,6 +106,17 @@ void reverse_comm_compute(CommType *comm, ComputeType *compute, std::false_type)
   comm->reverse_comm_compute(compute);
 }
 
+template <class CommType, class PairType>
+void reverse_comm_pair(CommType *comm, PairType *pair, std::true_type)
+{
+  comm->reverse_comm(pair);
+}
+template <class CommType, class PairType>
+void reverse_comm_pair(CommType *comm, PairType *pair, std::false_type)
+{
+  comm->reverse_comm_pair(pair);
+}
+
 template <class DomainType>
 Region *find_region(DomainType *domain, const std::string &id, std::true_type)
 {
@@ -131,6 +142,12 @@ template <class CommType, class ComputeType>
 void reverse_comm_compute(CommType *comm, ComputeType *compute)
 {
   detail::reverse_comm_compute(comm, compute, modern_api());
+}
+
+// Sum a pair style's ghost-atom values into their owners (Pair::pack/unpack_reverse_comm).
+template <class CommType, class PairType> void reverse_comm_pair(CommType *comm, PairType *pair)
+{
+  detail::reverse_comm_pair(comm, pair, modern_api());
 }
 
 // The region with this ID, or nullptr.

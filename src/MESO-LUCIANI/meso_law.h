@@ -716,6 +716,51 @@ inline void stiffest(const PairLaw &law, double &K, double &Z)
   }
 }
 
+// The total slopes of the elastic and of the viscous pieces acting at distance r (a negative
+// elastic total counts as 0: it does not stiffen the network).
+inline void active_slopes(const PairLaw &law, double r, double &K, double &Z)
+{
+  K = Z = 0.0;
+  for (const Piece &p : law.pieces)
+    if (p.lo <= r && r < p.hi) (p.kind == PieceKind::Elastic ? K : Z) += p.k;
+  K = std::max(K, 0.0);
+}
+
+/* ---------------------------------------------------------------------------
+   The stability limit of a contact network.  Linearised, the contacts make a
+   stiffness matrix S and a damping matrix C over the 3N coordinates: a contact
+   of slope k along the unit vector n adds k n_a n_b to the (a, b) block of
+   both atoms and -k n_a n_b between them.  Gershgorin's theorem bounds every
+   eigenvalue of M^-1 S by the largest absolute row sum over the row's mass:
+     lambda_S <= max_{i,a} (2 / m_i) sum_j k_ij |n_a| (|n_x| + |n_y| + |n_z|),
+   and the same for C.  The fastest mode then obeys the two-body criterion with
+   omega^2 = lambda_S and a damping rate lambda_C:
+     dt_c = critical_timestep(lambda_S, lambda_C, 1).
+   For one contact it is the two-body dt_c exactly (lambda_S = 2k/m = k/mu);
+   for n contacts it lowers the limit by sqrt(n) or less, depending on their
+   directions.  Rigorous for the undamped network and for dashpots in
+   proportion to the springs; checked against measured limits of packings in
+   unittest/python/test_network_timestep.py.
+--------------------------------------------------------------------------- */
+
+// What one contact adds to the rows of each of its atoms: k |n_a| |n|_1, a = x, y, z.
+inline void add_network_rows(double k, const double n[3], double rows[3])
+{
+  const double l1 = std::fabs(n[0]) + std::fabs(n[1]) + std::fabs(n[2]);
+  for (int a = 0; a < 3; ++a) rows[a] += k * std::fabs(n[a]) * l1;
+}
+
+// The network dt_c of one atom of mass m, from its stiffness and damping rows.
+inline double network_timestep(const double stiffness_rows[3], const double damping_rows[3],
+                               double m)
+{
+  const double s =
+      2.0 * std::max(stiffness_rows[0], std::max(stiffness_rows[1], stiffness_rows[2]));
+  const double c = 2.0 * std::max(damping_rows[0], std::max(damping_rows[1], damping_rows[2]));
+  if (!(s > 0.0) && !(c > 0.0)) return INFINITY;
+  return critical_timestep(s / m, c / m, 1.0);
+}
+
 inline double reduced_mass(double m1, double m2)
 {
   return m1 * m2 / (m1 + m2);

@@ -26,7 +26,8 @@
 
 using namespace LAMMPS_NS;
 
-int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg)
+int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
+                             bool allow_every)
 {
   Error *error = lmp->error;
   if (iarg + 1 >= narg) error->all(FLERR, "{}: 'dtcheck' needs warn, error or no", style);
@@ -55,11 +56,23 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
                  arg[iarg + 1]);
     iarg += 2;
   }
+  if (iarg < narg && strcmp(arg[iarg], "every") == 0) {
+    if (!allow_every)
+      error->all(FLERR, "{}: 'dtcheck ... every N' is a setting of the pair style", style);
+    double steps = 0.0;
+    if (iarg + 1 >= narg || !MesoLuciani::parse_number(arg[iarg + 1], steps) ||
+        !(steps >= 1.0 && steps <= 1.0e9) || steps != std::floor(steps))
+      error->all(FLERR, "{}: 'dtcheck ... every' needs a whole number of steps >= 1, got '{}'",
+                 style, iarg + 1 < narg ? arg[iarg + 1] : "");
+    every = int(steps);
+    iarg += 2;
+  }
   return iarg;
 }
 
 void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
-                               const std::string &origin, const std::string &unlimited)
+                               const std::string &origin, const std::string &unlimited,
+                               const std::string &what)
 {
   if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
   checked_natoms = double(lmp->atom->natoms);
@@ -85,11 +98,8 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
     return;
   }
   if (me0)
-    utils::logmesg(lmp,
-                   "{}{}: critical velocity-Verlet time step dt_c = {:.6g} ({}); dt = {:.6g} is "
-                   "{:.3g} dt_c.\n  Dense packings with n contacts per atom lower the limit by "
-                   "about sqrt(n).\n",
-                   style, when, dt_critical, origin, dt, fraction);
+    utils::logmesg(lmp, "{}{}: {} dt_c = {:.6g} ({}); dt = {:.6g} is {:.3g} dt_c.\n", style, when,
+                   what, dt_critical, origin, dt, fraction);
   if (level == 2) {
     if (policy == ERROR)
       lmp->error->all(FLERR,

@@ -29,16 +29,20 @@ class MesoTimestepCheck {
   double warn_fraction = 0.5;  // warn above this fraction of dt_c
   double error_fraction = 1.0; // the run is unstable above this fraction of dt_c
 
-  // Reads "dtcheck POLICY [WARN ERROR]" starting at arg[iarg] (which is "dtcheck");
-  // returns the index after it.
-  int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg);
+  int every = 0; // "every N": the pair style checks its contact network every N steps too
+
+  // Reads "dtcheck POLICY [WARN ERROR] [every N]" starting at arg[iarg] (which is "dtcheck");
+  // returns the index after it.  `every` only where allow_every.
+  int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
+            bool allow_every = false);
 
   // Prints (rank 0) the smallest critical time step, where it comes from and dt as a
   // fraction of it, whenever that is news, and applies the policy.  `style` names the style,
   // or the fix and its ID, that speaks.
   // `unlimited` says why there is no limit when dt_critical is infinite.
   void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin,
-              const std::string &unlimited = "no stiffness or viscosity");
+              const std::string &unlimited = "no stiffness or viscosity",
+              const std::string &what = "critical velocity-Verlet time step");
 
   // Warns (rank 0) where `law` (of `what`: "pair 1 2", "the ground") is one that no time step
   // integrates faithfully: a net negative stiffness, or a force that jumps at a threshold.

@@ -51,6 +51,7 @@ PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false), crossing_resolved(false),
     crossing_margin(0.0), crossing_warned(false)
 {
+  comm_reverse = NETWORK_VALUES; // the contact network's rows (advise_network)
   writedata = 1;
   reinitflag = 1;
   single_enable = 1;
@@ -59,6 +60,7 @@ PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
 
 PairMesoViscoElastic::~PairMesoViscoElastic()
 {
+  memory->destroy(network);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -101,7 +103,7 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "dtcheck") == 0) {
-      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
+      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg, true);
     } else if (strcmp(arg[iarg], "kernel") == 0) {
       const std::string kind = iarg + 1 < narg ? arg[iarg + 1] : "";
       if (kind == "auto")
@@ -372,6 +374,110 @@ void PairMesoViscoElastic::advise_timestep()
   laws->warned_law = laws->active_law;
 }
 
+/* ----------------------------------------------------------------------
+   The contact network's limit (meso_law.h, network_timestep): each atom's
+   stiffness and damping rows from the contacts it has now, the smallest dt_c
+   over the atoms, reported as the two-body one is.  Made in the force
+   evaluation of a run's setup, and every N steps with "dtcheck ... every N".
+------------------------------------------------------------------------- */
+
+void PairMesoViscoElastic::advise_network()
+{
+  if (atom->nmax > network_nmax) {
+    memory->destroy(network);
+    network_nmax = atom->nmax;
+    memory->create(network, network_nmax, NETWORK_VALUES, "meso/visco-elastic:network");
+  }
+  const int newton_pair = force->newton_pair;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + (newton_pair ? atom->nghost : 0);
+  for (int i = 0; i < nall; i++)
+    for (int v = 0; v < NETWORK_VALUES; v++) network[i][v] = 0.0;
+
+  double **x = atom->x;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const double *special_lj = force->special_lj;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int special = sbmask(jlist[jj]);
+      const int j = jlist[jj] & NEIGHMASK;
+      double n[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+      if (rsq >= cutsq[type[i]][type[j]]) continue;
+      const double r = std::sqrt(rsq);
+      double k, z;
+      MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], r, k, z);
+      if (special) {
+        k *= special_lj[special];
+        z *= special_lj[special];
+      }
+      if (k == 0.0 && z == 0.0) continue;
+      if (r > 0.0) {
+        n[0] /= r;
+        n[1] /= r;
+        n[2] /= r;
+      } else {
+        MesoLuciani::coincident_direction(tag[i], tag[j], domain->dimension, n);
+      }
+      for (const int a : {i, j}) {
+        if (a == j && !(newton_pair || j < nlocal)) continue;
+        MesoLuciani::add_network_rows(k, n, &network[a][0]);
+        MesoLuciani::add_network_rows(z, n, &network[a][3]);
+        network[a][6] += k > 0.0 ? 1.0 : 0.0;
+      }
+    }
+  }
+  if (newton_pair) MesoCompat::reverse_comm_pair(comm, this);
+
+  // the smallest dt_c over the atoms, and which atom it is (MINLOC over (dt_c, rank))
+  struct {
+    double dt;
+    int rank;
+  } local = {INFINITY, comm->me}, global;
+  int at = -1;
+  for (int i = 0; i < nlocal; i++) {
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
+    const double dt_i = MesoLuciani::network_timestep(&network[i][0], &network[i][3], m);
+    if (dt_i < local.dt) {
+      local.dt = dt_i;
+      at = i;
+    }
+  }
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  double details[3] = {0.0, 0.0, 0.0}; // atom ID, contacts, mass
+  if (comm->me == global.rank && at >= 0) {
+    details[0] = double(tag[at]);
+    details[1] = network[at][6];
+    details[2] = atom->rmass_flag ? atom->rmass[at] : atom->mass[type[at]];
+  }
+  MPI_Bcast(details, 3, MPI_DOUBLE, global.rank, world);
+  network_check.policy = dtcheck.policy;
+  network_check.warn_fraction = dtcheck.warn_fraction;
+  network_check.error_fraction = dtcheck.error_fraction;
+  network_check.report(lmp, STYLE, global.dt,
+                       fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}", details[0],
+                                   details[1], details[2]),
+                       "no contacts now", "the contact network's critical time step");
+}
+
+int PairMesoViscoElastic::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int v = 0; v < NETWORK_VALUES; v++) buf[m++] = network[i][v];
+  return m;
+}
+
+void PairMesoViscoElastic::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++)
+    for (int v = 0; v < NETWORK_VALUES; v++) network[list[k]][v] += buf[m++];
+}
+
 // Laws that no time step integrates faithfully: said once for each law in force.
 void PairMesoViscoElastic::warn_about_energy(int i, int j, const PairLaw &law)
 {
@@ -462,6 +568,9 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
   if (crossing_resolved) check_crossing_margin();
+  if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
+      (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
+    advise_network();
 
   // Each kernel carries only the terms this scene uses: no velocity reads without
   // viscous pieces, no piece loop when every pair is four-parameter.

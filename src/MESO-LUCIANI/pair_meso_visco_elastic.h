@@ -48,6 +48,8 @@ class PairMesoViscoElastic : public Pair {
   void write_data_all(FILE *) override;
   double single(int, int, int, int, double, double, double, double &) override;
   void *extract(const char *, int &) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
   // The law in force for a type pair (after mixing and fix adapt), for computes that
   // classify neighbours by it.
@@ -73,6 +75,13 @@ class PairMesoViscoElastic : public Pair {
   void refresh_table();
   void check_data_lines();
   void advise_timestep();
+  // The contact network's limit, from the contacts in force now: per atom, the Gershgorin rows
+  // of stiffness (3) and damping (3) and the contact count, summed over ghosts.
+  static constexpr int NETWORK_VALUES = 7;
+  double **network = nullptr;
+  int network_nmax = 0;
+  MesoTimestepCheck network_check; // its own report: said when it is news
+  void advise_network();
   void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();
 

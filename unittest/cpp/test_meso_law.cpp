@@ -545,3 +545,36 @@ TEST(Crossing, SweptFractionIsThePartOfTheSweepInsideAPiece)
   EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.0, a, b), 0.0); // at rest: [lo, hi)
   EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.999, 0.0, a, b), 1.0);
 }
+
+TEST(Network, OneContactIsTheTwoBodyLimitAndManyLowerIt)
+{
+  const double K = 2000.0, Z = 19.0, m = 1.0;
+  const double along_x[3] = {1.0, 0.0, 0.0};
+  double s[3] = {0, 0, 0}, c[3] = {0, 0, 0};
+  add_network_rows(K, along_x, s);
+  add_network_rows(Z, along_x, c);
+  // one contact along an axis: the rows are exactly the two-body rates, K / mu with mu = m / 2
+  EXPECT_DOUBLE_EQ(network_timestep(s, c, m), critical_timestep(K, Z, 0.5 * m));
+  // six contacts of a 2d hex star: at most sqrt(6) lower, and lower than one contact
+  double s6[3] = {0, 0, 0}, c6[3] = {0, 0, 0};
+  for (int k = 0; k < 6; ++k) {
+    const double n[3] = {std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), 0.0};
+    add_network_rows(K, n, s6);
+    add_network_rows(0.0, n, c6);
+  }
+  const double two_body = critical_timestep(K, 0.0, 0.5 * m);
+  const double six = network_timestep(s6, c6, m);
+  EXPECT_LT(six, two_body);
+  EXPECT_GE(six, two_body / std::sqrt(6.0) * (1 - 1e-12));
+  // no contacts: no limit
+  const double none[3] = {0, 0, 0};
+  EXPECT_TRUE(std::isinf(network_timestep(none, none, m)));
+  // a negative elastic total does not stiffen the network
+  PairLaw law;
+  ASSERT_TRUE(parse_law({"elastic", "-50", "1.5", "0", "1.0", "viscous", "3", "0", "1.0"}, law,
+                        [](const std::string &msg) { throw std::runtime_error(msg); }));
+  double k, z;
+  active_slopes(law, 0.5, k, z);
+  EXPECT_EQ(k, 0.0);
+  EXPECT_EQ(z, 3.0);
+}

@@ -519,20 +519,30 @@ def raw_websocket_close_code(server, frames, with_handshake=False):
             received += sock.recv(4096)
         assert received.startswith(b"HTTP/1.1 101"), received[:200]
         received = received.split(b"\r\n\r\n", 1)[1]
+
+        def read(wait):
+            # also between sends (wait 0): once the server closes, a reset from it would
+            # discard what is still unread here, its close frame included
+            nonlocal received
+            sock.settimeout(wait)
+            try:
+                while True:
+                    data = sock.recv(65536)
+                    if not data:
+                        break
+                    received += data
+            except (BlockingIOError, ConnectionResetError, socket.timeout):
+                pass
+            finally:
+                sock.settimeout(10)   # sends block again: a frame goes out whole
         try:
             if not with_handshake:
                 for frame in frames:
                     sock.sendall(frame)
+                    read(0.0)
         except (BrokenPipeError, ConnectionResetError):
             pass                            # closed already, mid-message
-        try:
-            while True:
-                data = sock.recv(65536)
-                if not data:
-                    break
-                received += data
-        except (ConnectionResetError, socket.timeout):
-            pass
+        read(10)
     # walk the server's (unmasked) frames to its close frame, opcode 8
     at = 0
     while at + 2 <= len(received):
