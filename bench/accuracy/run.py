@@ -8,8 +8,12 @@ under LAMMPS's fix nve and under fix meso/nve, with thresholds crossed at the st
 For every run: the error of the scene's observable (against an analytic value, or a reference
 run at dt_c/256) and the wall time per simulated time unit, measured in that same run.
 
-Run:  PYTHONPATH=python /usr/bin/python3 bench/accuracy/run.py [OUTDIR]   (a few minutes)
-Writes OUTDIR/accuracy.csv, accuracy.md and accuracy.png (default build/bench/accuracy).
+The column collapse is chaotic: it runs as an ensemble of 8 seeds per dt, and reports means
+with 95% intervals against the reference ensemble at dt_c/256.
+
+Run:  PYTHONPATH=python /usr/bin/python3 bench/accuracy/run.py [OUTDIR]
+Writes OUTDIR/accuracy.csv, ensembles.csv, accuracy.md and accuracy.png (default
+build/bench/accuracy).
 """
 
 import csv
@@ -269,45 +273,47 @@ neigh_modify delay 0 every 1 check yes
 
 
 class ColumnCollapse(Scene):
-    """The column-collapse scene of examples/demo, 10 x 20 grains on an IP1 ground."""
-    name, observable, time = "2d column collapse", "heap slope", 30.0
+    """The column-collapse scene of examples/demo, 10 x 20 grains on an IP1 ground.  It is
+    chaotic: one run per dt cannot say what accuracy costs, so every dt runs an ensemble of
+    SEEDS columns whose grains start from different random displacements, and each observable
+    is the ensemble's mean with its 95% interval."""
+    name, time = "2d column collapse", 30.0
+    observables = ("heap slope", "run-out (base half-width)")
     dt_c = critical_timestep(2000.0, 0.0, 0.5)
+    SEEDS = 8
 
-    def run(self, fraction, integrator, crossing="off"):
+    def run_one(self, fraction, integrator, crossing, seed):
         dt = fraction * self.dt_c
         steps = int(round(self.time / dt))
         dt = self.time / steps
         lmp = open_lammps()
         meso_luciani.run_scene(lmp, "column-collapse", columns=10, rows=20, width=100,
                                ground_De=0.5, integrator=integrator, dt=dt, steps=0, image="no",
-                               crossing=crossing)
+                               crossing=crossing, seed=seed)
         lmp.command("thermo_modify lost ignore")
         natoms = lmp.get_natoms()
-        wall, value = self.measure(lmp, dt, steps)
-        if lmp.get_natoms() != natoms or not np.isfinite(value):
-            value = float("nan")
+        wall = timed_run(lmp, steps)
+        x = atoms(lmp, "x")
+        slope, _, runout = pile_slope(x[:, 0], x[:, 1])
+        values = (slope, runout) if lmp.get_natoms() == natoms else (float("nan"),) * 2
         lmp.close()
-        return value, wall / self.time
+        return values, wall / self.time
 
-    def measure(self, lmp, dt, steps):
-        wall = timed_run(lmp, steps)
-        x = atoms(lmp, "x")
-        return wall, pile_slope(x[:, 0], x[:, 1])[0]
-
-
-class RunOut(ColumnCollapse):
-    observable = "run-out (base half-width)"
-
-    def measure(self, lmp, dt, steps):
-        wall = timed_run(lmp, steps)
-        x = atoms(lmp, "x")
-        return wall, pile_slope(x[:, 0], x[:, 1])[2]
+    def run_ensemble(self, fraction, integrator, crossing):
+        """((mean, 95% half-width) per observable, mean wall time per time unit)."""
+        from scipy import stats
+        runs = [self.run_one(fraction, integrator, crossing, 1000 + k) for k in range(self.SEEDS)]
+        values = np.array([r[0] for r in runs])
+        t = stats.t.ppf(0.975, self.SEEDS - 1)
+        summary = [(values[:, k].mean(), t * values[:, k].std(ddof=1) / np.sqrt(self.SEEDS))
+                   for k in range(len(self.observables))]
+        return summary, float(np.mean([r[1] for r in runs]))
 
 
 def main(outdir):
     os.makedirs(outdir, exist_ok=True)
     rows = []
-    for scene in (GasIP1(), OscillatorIP3(), CollisionIP3(), PasteIP5(), ColumnCollapse(), RunOut()):
+    for scene in (GasIP1(), OscillatorIP3(), CollisionIP3(), PasteIP5()):
         for integrator in INTEGRATORS:
             for crossing in CROSSINGS:
                 truth = scene.analytic
@@ -328,14 +334,44 @@ def main(outdir):
                     print(f"{scene.name:20s} {scene.observable:28s} {integrator:9s} "
                           f"crossing {crossing:8s} dt = dt_c/{1 / fraction:5.3g}: "
                           f"error {error:.2e}, {cost:.3g} s per time unit", flush=True)
-    write(rows, outdir)
+    ensembles = ensemble_rows(ColumnCollapse())
+    write(rows, outdir, ensembles)
 
 
-def write(rows, outdir):
+def ensemble_rows(scene):
+    """The chaotic scene: per dt, integrator and crossing, each observable's ensemble mean and
+    95% interval, and the reference ensemble's (dt_c/256)."""
+    rows = []
+    for integrator in INTEGRATORS:
+        for crossing in CROSSINGS:
+            reference, _ = scene.run_ensemble(REFERENCE, integrator, crossing)
+            for fraction in FRACTIONS:
+                summary, cost = scene.run_ensemble(fraction, integrator, crossing)
+                for k, observable in enumerate(scene.observables):
+                    (mean, half), (ref, ref_half) = summary[k], reference[k]
+                    rows.append(dict(scene=scene.name, observable=observable,
+                                     integrator=integrator, crossing=crossing,
+                                     dt_fraction=fraction, mean=mean, half_width=half,
+                                     reference=ref, reference_half_width=ref_half,
+                                     within=bool(abs(mean - ref) <= ref_half),
+                                     consistent=bool(abs(mean - ref) <= np.hypot(half, ref_half)),
+                                     wall_per_time_unit=cost))
+                    print(f"{scene.name:20s} {observable:26s} {integrator:9s} crossing "
+                          f"{crossing:8s} dt = dt_c/{1 / fraction:5.3g}: {mean:.4g} +- "
+                          f"{half:.2g} (reference {ref:.4g} +- {ref_half:.2g}), {cost:.3g} s per "
+                          f"time unit", flush=True)
+    return rows
+
+
+def write(rows, outdir, ensembles):
     with open(os.path.join(outdir, "accuracy.csv"), "w", newline="") as out:
         writer = csv.DictWriter(out, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+    with open(os.path.join(outdir, "ensembles.csv"), "w", newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=list(ensembles[0]))
+        writer.writeheader()
+        writer.writerows(ensembles)
 
     def key(r):
         return (r["scene"], r["observable"])
@@ -357,6 +393,37 @@ def write(rows, outdir):
                 best = f"dt_c/{1 / r['dt_fraction']:.3g}"
             lines.append(f"| {scene} | {observable} | {integrator} | {crossing} | " +
                          " | ".join(f"{r['error']:.1e}" for r in mine) + f" | {best} |")
+    lines.append("")
+    scene = ensembles[0]["scene"]
+    lines.append(f"{scene}: ensemble mean +- 95% interval over {ColumnCollapse.SEEDS} seeds per "
+                 "dt; the reference is the ensemble at dt_c/256.  What accuracy costs: *within "
+                 "from* is the largest dt from which on, down to dt_c/64, every ensemble mean lies "
+                 "within the reference's interval (a strict test: an ensemble mean has its own "
+                 "scatter); *consistent from* asks only that the difference stay within the "
+                 "combined 95% interval of the two means; each with its wall time per time unit:")
+    lines.append("")
+    lines.append("| observable | integrator | crossing | " +
+                 " | ".join(f"dt_c/{1 / f:.3g}" for f in FRACTIONS) +
+                 " | reference | within from | its cost (s) | consistent from | its cost (s) |")
+    lines.append("|---|---|---|" + "---|" * len(FRACTIONS) + "---|---|---|---|---|")
+    for observable in dict.fromkeys(r["observable"] for r in ensembles):
+        for integrator, crossing in [(i, c) for i in INTEGRATORS for c in CROSSINGS]:
+            mine = sorted((r for r in ensembles if r["observable"] == observable and
+                           r["integrator"] == integrator and r["crossing"] == crossing),
+                          key=lambda r: -r["dt_fraction"])
+            def largest(test):
+                best, cost = "none", ""
+                for r in reversed(mine):    # from the smallest dt up, while it passes
+                    if not r[test]:
+                        break
+                    best = f"dt_c/{1 / r['dt_fraction']:.3g}"
+                    cost = f"{r['wall_per_time_unit']:.3g}"
+                return f"{best} | {cost}"
+            cells = [f"{r['mean']:.3f} +- {r['half_width']:.3f}" if np.isfinite(r["mean"])
+                     else "lost atoms" for r in mine]
+            lines.append(f"| {observable} | {integrator} | {crossing} | " + " | ".join(cells) +
+                         f" | {mine[0]['reference']:.3f} +- {mine[0]['reference_half_width']:.3f}"
+                         f" | {largest('within')} | {largest('consistent')} |")
     lines.append("")
     lines.append("Wall time per simulated time unit (s), fix nve, crossing off and resolved "
                  "(fix meso/nve costs the same within noise; see the CSV):")
@@ -385,11 +452,28 @@ def write(rows, outdir):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, (len(groups) + 1) // 2, figsize=(13, 7.5))
+    observables = list(dict.fromkeys(r["observable"] for r in ensembles))
+    fig, axes = plt.subplots(2, (len(groups) + len(observables) + 1) // 2, figsize=(13, 7.5))
     axes = axes.ravel()
+    combos = [(i, c) for i in INTEGRATORS for c in CROSSINGS]
+    # the chaotic scene: ensemble means with their 95% intervals, the reference as a band
+    for ax, observable in zip(axes[len(groups):], observables):
+        for (integrator, crossing), style in zip(combos, ("o-", "o:", "s--", "s-.")):
+            mine = [r for r in ensembles if r["observable"] == observable and
+                    r["integrator"] == integrator and r["crossing"] == crossing]
+            ax.errorbar([r["wall_per_time_unit"] for r in mine], [r["mean"] for r in mine],
+                        yerr=[r["half_width"] for r in mine], fmt=style, capsize=2,
+                        label=f"fix {integrator}, crossing {crossing}")
+        ref = [r for r in ensembles if r["observable"] == observable][0]
+        ax.axhspan(ref["reference"] - ref["reference_half_width"],
+                   ref["reference"] + ref["reference_half_width"], color="0.85", zorder=0)
+        ax.set_xscale("log")
+        ax.set_title(f"{ensembles[0]['scene']}\n{observable}, {ColumnCollapse.SEEDS} seeds "
+                     "(band: reference at dt_c/256)", fontsize=9)
+        ax.set_xlabel("wall s per time unit")
+        ax.grid(alpha=0.3, which="both")
     for ax, ((scene, observable), members) in zip(axes, groups.items()):
-        for (integrator, crossing), style in zip(
-                [(i, c) for i in INTEGRATORS for c in CROSSINGS], ("o-", "o:", "s--", "s-.")):
+        for (integrator, crossing), style in zip(combos, ("o-", "o:", "s--", "s-.")):
             mine = [r for r in members
                     if r["integrator"] == integrator and r["crossing"] == crossing]
             ax.loglog([r["wall_per_time_unit"] for r in mine],
@@ -405,7 +489,7 @@ def write(rows, outdir):
     fig.suptitle("accuracy against cost: dt from 0.8 dt_c (left of each curve) to dt_c/64")
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "accuracy.png"), dpi=90)
-    print(f"wrote {outdir}/accuracy.csv, accuracy.md, accuracy.png")
+    print(f"wrote {outdir}/accuracy.csv, ensembles.csv, accuracy.md, accuracy.png")
 
 
 if __name__ == "__main__":
