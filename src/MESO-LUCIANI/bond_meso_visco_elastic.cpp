@@ -135,10 +135,7 @@ void BondMesoViscoElastic::settings(int narg, char **arg)
     if (strcmp(arg[iarg], "dtcheck") == 0) {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
     } else if (strcmp(arg[iarg], "crossing") == 0) {
-      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
-      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
-        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
-      iarg += 2;
+      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
     } else {
       error->all(FLERR, "{}: unknown keyword '{}', expected dtcheck or crossing", STYLE, arg[iarg]);
     }

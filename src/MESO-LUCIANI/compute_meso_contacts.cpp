@@ -110,7 +110,7 @@ void ComputeMesoContacts::compute_peratom()
       }
     }
   }
-  if (newton_pair) MesoCompat::reverse_comm_compute(comm, this);
+  if (newton_pair) MesoCompat::reverse_comm(comm, this);
   for (int i = 0; i < nlocal; i++)
     if (!(mask[i] & groupbit)) contacts[i][0] = contacts[i][1] = 0.0;
 }

@@ -106,10 +106,7 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
     } else if (word == "crossing") {
-      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
-      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
-        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
-      iarg += 2;
+      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
     } else if (word == "dtcheck") {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
     } else if (word == "region") {

@@ -22,6 +22,8 @@
 #include <type_traits>
 
 namespace LAMMPS_NS {
+class Compute;
+class Pair;
 class Region;
 namespace MesoCompat {
 
@@ -95,26 +97,24 @@ void request_half_list(NeighborType *neighbor, PairType *pair, int instance, std
   neighbor->request(pair, instance);
 }
 
-template <class CommType, class ComputeType>
-void reverse_comm_compute(CommType *comm, ComputeType *compute, std::true_type)
-{
-  comm->reverse_comm(compute);
-}
-template <class CommType, class ComputeType>
-void reverse_comm_compute(CommType *comm, ComputeType *compute, std::false_type)
+// 29Sep2021 names the reverse communication after its client; 2022 on, one overload set.
+template <class CommType> void legacy_reverse_comm(CommType *comm, Compute *compute)
 {
   comm->reverse_comm_compute(compute);
 }
-
-template <class CommType, class PairType>
-void reverse_comm_pair(CommType *comm, PairType *pair, std::true_type)
-{
-  comm->reverse_comm(pair);
-}
-template <class CommType, class PairType>
-void reverse_comm_pair(CommType *comm, PairType *pair, std::false_type)
+template <class CommType> void legacy_reverse_comm(CommType *comm, Pair *pair)
 {
   comm->reverse_comm_pair(pair);
+}
+template <class CommType, class ClientType>
+void reverse_comm(CommType *comm, ClientType *client, std::true_type)
+{
+  comm->reverse_comm(client);
+}
+template <class CommType, class ClientType>
+void reverse_comm(CommType *comm, ClientType *client, std::false_type)
+{
+  legacy_reverse_comm(comm, client);
 }
 
 template <class DomainType>
@@ -137,17 +137,11 @@ void request_half_list(NeighborType *neighbor, PairType *pair, int instance)
   detail::request_half_list(neighbor, pair, instance, modern_api());
 }
 
-// Sum a compute's ghost-atom values into their owners (Compute::pack/unpack_reverse_comm).
-template <class CommType, class ComputeType>
-void reverse_comm_compute(CommType *comm, ComputeType *compute)
+// Sum a compute's or a pair style's ghost-atom values into their owners
+// (pack/unpack_reverse_comm of the client).
+template <class CommType, class ClientType> void reverse_comm(CommType *comm, ClientType *client)
 {
-  detail::reverse_comm_compute(comm, compute, modern_api());
-}
-
-// Sum a pair style's ghost-atom values into their owners (Pair::pack/unpack_reverse_comm).
-template <class CommType, class PairType> void reverse_comm_pair(CommType *comm, PairType *pair)
-{
-  detail::reverse_comm_pair(comm, pair, modern_api());
+  detail::reverse_comm(comm, client, modern_api());
 }
 
 // The region with this ID, or nullptr.

@@ -562,14 +562,6 @@ inline double viscous_force(const PackedTable &t, const PackedPair &p, double r,
    visited while D - h < cutoff: the caller widens its cutoff by h.
 --------------------------------------------------------------------------- */
 
-// The setting of the "crossing" keyword (pair, ground and bond styles): false if unknown.
-inline bool parse_crossing(const std::string &setting, bool &resolved)
-{
-  if (setting != "off" && setting != "resolved") return false;
-  resolved = setting == "resolved";
-  return true;
-}
-
 // The part of [lo, hi) that the sweep [r - h, r + h] covers, as [a, b) and as a fraction.
 inline double swept_fraction(double lo, double hi, double r, double h, double &a, double &b)
 {

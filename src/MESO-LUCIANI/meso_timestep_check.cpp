@@ -70,10 +70,22 @@ int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   return iarg;
 }
 
-void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
-                               const std::string &origin, const std::string &unlimited,
-                               const std::string &what)
+int MesoTimestepCheck::parse_crossing(LAMMPS *lmp, const char *style, int narg, char **arg,
+                                      int iarg, bool &resolved)
 {
+  const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
+  if (setting != "off" && setting != "resolved")
+    lmp->error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", style, setting);
+  resolved = setting == "resolved";
+  return iarg + 2;
+}
+
+void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
+                               const std::string &origin, const std::string &unlimited, Limit limit)
+{
+  const char *const what = limit == NETWORK ? "the contact network's critical time step"
+                                            : "critical velocity-Verlet time step";
+  Reported &last = reported[limit];
   if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
   checked_natoms = double(lmp->atom->natoms);
   const double dt = lmp->update->dt;
@@ -82,14 +94,14 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   const int level = fraction > error_fraction ? 2 : fraction > warn_fraction ? 1 : 0;
   // Said again only when it is news: another dt, another verdict, or a limit that moved by
   // more than 10% (a fix adapt ramp would otherwise repeat it every step).
-  const bool same_limit =
-      limited ? std::isfinite(reported_critical) &&
-                    std::fabs(dt_critical - reported_critical) <= 0.1 * reported_critical
-              : !std::isfinite(reported_critical);
-  if (dt == reported_dt && level == reported_level && same_limit) return;
-  reported_dt = dt;
-  reported_critical = dt_critical;
-  reported_level = level;
+  const bool same_limit = limited
+                              ? std::isfinite(last.critical) &&
+                                    std::fabs(dt_critical - last.critical) <= 0.1 * last.critical
+                              : !std::isfinite(last.critical);
+  if (dt == last.dt && level == last.level && same_limit) return;
+  last.dt = dt;
+  last.critical = dt_critical;
+  last.level = level;
   const bool me0 = lmp->comm->me == 0;
   const std::string when =
       lmp->update->setupflag ? "" : fmt::format(" (step {})", lmp->update->ntimestep);

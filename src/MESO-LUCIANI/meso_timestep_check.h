@@ -36,13 +36,21 @@ class MesoTimestepCheck {
   int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
             bool allow_every = false);
 
+  // The limits a style reports, each said when it is news: the two-body one from the
+  // coefficients, and the contact network's from the contacts in force (pair style).
+  enum Limit { TWO_BODY = 0, NETWORK = 1 };
+
   // Prints (rank 0) the smallest critical time step, where it comes from and dt as a
   // fraction of it, whenever that is news, and applies the policy.  `style` names the style,
   // or the fix and its ID, that speaks.
   // `unlimited` says why there is no limit when dt_critical is infinite.
   void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin,
-              const std::string &unlimited = "no stiffness or viscosity",
-              const std::string &what = "critical velocity-Verlet time step");
+              const std::string &unlimited = "no stiffness or viscosity", Limit limit = TWO_BODY);
+
+  // Reads "crossing off|resolved" at arg[iarg] (which is "crossing") into `resolved`; returns
+  // the index after it.  The pair style, the ground fix and the bond style take it alike.
+  static int parse_crossing(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
+                            bool &resolved);
 
   // Warns (rank 0) where `law` (of `what`: "pair 1 2", "the ground") is one that no time step
   // integrates faithfully: a net negative stiffness, or a force that jumps at a threshold.
@@ -61,8 +69,10 @@ class MesoTimestepCheck {
   static std::vector<double> smallest_mass_per_type(class LAMMPS *lmp, int groupbit);
 
  private:
-  double reported_dt = -1.0, reported_critical = -1.0;
-  int reported_level = -1;
+  struct Reported {
+    double dt = -1.0, critical = -1.0;
+    int level = -1;
+  } reported[2];                // what each Limit last said
   double checked_natoms = -1.0; // atoms in the system when the advice was last made
 };
 

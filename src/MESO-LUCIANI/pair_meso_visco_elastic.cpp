@@ -42,6 +42,9 @@ struct PairMesoViscoElastic::Laws {
   // K De Z Dv last given to each mixed pair (NaN: none yet).  Values that differ from them were
   // set by someone else (fix adapt), and are kept rather than mixed over.
   std::vector<double> mixed_given;
+  // With per-atom masses: the lightest atom of each type now in the box (infinite for none),
+  // remade when atoms come or go, not at every fix adapt change.
+  std::vector<double> lightest;
 };
 
 static const char *const STYLE = "pair_style meso/visco-elastic";
@@ -114,10 +117,7 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
         error->all(FLERR, "{}: 'kernel' needs auto or general, got '{}'", STYLE, kind);
       iarg += 2;
     } else if (strcmp(arg[iarg], "crossing") == 0) {
-      const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
-      if (!MesoLuciani::parse_crossing(setting, crossing_resolved))
-        error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", STYLE, setting);
-      iarg += 2;
+      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
     } else {
       error->all(FLERR,
                  "{}: unknown keyword '{}' (settings are 'dtcheck', 'kernel' and 'crossing'; "
@@ -327,25 +327,26 @@ void PairMesoViscoElastic::reinit()
                    STYLE, i, j, cut, std::sqrt(cutsq[i][j]));
     }
   refresh_table();
-  advise_timestep();
+  advise_timestep(false);
 }
 
 void PairMesoViscoElastic::setup()
 {
-  advise_timestep();
+  advise_timestep(true);
 }
 
 // The stiffest type pair sets the critical time step (meso_law.h derives it for velocity
 // Verlet).  With per-atom masses (atom_style sphere) a pair's reduced mass is that of the
 // lightest atoms of its two types now in the box, and a type with no atoms yet sets no
 // limit: so the advice is made again whenever atoms arrive (compute()) or fix adapt changes
-// a coefficient (reinit()).
-void PairMesoViscoElastic::advise_timestep()
+// a coefficient (reinit()), which changes no mass: then the masses found last are used.
+void PairMesoViscoElastic::advise_timestep(bool masses_changed)
 {
   const int n = atom->ntypes;
   const bool per_atom = atom->rmass_flag;
-  const std::vector<double> lightest =
-      per_atom ? MesoTimestepCheck::smallest_mass_per_type(lmp, 1) : std::vector<double>();
+  std::vector<double> &lightest = laws->lightest;
+  if (per_atom && (masses_changed || lightest.size() != size_t(n + 1)))
+    lightest = MesoTimestepCheck::smallest_mass_per_type(lmp, 1);
   double dt_critical = INFINITY;
   std::string origin;
   bool any_stiffness = false;
@@ -430,7 +431,7 @@ void PairMesoViscoElastic::advise_network()
       }
     }
   }
-  if (newton_pair) MesoCompat::reverse_comm_pair(comm, this);
+  if (newton_pair) MesoCompat::reverse_comm(comm, this);
 
   // the smallest dt_c over the atoms, and which atom it is (MINLOC over (dt_c, rank))
   struct {
@@ -454,13 +455,10 @@ void PairMesoViscoElastic::advise_network()
     details[2] = atom->rmass_flag ? atom->rmass[at] : atom->mass[type[at]];
   }
   MPI_Bcast(details, 3, MPI_DOUBLE, global.rank, world);
-  network_check.policy = dtcheck.policy;
-  network_check.warn_fraction = dtcheck.warn_fraction;
-  network_check.error_fraction = dtcheck.error_fraction;
-  network_check.report(lmp, STYLE, global.dt,
-                       fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}", details[0],
-                                   details[1], details[2]),
-                       "no contacts now", "the contact network's critical time step");
+  dtcheck.report(lmp, STYLE, global.dt,
+                 fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}", details[0],
+                             details[1], details[2]),
+                 "no contacts now", MesoTimestepCheck::NETWORK);
 }
 
 int PairMesoViscoElastic::pack_reverse_comm(int n, int first, double *buf)
@@ -538,7 +536,9 @@ void PairMesoViscoElastic::require_ghost_velocities()
 
 // The cutoff was widened by crossing_margin; a pair is swept over [D - h, D + h] with
 // h = |dD/dt| dt / 2 <= v_max dt, so an atom faster than margin / dt could bring a pair into
-// the sweep from beyond the neighbour lists' reach.  Said once per run, by each rank that sees it.
+// the sweep from beyond the neighbour lists' reach.  Looked at when the lists are rebuilt (an
+// atom that fast makes them be rebuilt at every step), not at every step; said once per run,
+// by each rank that sees it.
 void PairMesoViscoElastic::check_crossing_margin()
 {
   if (crossing_warned) return;
@@ -564,10 +564,10 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (table_stale) refresh_table();
-  if (dtcheck.atoms_changed(lmp)) advise_timestep();
+  if (dtcheck.atoms_changed(lmp)) advise_timestep(true);
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
-  if (crossing_resolved) check_crossing_margin();
+  if (crossing_resolved && neighbor->ago == 0) check_crossing_margin();
   if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
       (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
     advise_network();

@@ -74,13 +74,12 @@ class PairMesoViscoElastic : public Pair {
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
   void refresh_table();
   void check_data_lines();
-  void advise_timestep();
+  void advise_timestep(bool masses_changed);
   // The contact network's limit, from the contacts in force now: per atom, the Gershgorin rows
   // of stiffness (3) and damping (3) and the contact count, summed over ghosts.
   static constexpr int NETWORK_VALUES = 7;
   double **network = nullptr;
   int network_nmax = 0;
-  MesoTimestepCheck network_check; // its own report: said when it is news
   void advise_network();
   void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();

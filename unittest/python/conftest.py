@@ -52,17 +52,23 @@ def lmp():
     instance.close()
 
 
-def box(ntypes=1, lo=-5.0, hi=5.0, boundary="f f f", newton="on"):
-    """The preamble every test box shares: atomic, lj units, IDs mapped, ghost velocities."""
+def box(ntypes=1, lo=-5.0, hi=5.0, boundary="f f f", newton="on", atom_style="atomic",
+        region=None, dimension=3, lattice=None, box_extra=""):
+    """The preamble every test box shares: lj units, IDs mapped, ghost velocities, unit masses.
+    A cube from lo to hi unless `region` gives the block's six bounds (in lattice units after
+    `lattice`); `box_extra` goes on create_box (bond types and slots)."""
+    bounds = region or f"{lo} {hi} {lo} {hi} {lo} {hi}"
     return f"""
 units lj
-atom_style atomic
+dimension {dimension}
+atom_style {atom_style}
 atom_modify map array
 boundary {boundary}
 newton {newton}
 comm_modify vel yes
-region box block {lo} {hi} {lo} {hi} {lo} {hi}
-create_box {ntypes} box
+{f"lattice {lattice}" if lattice else ""}
+region box block {bounds}
+create_box {ntypes} box{box_extra}
 mass * 1.0
 """
 

@@ -15,7 +15,7 @@ per halving of dt), `crossing off` does not, and both tend to the same law as dt
 import numpy as np
 import pytest
 
-from conftest import gathered, open_lammps, run_lmp_meso, thermo_blocks
+from conftest import box, gathered, open_lammps, run_lmp_meso, thermo_blocks
 from meso_luciani.analysis import critical_timestep
 
 PHASES = (0.0, 0.25, 0.5, 0.75)
@@ -28,9 +28,7 @@ def restitution_theory(zeta):
 
 
 def preamble(boundary="f f f", atom_style="atomic", region="-5 5 -5 5 -5 5", box_extra=""):
-    """The first lines every scene here shares: lj units, IDs mapped, ghost velocities."""
-    return (f"units lj\natom_style {atom_style}\natom_modify map array\nboundary {boundary}\n"
-            f"comm_modify vel yes\nregion box block {region}\ncreate_box 1 box{box_extra}\n")
+    return box(boundary=boundary, atom_style=atom_style, region=region, box_extra=box_extra)
 
 
 def run_lines(text):
@@ -48,7 +46,6 @@ def pair_collision(dt, phase, crossing, integrator="meso/nve"):
     Z = ZETA * 2.0 * np.sqrt(K * mu)
     v = run_lines(preamble() + f"""create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {1.05 + phase * dt} 0 0 units box
-mass 1 1.0
 pair_style meso/visco-elastic{f" crossing {crossing}" if crossing else ""}
 pair_coeff 1 1 {K} 1.0 {Z} 1.0
 neigh_modify delay 0 every 1 check yes
@@ -69,7 +66,6 @@ def ground_collision(dt, phase, crossing):
     K, m = 2000.0, 1.0
     Z = ZETA * 2.0 * np.sqrt(K * m)
     v = run_lines(preamble("p p f", region="-5 5 -5 5 -1 5") + f"""create_atoms 1 single 0 0 {1.05 + phase * dt} units box
-mass 1 1.0
 pair_style zero 1.0
 pair_coeff * *
 fix floor all meso/ground z 0 10 {K} 1.0 {Z} 1.0 crossing {crossing}
@@ -131,7 +127,6 @@ def breaking_bond(dt, phase, crossing):
     v = run_lines(preamble(atom_style="bond", box_extra=" bond/types 1 extra/bond/per/atom 1") +
                   f"""create_atoms 1 single 0 0 0 units box
 create_atoms 1 single {1.0 + d} 0 0 units box
-mass 1 1.0
 pair_style zero 2.0
 pair_coeff * *
 bond_style meso/visco-elastic crossing {crossing}
@@ -165,8 +160,7 @@ def gas_energy_drift(tmp_path, divisor, crossing, nprocs=1):
     """64 atoms of a gas whose force jumps from 50 to 0 at D = 1; the largest relative change
     of the total energy over 40 x divisor steps."""
     dt = critical_timestep(100.0, 0.0, 0.5) / divisor
-    script = preamble("p p p", region="0 8 0 8 0 8") + f"""mass 1 1.0
-lattice sc 0.125
+    script = preamble("p p p", region="0 8 0 8 0 8") + f"""lattice sc 0.125
 create_atoms 1 box
 velocity all create 1.0 11 loop geom
 pair_style meso/visco-elastic crossing {crossing}
@@ -215,7 +209,6 @@ def test_crossing_off_is_the_default_bit_for_bit():
 def test_an_atom_faster_than_the_margin_is_warned_about(tmp_path):
     script = preamble("p p p", region="0 10 0 10 0 10") + """create_atoms 1 single 2 5 5 units box
 create_atoms 1 single 8 5 5 units box
-mass 1 1.0
 pair_style meso/visco-elastic crossing resolved
 pair_coeff 1 1 2000 1.0 10 1.0
 neighbor 0.3 bin
@@ -236,7 +229,6 @@ def test_restart_files_keep_crossing_resolved(tmp_path):
     warning (which only crossing resolved gives) still comes, and dtcheck no still holds."""
     fast = preamble("p p p", "bond", "0 10 0 10 0 10", " bond/types 1 extra/bond/per/atom 1") + """create_atoms 1 single 2 5 5 units box
 create_atoms 1 single 8 5 5 units box
-mass 1 1.0
 pair_style meso/visco-elastic crossing resolved dtcheck no
 pair_coeff 1 1 2000 1.0 10 1.0
 bond_style meso/visco-elastic crossing resolved

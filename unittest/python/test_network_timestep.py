@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import run_lmp_meso
+from conftest import box, run_lmp_meso
 from meso_luciani.analysis import critical_timestep
 
 K = 2000.0
@@ -29,17 +29,8 @@ CASES = [("2d hex", 0.0), ("2d hex", Z_DAMPED), ("3d fcc", 0.0), ("3d fcc", Z_DA
 
 def packing(name, Z, dt, steps, policy="dtcheck warn"):
     dim, lattice, density = PACKINGS[name]
-    return f"""units lj
-dimension {dim}
-atom_style atomic
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-lattice {lattice} {density}
-region box block 0 4 0 4 {'0 4' if dim == 3 else '-0.5 0.5'}
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
+    return box(boundary="p p p", dimension=dim, lattice=f"{lattice} {density}",
+               region=f"0 4 0 4 {'0 4' if dim == 3 else '-0.5 0.5'}") + f"""create_atoms 1 box
 pair_style meso/visco-elastic {policy}
 pair_coeff 1 1 {K} 1.0 {Z} 1.0
 velocity all create 0.001 5 loop geom
@@ -98,15 +89,8 @@ def test_the_network_bound_is_safe_and_useful_against_measured_limits(tmp_path, 
 
 
 def test_one_contact_gives_the_two_body_limit(tmp_path):
-    script = """units lj
-atom_style atomic
-atom_modify map array
-comm_modify vel yes
-region box block -5 5 -5 5 -5 5
-create_box 1 box
-create_atoms 1 single 0 0 0 units box
+    script = box() + """create_atoms 1 single 0 0 0 units box
 create_atoms 1 single 0.6 0.5 0.2 units box
-mass 1 1.0
 pair_style meso/visco-elastic
 pair_coeff 1 1 2000 1.0 10 1.0
 fix move all nve
@@ -133,17 +117,8 @@ def test_a_packing_compressed_into_contact_is_caught_during_the_run(tmp_path, po
     any atom is lost."""
     dt = 0.6 * critical_timestep(K, 0.0, 0.5)
     density = 2.0 / (np.sqrt(3.0) * 1.05 ** 2)
-    script = f"""units lj
-dimension 2
-atom_style atomic
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-lattice hex {density}
-region box block 0 6 0 4 -0.5 0.5
-create_box 1 box
-create_atoms 1 box
-mass 1 1.0
+    script = box(boundary="p p p", dimension=2, lattice=f"hex {density}",
+                 region="0 6 0 4 -0.5 0.5") + f"""create_atoms 1 box
 pair_style meso/visco-elastic {policy}
 pair_coeff 1 1 {K} 1.0 0 0
 velocity all create 0.001 5 loop geom

@@ -144,6 +144,20 @@ ERROR_CASES = [
      BONDED_PAIR.replace("bond_style meso/visco-elastic", "bond_style meso/visco-elastic crossing")
      + "run 1",
      "'crossing' needs off or resolved, got ''"),
+    # dtcheck ... every N: a whole number of steps, and only on the pair style
+    ("dtcheck every without a count",
+     ground_case("pair_style meso/visco-elastic dtcheck warn every\npair_coeff * * 2000 1 5 1\nrun 1"),
+     "'dtcheck ... every' needs a whole number of steps >= 1, got ''"),
+    ("dtcheck every with a fraction of a step",
+     ground_case("pair_style meso/visco-elastic dtcheck warn 0.5 1 every 2.5\n"
+                 "pair_coeff * * 2000 1 5 1\nrun 1"),
+     "'dtcheck ... every' needs a whole number of steps >= 1, got '2.5'"),
+    ("dtcheck every 0", ground_case("pair_style meso/visco-elastic dtcheck error every 0\n"
+                                    "pair_coeff * * 2000 1 5 1\nrun 1"),
+     "'dtcheck ... every' needs a whole number of steps >= 1, got '0'"),
+    ("dtcheck every on the ground fix",
+     ground_case("fix low all meso/ground UP -1 1.0 2000 1.0 5 1.0 dtcheck warn every 10\nrun 1"),
+     "'dtcheck ... every N' is a setting of the pair style"),
     ("crossing resolved without ghost velocities",
      ground_case("pair_style meso/visco-elastic crossing resolved\npair_coeff * * 2000 1.0 0 0\n"
                  "comm_modify vel no\nrun 1"),
