@@ -52,7 +52,7 @@ endif()
 # The YAML cases of LAMMPS's own style testers (test_pair_style, test_bond_style,
 # test_fix_timestep, built by cmake/build-style-tester.sh for each LAMMPS build).  Their
 # reference values are checked against the law independently by python/test_force_style_refs.py.
-file(GLOB PAIR_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/mol-pair-meso_*.yaml)
+file(GLOB PAIR_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/*-pair-meso_*.yaml)
 file(GLOB BOND_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/bond-meso_*.yaml)
 file(GLOB FIX_STYLE_CASES ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/fix-timestep-meso_*.yaml)
 set(MPI_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
@@ -76,7 +76,7 @@ function(add_style_tester_tests lane build)
     endif()
     foreach(case ${cases})
       get_filename_component(name ${case} NAME_WE)
-      string(REGEX REPLACE "^(mol-pair-|bond-|fix-timestep-)" "" name ${name})
+      string(REGEX REPLACE "^(mol-pair-|atomic-pair-|bond-|fix-timestep-)" "" name ${name})
       add_test(NAME force_style_${lane}_${kind}_${name}
                COMMAND ${build}/style-tester/${tester} ${case} WORKING_DIRECTORY ${work})
       set_tests_properties(force_style_${lane}_${kind}_${name} PROPERTIES TIMEOUT 300

@@ -34,6 +34,21 @@ BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
 import analyse as silo_3d  # noqa: E402
 
+
+def study_module(folder):
+    """examples/<folder>/study.py as a module of its own name (each study is a study.py)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(f"{folder}_study",
+                                                  ROOT / "examples" / folder / "study.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+# The long studies (repose, avalanches: 10-15 minutes each) keep their sections from their
+# committed CSVs here; their own commands rerun them.  force_chains.py reruns (20 s).
+repose_study, avalanche_study = study_module("repose"), study_module("avalanches")
+
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
      "Two sizes of dry grains (IP1) from a jet build a pile on a rough ground."),
@@ -816,6 +831,10 @@ def main():
         out += melting(tmp, figures)
         out += evaporation(tmp, figures)
         out += silo_3d.silo_section(ROOT / "examples" / "silo-3d") + [""]
+    out += repose_study.gallery_lines(repose_study.read_csv()) + [""]
+    out += force_chains_section() + [""]
+    out += avalanche_study.gallery_lines(avalanche_study.read(avalanche_study.SUMMARY),
+                                         avalanche_study.read(avalanche_study.EVENTS)) + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",
@@ -825,6 +844,17 @@ def main():
             "  keeps the contact damping ratio instead (Z grows with sqrt(K)).", ""]
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md and", len(SCENES), "pictures")
+
+
+def force_chains_section():
+    """examples/repose/force_chains.py, run: its picture and its section's lines."""
+    result = subprocess.run([sys.executable, str(ROOT / "examples" / "repose" / "force_chains.py"),
+                             "--gallery", ""], capture_output=True, text=True, check=True,
+                            env=dict(os.environ, PYTHONPATH=str(ROOT / "python")))
+    text = result.stdout
+    start = text.index("<!-- repose-force-chains:")
+    end = text.index("<!-- /repose-force-chains -->") + len("<!-- /repose-force-chains -->")
+    return text[start:end].splitlines()
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ made by doc/figures/gallery.py).  Full: 3 seeds x 2 styles, about 2 minutes on 2
 import argparse
 import os
 import pathlib
-import re
 import subprocess
 import sys
 import tempfile
@@ -24,6 +23,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import read_dump  # noqa: E402
+from meso_luciani.docs import replace_section, section  # noqa: E402
 from meso_luciani.ground import ground_points  # noqa: E402
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
@@ -119,7 +119,7 @@ def main():
     lines = silo_section(pathlib.Path(args.out), args.short, args.seeds or (1 if args.short else 3))
     print("\n".join(lines))
     if args.gallery:
-        replace_section(pathlib.Path(args.gallery), lines)
+        replace_section(pathlib.Path(args.gallery), "silo-3d", lines)
 
 
 def silo_section(out, short=False, seeds=3):
@@ -166,7 +166,7 @@ def silo_section(out, short=False, seeds=3):
                     f"{np.mean([p[1] for p in predicted]):.3f} | {expected[style]:.2f} |")
     against = "; ".join(f"{style} {measured[style] / expected[style]:.2f}" for style in STYLES)
     mode = " (short mode)" if short else ""
-    return ["<!-- silo-3d: written by examples/silo-3d/analyse.py -->",
+    return section("silo-3d", "examples/silo-3d/analyse.py", [
             "## silo-3d", "",
             "A 3D silo of two grain sizes (De 0.8 and 1.0 in the meso model) poured with "
             "`fix pour` onto a plate with a round orifice (radius 1.8, a `fix meso/ground ... "
@@ -183,16 +183,7 @@ def silo_section(out, short=False, seeds=3):
             "|---|---|---|---|---|---|", *rows, "",
             f"The frictionless meso grains drain {measured['meso'] / measured['gran']:.2f} times "
             "as fast as the frictional gran grains.  Measured over Beverloo's rate (C = 0.58, "
-            f"k = 1.5, fitted to real frictional grains): {against}.", "",
-            "<!-- /silo-3d -->"]
-
-
-def replace_section(page, lines):
-    text = page.read_text()
-    block = "\n".join(lines) + "\n"
-    pattern = re.compile(r"<!-- silo-3d:.*?<!-- /silo-3d -->\n", re.S)
-    page.write_text(pattern.sub(lambda _: block, text) if pattern.search(text)
-                    else text.rstrip("\n") + "\n\n" + block)
+            f"k = 1.5, fitted to real frictional grains): {against}.", ""])
 
 
 if __name__ == "__main__":

@@ -2,7 +2,12 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Measurements on scenes: what the tests assert and the docs tabulate."""
 
+import math
+
 import numpy as np
+from scipy import ndimage, sparse, stats
+from scipy.sparse import csgraph
+from scipy.spatial import cKDTree
 
 
 def surface_profile(x, y, bin_width=1.0):
@@ -18,6 +23,23 @@ def surface_profile(x, y, bin_width=1.0):
     return np.array(centres), np.array(heights)
 
 
+def flank_fits(centres, heights, split, lower=0.2, upper=0.8):
+    """Straight lines fitted to the flanks of a surface profile: each side of `split` (None: one
+    flank, all of it), over the part between `lower` and `upper` of the highest point.  Returns
+    [(|slope|, its standard error, points used)] per flank; NaNs where fewer than 3 points."""
+    top = heights.max() if len(heights) else 0.0
+    sides = [np.ones(len(centres), bool)] if split is None else [centres < split, centres > split]
+    fits = []
+    for side in sides:
+        band = side & (heights >= lower * top) & (heights <= upper * top)
+        if band.sum() < 3:
+            fits.append((math.nan, math.nan, int(band.sum())))
+            continue
+        fit = stats.linregress(centres[band], heights[band])
+        fits.append((abs(fit.slope), fit.stderr, int(band.sum())))
+    return fits
+
+
 def pile_slope(x, y, floor=0.0, bin_width=1.0, lower=0.2, upper=0.8):
     """Mean slope (rise over run, both flanks) of a 2d heap.
 
@@ -26,15 +48,46 @@ def pile_slope(x, y, floor=0.0, bin_width=1.0, lower=0.2, upper=0.8):
     Returns (slope, height, base half-width)."""
     centres, heights = surface_profile(x, y, bin_width)
     heights = heights - floor
-    top = heights.max()
     summit = centres[np.argmax(heights)]
-    slopes = []
-    for side in (centres < summit, centres > summit):
-        band = side & (heights >= lower * top) & (heights <= upper * top)
-        if band.sum() >= 2:
-            slopes.append(abs(np.polyfit(centres[band], heights[band], 1)[0]))
+    slopes = [f[0] for f in flank_fits(centres, heights, summit, lower, upper)
+              if math.isfinite(f[0])]
     slope = float(np.mean(slopes)) if slopes else 0.0
-    return slope, float(top), float(0.5 * (x.max() - x.min()))
+    return slope, float(heights.max()), float(0.5 * (x.max() - x.min()))
+
+
+def repose_angle(x, radius, dim, axis=(0.0, 0.0), floor=0.0, bin_width=1.0, lower=0.2, upper=0.8):
+    """The angle (degrees) of a heap poured about `axis`, from its free surface: the top of the
+    highest grain (centre plus radius) per column one bin wide (2d, the two flanks apart either
+    side of the axis) or per ring about the axis (3d, all azimuths in one radial profile), fitted
+    by flank_fits.  Returns {"angle", "slopes", "stderr", "points", "apex"}."""
+    x = np.asarray(x, float).reshape(-1, 3)
+    if len(x) == 0:   # every grain lost (fallen through a soft ground, or off its edge)
+        return {"angle": math.nan, "slopes": [math.nan], "stderr": [math.nan], "points": [0],
+                "apex": 0.0}
+    top = x[:, 1 if dim == 2 else 2] + np.asarray(radius, float) - floor
+    if dim == 2:
+        across, split = x[:, 0] - axis[0], 0.0
+    else:
+        across, split = np.hypot(x[:, 0] - axis[0], x[:, 1] - axis[1]), None
+    centres, heights = surface_profile(across, top, bin_width)
+    fits = flank_fits(centres, heights, split, lower, upper)
+    slopes = [f[0] for f in fits]
+    slope = float(np.mean(slopes))
+    return {"angle": math.degrees(math.atan(slope)) if math.isfinite(slope) else math.nan,
+            "slopes": slopes, "stderr": [f[1] for f in fits], "points": [f[2] for f in fits],
+            "apex": float(heights.max()) if len(heights) else 0.0}
+
+
+def confidence_interval(values, level=0.95):
+    """Mean of the finite values and the half-width of its Student-t interval (NaN with fewer
+    than two)."""
+    values = np.asarray([v for v in values if math.isfinite(v)], float)
+    if len(values) == 0:
+        return math.nan, math.nan
+    if len(values) < 2:
+        return float(values.mean()), math.nan
+    return float(values.mean()), float(stats.t.ppf(0.5 + level / 2, len(values) - 1) *
+                                       stats.sem(values))
 
 
 def critical_timestep(K, Z, mu):
@@ -218,9 +271,8 @@ def compression(x, y, De):
     points = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
     if len(points) < 2:
         return 0.0
-    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
-    np.fill_diagonal(d, np.inf)
-    return float(1.0 - np.median(d.min(axis=1)) / De)
+    nearest, _ = cKDTree(points).query(points, k=2)
+    return float(1.0 - np.median(nearest[:, 1]) / De)
 
 
 # The behaviour map's classification (examples/behaviour-map), in one place.  From the
@@ -269,24 +321,16 @@ def avalanches(time, flux, window=41, threshold=4.0):
     excess flux integrated over the event (grain-time units).  Returns (count, sizes,
     [(start time, end time), ...])."""
     time, flux = np.asarray(time, float), np.asarray(flux, float)
-    half = window // 2
-    padded = np.pad(flux, half, mode="edge")
-    baseline = np.array([np.median(padded[k:k + window]) for k in range(len(flux))])
+    baseline = ndimage.median_filter(flux, size=window, mode="nearest")
     excess = flux - baseline
     spread = 1.4826 * np.median(np.abs(excess))
-    above = excess > threshold * max(spread, 1e-12)
-    sizes, spans, k = [], [], 0
+    events, count = ndimage.label(excess > threshold * max(spread, 1e-12))
     dt = np.gradient(time) if len(time) > 1 else np.ones_like(time)
-    while k < len(flux):
-        if above[k]:
-            start = k
-            while k < len(flux) and above[k]:
-                k += 1
-            sizes.append(float(np.sum(excess[start:k] * dt[start:k])))
-            spans.append((float(time[start]), float(time[k - 1])))
-        else:
-            k += 1
-    return len(sizes), sizes, spans
+    sizes, spans = [], []
+    for where in ndimage.find_objects(events):
+        sizes.append(float(np.sum(excess[where] * dt[where])))
+        spans.append((float(time[where][0]), float(time[where][-1])))
+    return count, sizes, spans
 
 
 def spreading_rate(frames, lane=1, grain=1.0, after=0.0):
@@ -314,12 +358,14 @@ def hexatic_order(x, y, De, reach=1.2):
     two neighbours are left out.  Crystalline sub-piles separated by straight shear lines, the
     look of an ordered granular heap, give a high value; fluids and creams a low one."""
     points = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
-    d = points[None, :, :] - points[:, None, :]
-    r = np.linalg.norm(d, axis=2)
-    near = (r > 0) & (r < reach * De)
-    theta = np.arctan2(d[..., 1], d[..., 0])
-    counts = near.sum(axis=1)
-    psi = np.where(near, np.exp(6j * theta), 0).sum(axis=1)
+    pairs = cKDTree(points).query_pairs(reach * De, output_type="ndarray")
+    pairs = pairs[np.linalg.norm(points[pairs[:, 0]] - points[pairs[:, 1]], axis=1) > 0]
+    d = points[pairs[:, 1]] - points[pairs[:, 0]]
+    bond = np.exp(6j * np.arctan2(d[:, 1], d[:, 0]))   # the same from either end (6 theta)
+    psi = np.zeros(len(points), complex)
+    np.add.at(psi, pairs[:, 0], bond)
+    np.add.at(psi, pairs[:, 1], bond)
+    counts = np.bincount(pairs.ravel(), minlength=len(points))
     keep = counts >= 2
     return float(np.mean(np.abs(psi[keep] / counts[keep]))) if keep.any() else 0.0
 
@@ -530,19 +576,12 @@ def fragments(ids, bonds):
     the atom IDs `ids` and whose edges are the ID pairs `bonds` (read_local_dump of a
     batom1 batom2 dump).  Returns {atom ID: fragment label} and the fragment sizes, largest
     first."""
-    ids = [int(i) for i in ids]
-    parent = {i: i for i in ids}
-
-    def root(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for a, b in np.asarray(bonds, dtype=int).reshape(-1, 2):
-        ra, rb = root(a), root(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    label = {i: root(i) for i in ids}
-    _, sizes = np.unique(list(label.values()), return_counts=True)
-    return label, np.sort(sizes)[::-1]
+    ids = np.asarray(ids, dtype=int)
+    index = {int(i): k for k, i in enumerate(ids)}
+    edges = np.array([(index[a], index[b]) for a, b in np.asarray(bonds, dtype=int).reshape(-1, 2)],
+                     dtype=int).reshape(-1, 2)
+    graph = sparse.coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])),
+                              shape=(len(ids), len(ids)))
+    _, labels = csgraph.connected_components(graph, directed=False)
+    _, sizes = np.unique(labels, return_counts=True)
+    return {int(i): int(l) for i, l in zip(ids, labels)}, np.sort(sizes)[::-1]

@@ -98,7 +98,9 @@ void ComputeMesoContacts::compute_peratom()
       const double dx = x[i][0] - x[j][0];
       const double dy = x[i][1] - x[j][1];
       const double dz = x[i][2] - x[j][2];
-      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double scale = pair->threshold_scale(i, j); // "size radius": a law of ratios
+      if (!(scale > 0.0)) continue;
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz) / scale;
       const MesoLuciani::PairLaw &law = pair->law_in_force(type[i], type[j]);
       const double elastic = law.acts(PieceKind::Elastic, r) ? 1.0 : 0.0;
       const double viscous = law.acts(PieceKind::Viscous, r) ? 1.0 : 0.0;

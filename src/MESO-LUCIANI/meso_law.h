@@ -446,7 +446,7 @@ struct alignas(64) PackedPair {
   double k, de;         // four-parameter elastic piece (zero for piecewise pairs)
   double z, dv;         // four-parameter viscous piece
   double reach_sq;      // (cutoff + crossing margin)^2: how far "crossing resolved" looks
-  double unused;
+  double cut;           // the cutoff itself (zero for a pair that does not interact)
 };
 
 // Where a pair's pieces sit in the flat piece array (elastic first, then viscous).
@@ -463,6 +463,7 @@ class PackedTable {
   bool any_elastic = false;
   bool any_viscous = false;
   bool all_four_parameter = true;
+  double margin = 0.0; // the crossing margin reach_sq includes
   std::vector<PackedPair> pairs;
   std::vector<PieceRange> ranges;
   std::vector<PackedPiece> pieces;
@@ -478,11 +479,13 @@ class PackedTable {
     any_elastic = false;
     any_viscous = false;
     all_four_parameter = true;
+    margin = crossing_margin;
     for (int i = 1; i <= ntypes; ++i)
       for (int j = 1; j <= ntypes; ++j) {
         const PairLaw &law = laws[size_t(i) * stride + j];
         PackedPair &p = pairs[size_t(i) * stride + j];
         const double cut = law.interacts() ? law.cutoff() : 0.0;
+        p.cut = cut;
         p.cutsq = cut * cut;
         p.reach_sq = cut > 0.0 ? (cut + crossing_margin) * (cut + crossing_margin) : 0.0;
         p.coincident_sq = p.cutsq * coincident_fraction * coincident_fraction;
@@ -616,6 +619,30 @@ inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r
     u += 0.5 * q[m].k * (a * a - b * b);
   }
   return u;
+}
+
+/* ---------------------------------------------------------------------------
+   Sizes per atom ("size radius").  A law's distances (D0, Dlo, Dhi, so De and
+   Dv) are then ratios of the pair's contact distance s = R_i + R_j, and its
+   coefficients keep their units: K a force per length, Z per velocity.  The
+   law with every distance times s is, at distance D,
+     elastic  s F_e(D/s),   viscous  F_v(D/s, Ddot),   energy  s^2 U(D/s),
+   so the kernels evaluate the ratio law at D/s and need no per-pair table.
+--------------------------------------------------------------------------- */
+
+// The law with every distance multiplied by s: what "size radius" applies to a pair whose
+// radii sum to s (the tests' reference for the scaled evaluation).
+inline PairLaw scaled_law(const PairLaw &law, double s)
+{
+  PairLaw out = law;
+  out.De *= s;
+  out.Dv *= s;
+  for (Piece &p : out.pieces) {
+    p.d0 *= s;
+    p.lo *= s;
+    p.hi *= s;
+  }
+  return out;
 }
 
 /* ---------------------------------------------------------------------------

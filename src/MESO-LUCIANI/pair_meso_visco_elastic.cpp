@@ -19,6 +19,8 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "fix.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -52,7 +54,7 @@ static const char *const STYLE = "pair_style meso/visco-elastic";
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     Pair(lmp), laws(new Laws()), table_stale(true), K(nullptr), Z(nullptr), De(nullptr),
     Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false), crossing_resolved(false),
-    crossing_margin(0.0), crossing_warned(false)
+    crossing_margin(0.0), crossing_warned(false), size_by_radius(false)
 {
   comm_reverse = NETWORK_VALUES; // the contact network's rows (advise_network)
   writedata = 1;
@@ -118,10 +120,19 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(arg[iarg], "crossing") == 0) {
       iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
+    } else if (strcmp(arg[iarg], "size") == 0) {
+      const std::string kind = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (kind == "type")
+        size_by_radius = false;
+      else if (kind == "radius")
+        size_by_radius = true;
+      else
+        error->all(FLERR, "{}: 'size' needs type or radius, got '{}'", STYLE, kind);
+      iarg += 2;
     } else {
       error->all(FLERR,
-                 "{}: unknown keyword '{}' (settings are 'dtcheck', 'kernel' and 'crossing'; "
-                 "coefficients go in pair_coeff)",
+                 "{}: unknown keyword '{}' (settings are 'dtcheck', 'kernel', 'crossing' and "
+                 "'size'; coefficients go in pair_coeff)",
                  STYLE, arg[iarg]);
     }
   }
@@ -257,7 +268,13 @@ void PairMesoViscoElastic::init_style()
 {
   if (!atom->tag_enable)
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
+  if (size_by_radius && !atom->radius_flag)
+    error->all(FLERR,
+               "{}: 'size radius' needs per-atom radii (atom_style sphere, or hybrid with "
+               "sphere); with this atom style use 'size type' and a type per size",
+               STYLE);
   MesoCompat::request_half_list(neighbor, this, instance_me);
+  if (size_by_radius) find_largest_radii();
   crossing_margin = 0.5 * neighbor->skin;
   crossing_warned = false;
   table_stale = true;
@@ -306,7 +323,64 @@ double PairMesoViscoElastic::init_one(int i, int j)
   table_stale = true;
   // A pair that exerts no force is left out of the neighbour lists altogether; with
   // "crossing resolved" a pair is seen a margin beyond its last threshold (swept_force).
-  return law.interacts() ? law.cutoff() + (crossing_resolved ? crossing_margin : 0.0) : 0.0;
+  // Under "size radius" the thresholds are ratios of the largest contact distance the pair
+  // can have.
+  if (!law.interacts()) return 0.0;
+  const double scale = size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
+  return law.cutoff() * scale + (crossing_resolved ? crossing_margin : 0.0);
+}
+
+double PairMesoViscoElastic::threshold_scale(int i, int j) const
+{
+  return size_by_radius ? atom->radius[i] + atom->radius[j] : 1.0;
+}
+
+// As LAMMPS's granular pair styles do: the atoms there now, and the largest radius fix pour
+// and fix deposit will insert of each type (their extract("radius")).
+void PairMesoViscoElastic::find_largest_radii()
+{
+  const int n = atom->ntypes;
+  std::vector<double> local(n + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  for (int f = 0; f < modify->nfix; f++) {
+    const std::string style = modify->fix[f]->style;
+    if (style.compare(0, 4, "pour") != 0 && style.compare(0, 7, "deposit") != 0) continue;
+    for (int t = 1; t <= n; t++) {
+      int itype = t;
+      const double *inserted = (const double *) modify->fix[f]->extract("radius", itype);
+      if (inserted) local[t] = std::max(local[t], *inserted);
+    }
+  }
+  largest_radius.assign(n + 1, 0.0);
+  MPI_Allreduce(local.data(), largest_radius.data(), n + 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+// An atom larger than its type's largest radius at init would have neighbours beyond the
+// lists' reach: its contacts would be missed without a word.  Looked at when the lists are
+// rebuilt (atoms inserted by other fixes, set diameter between runs is caught at init).
+void PairMesoViscoElastic::check_radii()
+{
+  struct {
+    double excess;
+    int type;
+  } local = {0.0, 1}, global;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double excess = atom->radius[i] - largest_radius[atom->type[i]];
+    if (excess > local.excess) {
+      local.excess = excess;
+      local.type = atom->type[i];
+    }
+  }
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  const double known = largest_radius[global.type];
+  if (global.excess > 1.0e-12 * std::max(1.0, known))
+    error->all(FLERR,
+               "{}: size radius: an atom of type {} has radius {:.6g}, larger than the {:.6g} "
+               "the neighbour lists were built for (the largest of its type at the run's "
+               "start, or of fix pour/deposit); contacts would be missed.  Start the run with "
+               "the largest grain present, or insert them with fix pour or fix deposit",
+               STYLE, global.type, known + global.excess, known);
 }
 
 // fix adapt calls this each time it changes K, Z, De or Dv.  The cutoffs follow the new
@@ -318,7 +392,8 @@ void PairMesoViscoElastic::reinit()
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
       const PairLaw &law = laws->active_law[index(i, j)];
-      const double cut = law.interacts() ? law.cutoff() : 0.0;
+      const double scale = size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
+      const double cut = law.interacts() ? law.cutoff() * scale : 0.0;
       if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
         error->all(FLERR,
                    "{}: fix adapt raised the cutoff of pair {} {} to {} beyond the {} the "
@@ -409,8 +484,10 @@ void PairMesoViscoElastic::advise_network()
       const double rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       if (rsq >= cutsq[type[i]][type[j]]) continue;
       const double r = std::sqrt(rsq);
+      const double scale = threshold_scale(i, j);
+      if (!(scale > 0.0)) continue;
       double k, z;
-      MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], r, k, z);
+      MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], r / scale, k, z);
       if (special) {
         k *= special_lj[special];
         z *= special_lj[special];
@@ -492,6 +569,8 @@ void PairMesoViscoElastic::write_restart_settings(FILE *fp)
   fwrite(&dtcheck.error_fraction, sizeof(double), 1, fp);
   const int crossing = crossing_resolved ? 1 : 0;
   fwrite(&crossing, sizeof(int), 1, fp);
+  const int sized = size_by_radius ? 1 : 0;
+  fwrite(&sized, sizeof(int), 1, fp);
 }
 
 void PairMesoViscoElastic::read_restart_settings(FILE *fp)
@@ -501,13 +580,16 @@ void PairMesoViscoElastic::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &dtcheck.warn_fraction, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &dtcheck.error_fraction, sizeof(double), 1, fp, nullptr, error);
   }
-  int crossing = 0;
+  int crossing = 0, sized = 0;
   if (comm->me == 0) utils::sfread(FLERR, &crossing, sizeof(int), 1, fp, nullptr, error);
+  if (comm->me == 0) utils::sfread(FLERR, &sized, sizeof(int), 1, fp, nullptr, error);
   MPI_Bcast(&dtcheck.policy, 1, MPI_INT, 0, world);
   MPI_Bcast(&dtcheck.warn_fraction, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&dtcheck.error_fraction, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&crossing, 1, MPI_INT, 0, world);
+  MPI_Bcast(&sized, 1, MPI_INT, 0, world);
   crossing_resolved = crossing != 0;
+  size_by_radius = sized != 0;
 }
 
 void PairMesoViscoElastic::refresh_table()
@@ -568,47 +650,48 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
   if (crossing_resolved && neighbor->ago == 0) check_crossing_margin();
+  if (size_by_radius && neighbor->ago == 0) check_radii();
   if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
       (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
     advise_network();
 
   // Each kernel carries only the terms this scene uses: no velocity reads without
   // viscous pieces, no piece loop when every pair is four-parameter.
-  if (evflag) {
-    if (force->newton_pair)
-      eval_dispatch<1, 1>();
+  if (size_by_radius) {
+    if (evflag)
+      force->newton_pair ? eval_dispatch<1, 1, SIZED>() : eval_dispatch<1, 0, SIZED>();
     else
-      eval_dispatch<1, 0>();
+      force->newton_pair ? eval_dispatch<0, 1, SIZED>() : eval_dispatch<0, 0, SIZED>();
   } else {
-    if (force->newton_pair)
-      eval_dispatch<0, 1>();
+    if (evflag)
+      force->newton_pair ? eval_dispatch<1, 1, 0>() : eval_dispatch<1, 0, 0>();
     else
-      eval_dispatch<0, 0>();
+      force->newton_pair ? eval_dispatch<0, 1, 0>() : eval_dispatch<0, 0, 0>();
   }
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-template <int EVFLAG, int NEWTON_PAIR> void PairMesoViscoElastic::eval_dispatch()
+template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG> void PairMesoViscoElastic::eval_dispatch()
 {
   switch (effects) {
   case 0:
     return; // no pair interacts: nothing is even in the neighbour lists
   case ELASTIC:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC>();
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | SIZE_FLAG>();
   case VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS>();
+    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | SIZE_FLAG>();
   case ELASTIC | VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS>();
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS | SIZE_FLAG>();
   case PIECEWISE:
     return;
   case ELASTIC | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE>();
+    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE | SIZE_FLAG>();
   case VISCOUS | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE>();
+    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE | SIZE_FLAG>();
   case ALL_EFFECTS | CROSSING:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING>();
+    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING | SIZE_FLAG>();
   default:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS>();
+    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | SIZE_FLAG>();
   }
 }
 
@@ -618,6 +701,7 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
   constexpr bool HAS_VISCOUS = (EFFECTS & VISCOUS) != 0;
   constexpr bool IS_PIECEWISE = (EFFECTS & PIECEWISE) != 0;
   constexpr bool RESOLVED = (EFFECTS & CROSSING) != 0;
+  constexpr bool IS_SIZED = (EFFECTS & SIZED) != 0;
   const double half_dt = 0.5 * update->dt;
   const int inum = list->inum;
   if (inum == 0) return;
@@ -625,6 +709,7 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
   const double *const __restrict x = atom->x[0];
   const double *const __restrict v = HAS_VISCOUS ? atom->v[0] : nullptr;
   double *const __restrict f = atom->f[0];
+  const double *const radius = IS_SIZED ? atom->radius : nullptr;
   const int *const type = atom->type;
   const tagint *const tag = atom->tag;
   const int nlocal = atom->nlocal;
@@ -634,10 +719,12 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
   const int *const numneigh = list->numneigh;
   int **const firstneigh = list->firstneigh;
   const MesoLuciani::PackedTable &t = laws->table;
+  const double margin = t.margin;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const double radius_i = IS_SIZED ? radius[i] : 0.0;
     const PackedPair *const row = &t.pairs[size_t(type[i]) * t.stride];
     const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
@@ -653,7 +740,15 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
       const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const PackedPair &p = row[type[j]];
-      if (rsq >= (RESOLVED ? p.reach_sq : p.cutsq)) continue; // no square root beyond it
+      // Under "size radius" the table holds the law of ratios: its distances times the pair's
+      // contact distance s (meso_law.h, scaled_law), evaluated at D/s.
+      const double s = IS_SIZED ? radius_i + radius[j] : 1.0;
+      if (IS_SIZED) {
+        const double reach = RESOLVED ? p.cut * s + margin : p.cut * s;
+        if (rsq >= reach * reach || !(s > 0.0)) continue;
+      } else if (rsq >= (RESOLVED ? p.reach_sq : p.cutsq)) {
+        continue; // no square root beyond it
+      }
 
       // 1/D as D * (1/D^2): the division runs alongside the square root instead of after it,
       // which shortens the longest dependency chain of a pair (doc/performance.md).
@@ -663,25 +758,31 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
       // for coincident atoms.
       double dir[3] = {delx, dely, delz};
       double scale;
-      if (rsq > p.coincident_sq) {
+      if (rsq > (IS_SIZED ? p.coincident_sq * s * s : p.coincident_sq)) {
         scale = r * rsqinv;
       } else {
         MesoLuciani::coincident_direction(tag[i], tag[j], dimension, dir);
         scale = 1.0;
       }
+      const double inv_s = IS_SIZED ? 1.0 / s : 1.0;
+      const double ratio = IS_SIZED ? r * inv_s : r; // D/s: where the law of ratios is read
 
-      double fmag =
-          HAS_ELASTIC && !RESOLVED ? MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, r) : 0.0;
+      double fmag = HAS_ELASTIC && !RESOLVED
+                        ? s * MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, ratio)
+                        : 0.0;
       if (HAS_VISCOUS) {
         const double rdot =
             ((v[3 * i] - v[3 * j]) * dir[0] + (v[3 * i + 1] - v[3 * j + 1]) * dir[1] +
              (v[3 * i + 2] - v[3 * j + 2]) * dir[2]) *
             scale;
         if (RESOLVED) {
+          // the sweep in ratio units: rate and half-width over s, the mean force times s
           double viscous;
-          fmag = MesoLuciani::swept_force(t, p, r, rdot, std::fabs(rdot) * half_dt, viscous);
+          const double ratio_rate = IS_SIZED ? rdot * inv_s : rdot;
+          fmag = s * MesoLuciani::swept_force(t, p, ratio, ratio_rate,
+                                              std::fabs(ratio_rate) * half_dt, viscous);
         } else {
-          fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, r, rdot);
+          fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, ratio, rdot);
         }
       }
       if (special) fmag *= special_lj[special];
@@ -698,9 +799,10 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
       }
       if (EVFLAG) {
         const double factor_lj = special ? special_lj[special] : 1.0;
-        const double evdwl = eflag_either && HAS_ELASTIC
-                                 ? factor_lj * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, r)
-                                 : 0.0;
+        const double evdwl =
+            eflag_either && HAS_ELASTIC
+                ? factor_lj * s * s * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, ratio)
+                : 0.0;
         ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
       }
     }
@@ -715,18 +817,26 @@ template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::e
    on i is del * fforce.
 ------------------------------------------------------------------------- */
 
-double PairMesoViscoElastic::single(int, int, int itype, int jtype, double rsq, double,
+double PairMesoViscoElastic::single(int i, int j, int itype, int jtype, double rsq, double,
                                     double factor_lj, double &fforce)
 {
   if (table_stale) refresh_table();
   const PackedPair &p = laws->table.pair(itype, jtype);
   fforce = 0.0;
-  if (rsq >= p.cutsq) return 0.0;
+  // pair_write asks for atoms 0 and 1, whichever they are: under "size radius" the law is one of
+  // ratios, and the answer is for their radii (doc/pair_meso_visco_elastic.rst).
+  if (size_by_radius && std::max(i, j) >= atom->nlocal + atom->nghost)
+    error->one(FLERR,
+               "{}: size radius: single() or pair_write needs atoms {} and {} for their radii, "
+               "and this rank has {}; create two atoms of the sizes to tabulate first",
+               STYLE, i, j, atom->nlocal + atom->nghost);
+  const double s = threshold_scale(i, j);
+  if (rsq >= p.cutsq * s * s || !(s > 0.0)) return 0.0;
   const double r = std::sqrt(rsq);
   // At D = 0 the direction is undefined and del is zero, so no fforce can express the force.
-  if (rsq > p.coincident_sq)
-    fforce = -factor_lj * MesoLuciani::elastic_force<true>(laws->table, p, r) / r;
-  return factor_lj * MesoLuciani::elastic_energy<true>(laws->table, p, r);
+  if (rsq > p.coincident_sq * s * s)
+    fforce = -factor_lj * s * MesoLuciani::elastic_force<true>(laws->table, p, r / s) / r;
+  return factor_lj * s * s * MesoLuciani::elastic_energy<true>(laws->table, p, r / s);
 }
 
 const PairLaw &PairMesoViscoElastic::law_in_force(int itype, int jtype)

@@ -21,6 +21,7 @@ PairStyle(meso/visco-elastic,PairMesoViscoElastic);
 #include "pair.h"
 
 #include <memory>
+#include <vector>
 
 namespace MesoLuciani {
 struct PairLaw;
@@ -54,6 +55,9 @@ class PairMesoViscoElastic : public Pair {
   // The law in force for a type pair (after mixing and fix adapt), for computes that
   // classify neighbours by it.
   const MesoLuciani::PairLaw &law_in_force(int itype, int jtype);
+  // What the thresholds of atoms i and j are multiplied by: 1, or under "size radius" the sum
+  // of their radii (a law's distances are then ratios of the contact distance).
+  double threshold_scale(int i, int j) const;
 
  protected:
   // What pair_coeff said and what is in force after mixing and fix adapt, per type pair,
@@ -86,15 +90,29 @@ class PairMesoViscoElastic : public Pair {
 
   // The effects a kernel is compiled with; init picks the fewest the coefficients need.
   // CROSSING: "crossing resolved", each piece averaged over the distances swept in a step.
-  enum Effect { ELASTIC = 1, VISCOUS = 2, PIECEWISE = 4, ALL_EFFECTS = 7, CROSSING = 8 };
+  // SIZED: "size radius", every threshold scaled by the pair's sum of radii.
+  enum Effect {
+    ELASTIC = 1,
+    VISCOUS = 2,
+    PIECEWISE = 4,
+    ALL_EFFECTS = 7,
+    CROSSING = 8,
+    SIZED = 16
+  };
   int effects;
   bool general_kernel;    // "kernel general": always all effects (for tests and benchmarks)
   bool crossing_resolved; // "crossing resolved"
   double crossing_margin; // how much the cutoff is widened for it: half the neighbour skin
   bool crossing_warned;   // an atom moved more than the margin in one step (said once)
   void check_crossing_margin();
+  bool size_by_radius; // "size radius": an atom's radius sets its apparent size
+  // Under "size radius", the largest radius of each type the neighbour lists were built for:
+  // of the atoms at init and of what fix pour and fix deposit will insert.
+  std::vector<double> largest_radius;
+  void find_largest_radii();
+  void check_radii();
   template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void eval();
-  template <int EVFLAG, int NEWTON_PAIR> void eval_dispatch();
+  template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG> void eval_dispatch();
 };
 
 } // namespace LAMMPS_NS

@@ -578,3 +578,35 @@ TEST(Network, OneContactIsTheTwoBodyLimitAndManyLowerIt)
   EXPECT_EQ(k, 0.0);
   EXPECT_EQ(z, 3.0);
 }
+
+// "size radius": the kernels read the law of ratios at D/s and scale it (elastic by s, energy by
+// s^2, the sweep by 1/s); that must be the law with every distance times s, read at D.
+TEST(Sized, RatioLawReadAtDOverSIsTheScaledLaw)
+{
+  PairLaw piecewise;
+  ASSERT_TRUE(parse_law({"elastic", "100", "1.0", "0", "1.0", "elastic", "-20", "1.2", "1.0", "1.2",
+                         "viscous", "7", "0", "1.25"},
+                        piecewise, [](const std::string &m) { throw std::runtime_error(m); }));
+  for (const PairLaw &law : {four_parameter_law(2000.0, 1.0, 19.0, 1.1), piecewise})
+    for (double s : {0.55, 1.0, 1.7}) {
+      PackedTable ratios, scaled;
+      ratios.build(1, {PairLaw(), PairLaw(), PairLaw(), law});
+      scaled.build(1, {PairLaw(), PairLaw(), PairLaw(), scaled_law(law, s)});
+      const PackedPair &p = ratios.pair(1, 1), &q = scaled.pair(1, 1);
+      EXPECT_DOUBLE_EQ(q.cut, p.cut * s);
+      for (double rho : {0.3, 0.9, 0.999, 1.0, 1.05, 1.19, 1.21, 1.24, 1.3}) {
+        const double r = rho * s, rdot = -1.3;
+        EXPECT_NEAR(s * elastic_force<true>(ratios, p, r / s), elastic_force<true>(scaled, q, r),
+                    1e-12 * law.pieces[0].k * s);
+        EXPECT_NEAR(viscous_force<true>(ratios, p, r / s, rdot),
+                    viscous_force<true>(scaled, q, r, rdot), 1e-12);
+        EXPECT_NEAR(s * s * elastic_energy<true>(ratios, p, r / s),
+                    elastic_energy<true>(scaled, q, r), 1e-12 * law.pieces[0].k * s * s);
+        double v1, v2;
+        const double h = 0.02;
+        EXPECT_NEAR(s * swept_force(ratios, p, r / s, rdot / s, h / s, v1),
+                    swept_force(scaled, q, r, rdot, h, v2), 1e-9 * law.pieces[0].k * s);
+        EXPECT_NEAR(s * v1, v2, 1e-12);
+      }
+    }
+}

@@ -14,9 +14,9 @@ testers=${1:?usage: regenerate.sh PATH/TO/style-tester}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-for case in "$here"/mol-pair-meso_*.yaml "$here"/bond-meso_*.yaml "$here"/fix-timestep-meso_*.yaml; do
+for case in "$here"/*-pair-meso_*.yaml "$here"/bond-meso_*.yaml "$here"/fix-timestep-meso_*.yaml; do
   case $(basename "$case") in
-    mol-pair-*) tester=test_pair_style ;;
+    *-pair-*) tester=test_pair_style ;;
     bond-*) tester=test_bond_style ;;
     *) tester=test_fix_timestep ;;
   esac

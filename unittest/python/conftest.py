@@ -36,8 +36,10 @@ MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CO
                OMPI_MCA_rmaps_base_oversubscribe="1")
 
 
-def open_lammps(log="none"):
-    lmp = lammps(cmdargs=["-log", str(log), "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"), "-nocite"])
+def open_lammps(log="none", args=()):
+    """A lammps() instance with our styles loaded; `args` go on its command line (-var ...)."""
+    lmp = lammps(cmdargs=["-log", str(log), "-screen", os.environ.get("MESO_LUCIANI_SCREEN", "none"),
+                          "-nocite", *args])
     if TARGET == "plugin":
         lmp.command(f"plugin load {meso_luciani.plugin_path()}")
     else:
@@ -69,7 +71,7 @@ comm_modify vel yes
 {f"lattice {lattice}" if lattice else ""}
 region box block {bounds}
 create_box {ntypes} box{box_extra}
-mass * 1.0
+{"" if atom_style == "sphere" else "mass * 1.0"}
 """
 
 
@@ -175,6 +177,79 @@ def reference_energy(pieces, D):
         if a < hi:
             U -= K * ((hi - D0) ** 2 - (a - D0) ** 2) / 2
     return U
+
+
+def parse_law(words):
+    """pieces (conftest form) from the words of a pair_coeff after I J."""
+    if words[0] not in ("elastic", "viscous"):
+        return four_parameter(*map(float, words))
+    pieces, k = [], 0
+    while k < len(words):
+        n = 4 if words[k] == "elastic" else 3
+        pieces.append((words[k], *map(float, words[k + 1:k + 1 + n])))
+        k += 1 + n
+    return pieces
+
+
+def laws_by_type_pair(pair_coeff, ntypes):
+    """Explicit pairs as given (later lines win), the rest mixed as documented: K and Z
+    geometric, De and Dv arithmetic."""
+    given, four = {}, {}
+    for line in pair_coeff.strip().splitlines():
+        words = line.split()
+        if words[:1] == ["pair_coeff"]:   # input-script lines as well as the testers' YAML
+            words = words[1:]
+        ti = range(1, ntypes + 1) if words[0] == "*" else [int(words[0])]
+        tj = range(1, ntypes + 1) if words[1] == "*" else [int(words[1])]
+        for i in ti:
+            for j in tj:
+                key = (min(i, j), max(i, j))
+                given[key] = parse_law(words[2:])
+                four[key] = [float(w) for w in words[2:]] if words[2] not in ("elastic", "viscous") else None
+    laws = {}
+    for i in range(1, ntypes + 1):
+        for j in range(i, ntypes + 1):
+            if (i, j) in given:
+                laws[(i, j)] = laws[(j, i)] = given[(i, j)]
+                continue
+            (Ki, Dei, Zi, Dvi), (Kj, Dej, Zj, Dvj) = four[(i, i)], four[(j, j)]
+            laws[(i, j)] = laws[(j, i)] = four_parameter(np.sqrt(Ki * Kj), (Dei + Dej) / 2,
+                                                         np.sqrt(Zi * Zj), (Dvi + Dvj) / 2)
+    return laws
+
+
+def scaled(pieces, s):
+    """The law with every distance multiplied by s: under "size radius" a pair's law is read as
+    ratios of its contact distance R_i + R_j."""
+    return [(p[0], p[1], p[2] * s, p[3] * s, p[4] * s) if p[0] == "elastic"
+            else (p[0], p[1], p[2] * s, p[3] * s) for p in pieces]
+
+
+def pair_forces(box, types, x, v, laws, special=None, radius=None):
+    """Forces, energy and the pair virial (xx yy zz xy xz yz) with minimum images; `special`
+    factors per atom pair, and with `radius` every law scaled by the pair's R_i + R_j."""
+    length = box[:, 1] - box[:, 0]
+    natoms = len(x)
+    f = np.zeros_like(x)
+    energy, virial = 0.0, np.zeros(6)
+    for i in range(natoms):
+        for j in range(i + 1, natoms):
+            d = x[i] - x[j]
+            d -= length * np.round(d / length)
+            r = np.linalg.norm(d)
+            n = d / r
+            law = laws[(types[i], types[j])]
+            if radius is not None:
+                law = scaled(law, radius[i] + radius[j])
+            s = 1.0 if special is None else special[i, j]
+            F = s * reference_force(law, r, np.dot(v[i] - v[j], n))
+            energy += s * reference_energy(law, r)
+            f[i] -= F * n
+            f[j] += F * n
+            fpair = -F / r
+            virial += fpair * np.array([d[0] * d[0], d[1] * d[1], d[2] * d[2],
+                                        d[0] * d[1], d[0] * d[2], d[1] * d[2]])
+    return f, energy, virial
 
 
 def coeff_args(pieces):

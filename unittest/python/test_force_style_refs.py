@@ -24,10 +24,12 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import ROOT, four_parameter, reference_energy, reference_force
+from conftest import ROOT, four_parameter, laws_by_type_pair, pair_forces, reference_energy, reference_force
 
 CASE_DIR = ROOT / "unittest" / "force-styles"
 CASES = sorted(CASE_DIR.glob("mol-pair-meso_*.yaml"))
+# Cases on in.empty whose pre_commands build their own atoms (atom_style sphere, "size radius").
+SPHERE_CASES = sorted(CASE_DIR.glob("atomic-pair-meso_*.yaml"))
 BOND_CASES = sorted(CASE_DIR.glob("bond-meso_*.yaml"))
 LAMMPS_SRC = os.environ.get("MESO_LAMMPS_SOURCE_DIR")
 TESTER_INPUTS = pathlib.Path(LAMMPS_SRC or ".").parent / "unittest" / "force-styles" / "tests"
@@ -97,67 +99,6 @@ def special_factors(natoms, bonds):
     return special[1:, 1:]
 
 
-def parse_law(words):
-    """pieces (conftest form) from the words of a pair_coeff after I J."""
-    if words[0] not in ("elastic", "viscous"):
-        return four_parameter(*map(float, words))
-    pieces, k = [], 0
-    while k < len(words):
-        n = 4 if words[k] == "elastic" else 3
-        pieces.append((words[k], *map(float, words[k + 1:k + 1 + n])))
-        k += 1 + n
-    return pieces
-
-
-def laws_by_type_pair(pair_coeff, ntypes):
-    """Explicit pairs as given (later lines win), the rest mixed as documented: K and Z
-    geometric, De and Dv arithmetic."""
-    given, four = {}, {}
-    for line in pair_coeff.strip().splitlines():
-        words = line.split()
-        ti = range(1, ntypes + 1) if words[0] == "*" else [int(words[0])]
-        tj = range(1, ntypes + 1) if words[1] == "*" else [int(words[1])]
-        for i in ti:
-            for j in tj:
-                key = (min(i, j), max(i, j))
-                given[key] = parse_law(words[2:])
-                four[key] = [float(w) for w in words[2:]] if words[2] not in ("elastic", "viscous") else None
-    laws = {}
-    for i in range(1, ntypes + 1):
-        for j in range(i, ntypes + 1):
-            if (i, j) in given:
-                laws[(i, j)] = laws[(j, i)] = given[(i, j)]
-                continue
-            (Ki, Dei, Zi, Dvi), (Kj, Dej, Zj, Dvj) = four[(i, i)], four[(j, j)]
-            laws[(i, j)] = laws[(j, i)] = four_parameter(np.sqrt(Ki * Kj), (Dei + Dej) / 2,
-                                                         np.sqrt(Zi * Zj), (Dvi + Dvj) / 2)
-    return laws
-
-
-def pair_forces(box, types, x, v, laws, special):
-    """Forces, energy and the pair virial (xx yy zz xy xz yz) with minimum images."""
-    length = box[:, 1] - box[:, 0]
-    natoms = len(x)
-    f = np.zeros_like(x)
-    energy, virial = 0.0, np.zeros(6)
-    for i in range(natoms):
-        for j in range(i + 1, natoms):
-            d = x[i] - x[j]
-            d -= length * np.round(d / length)
-            r = np.linalg.norm(d)
-            n = d / r
-            law = laws[(types[i], types[j])]
-            s = special[i, j]
-            F = s * reference_force(law, r, np.dot(v[i] - v[j], n))
-            energy += s * reference_energy(law, r)
-            f[i] -= F * n
-            f[j] += F * n
-            fpair = -F / r
-            virial += fpair * np.array([d[0] * d[0], d[1] * d[1], d[2] * d[2],
-                                        d[0] * d[1], d[0] * d[2], d[1] * d[2]])
-    return f, energy, virial
-
-
 def rows(block):
     return np.array([[float(w) for w in line.split()] for line in block.strip().splitlines()])
 
@@ -167,10 +108,10 @@ def fourmol_timestep():
                            re.M).group(1))
 
 
-def velocity_verlet(x, v, mass, forces, steps, dt):
+def velocity_verlet(x, v, mass, forces, steps, dt, ftm2v=FTM2V):
     """LAMMPS's Verlet with fix nve: the forces (and the dashpots in them) see the half-step
     velocities.  Returns the final positions, velocities and the last force evaluation."""
-    kick = 0.5 * dt * FTM2V / mass[:, None]
+    kick = 0.5 * dt * ftm2v / mass[:, None]
     result = forces(x, v)
     for _ in range(steps):
         v = v + kick * result[0]
@@ -202,6 +143,47 @@ def test_tester_reference_matches_the_law(case):
     # The tester's run: fix nve, timestep 0.1 fs, 4 steps.
     x, v, (f, energy, virial) = velocity_verlet(
         x, v, mass, lambda x, v: pair_forces(box, types, x, v, laws, special), 4, fourmol_timestep())
+    np.testing.assert_allclose(rows(ref["run_forces"])[:, 1:], f, rtol=1e-9, atol=1e-11 * scale)
+    assert ref["run_vdwl"] == pytest.approx(energy, rel=1e-9)
+    np.testing.assert_allclose(rows(ref["run_stress"])[0], virial, rtol=1e-9,
+                               atol=1e-11 * np.abs(virial).max())
+
+
+def sphere_case_atoms(ref):
+    """Box, types, per-atom masses, radii, positions and velocities (by ID) that a case's
+    pre_commands make: LAMMPS's own lattice, set and velocity commands, run here through the
+    Python module with no pair style, so nothing of ours computes them."""
+    from conftest import gathered, open_lammps
+    lmp = open_lammps()
+    lmp.commands_string(ref["pre_commands"])
+    lo, hi = lmp.extract_box()[:2]
+    atoms = {name: gathered(lmp, name, 1)[:, 0] for name in ("type", "rmass", "radius")}
+    x, v = gathered(lmp, "x"), gathered(lmp, "v")
+    lmp.close()
+    return (np.array([lo, hi]).T, atoms["type"].astype(int), atoms["rmass"], atoms["radius"], x,
+            v)
+
+
+@pytest.mark.parametrize("case", SPHERE_CASES, ids=[c.stem for c in SPHERE_CASES])
+def test_sphere_tester_reference_matches_the_scaled_law(case):
+    ref = yaml.safe_load(case.read_text())
+    for key in ("init_forces", "run_forces", "init_vdwl", "run_vdwl", "init_stress", "run_stress"):
+        assert key in ref, f"{case.name} has no {key}: regenerate it with test_pair_style -g"
+    assert "size radius" in ref["pair_style"]
+    box, types, mass, radius, x, v = sphere_case_atoms(ref)
+    assert radius.max() / radius.min() > 1.5, "the case must be polydisperse"
+    laws = laws_by_type_pair(ref["pair_coeff"], int(types.max()))
+    forces = lambda x, v: pair_forces(box, types, x, v, laws, radius=radius)
+    f, energy, virial = forces(x, v)
+    scale = np.abs(f).max()
+    assert scale > 1.0, "the case must exercise the law"
+    np.testing.assert_allclose(rows(ref["init_forces"])[:, 1:], f, rtol=1e-10, atol=1e-12 * scale)
+    assert ref["init_vdwl"] == pytest.approx(energy, rel=1e-10)
+    np.testing.assert_allclose(rows(ref["init_stress"])[0], virial, rtol=1e-10,
+                               atol=1e-12 * np.abs(virial).max())
+    dt = float(re.search(r"^timestep\s+(\S+)", (TESTER_INPUTS / ref["input_file"]).read_text(),
+                         re.M).group(1))
+    x, v, (f, energy, virial) = velocity_verlet(x, v, mass, forces, 4, dt, ftm2v=1.0)  # lj units
     np.testing.assert_allclose(rows(ref["run_forces"])[:, 1:], f, rtol=1e-9, atol=1e-11 * scale)
     assert ref["run_vdwl"] == pytest.approx(energy, rel=1e-9)
     np.testing.assert_allclose(rows(ref["run_stress"])[0], virial, rtol=1e-9,
@@ -347,6 +329,7 @@ def test_meso_ground_reference_matches_the_law():
 def test_every_case_the_issue_names_is_there():
     names = {c.stem.removeprefix("mol-pair-meso_") for c in CASES}
     assert {"ip1", "ip3", "ip5_rs4", "lj_linearised", "two_kinds_mixed"} <= names
+    assert {c.stem for c in SPHERE_CASES} == {"atomic-pair-meso_size_radius"}
     assert {c.stem for c in BOND_CASES} == {"bond-meso_elastic", "bond-meso_viscous_breakable"}
     assert {c.stem for c in CASE_DIR.glob("fix-timestep-meso_*.yaml")} == {
         "fix-timestep-meso_nve", "fix-timestep-meso_ground"}

@@ -165,6 +165,13 @@ ERROR_CASES = [
     ("fix adapt moves the rest length past Dbreak",
      BONDED_PAIR + "variable d equal 1.6\nfix ad all adapt 1 bond meso/visco-elastic D0 1 v_d\nrun 2",
      "break needs Dbreak > D0, got Dbreak=1.5 D0=1.6"),
+    # size radius: a setting with two values, and per-atom radii it needs
+    ("size with an unknown setting",
+     ground_case("pair_style meso/visco-elastic size diameter\npair_coeff * * 2000 1 5 1\nrun 1"),
+     "'size' needs type or radius, got 'diameter'"),
+    ("size radius without per-atom radii",
+     ground_case("pair_style meso/visco-elastic size radius\npair_coeff * * 2000 1 5 1\nrun 1"),
+     "'size radius' needs per-atom radii (atom_style sphere"),
 ]
 
 

@@ -1,0 +1,219 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""Avalanche statistics of a slowly fed heap: where the surface flows in bursts, where on.
+
+Runs in.avalanches (a 2d heap poured, left to rest, then fed one grain every 10 time units
+onto its apex) at each point of POINTS over SEEDS seeds, and measures its surface flux
+(grains faster than 0.2 away from the apex, every 0.25 time units):
+  * the quiet fraction: the part of the feed with no grain flowing;
+  * avalanches: runs of samples with flow between quiet ones (scipy.ndimage.label), their
+    count and sizes (flowing grains integrated over the run, grain-time units).
+A surface that flows continuously has a quiet fraction near 0 and few, long events; one that
+flows in bursts has a large quiet fraction and many events of many sizes (the paper's
+Figure 5d: "growth by chaotic surface avalanches").
+
+  PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py            # run it
+  PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py --from-csv # redraw
+
+Writes examples/avalanches/{avalanches.csv,events.csv,avalanches.png} and the avalanches
+section of doc/gallery.md.
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from scipy import ndimage
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+from meso_luciani.analysis import confidence_interval  # noqa: E402
+from meso_luciani.docs import replace_section, section  # noqa: E402
+
+SEEDS = (4767, 5113, 6271)
+BASE = {"grains": 150, "pour_time": 150, "feed_time": 1500, "feed_every": 10,
+        "dispersity": 0.2, "ambient": 0.0, "Rs": 1.0}
+POINTS = [{"dispersity": 0.0}, {"dispersity": 0.2}, {"dispersity": 0.0, "ambient": 2.0},
+          {"dispersity": 0.2, "ambient": 2.0}, {"dispersity": 0.2, "Rs": 1.2}]
+SUMMARY = HERE / "avalanches.csv"
+EVENTS = HERE / "events.csv"
+FLUX_EVERY = 0.25
+
+
+def lmp_command():
+    return [str(ROOT / "build" / "lmp-meso")]
+
+
+def run(point, seed, workdir):
+    workdir.mkdir(parents=True, exist_ok=True)
+    params = dict(BASE, **point, seed=seed)
+    args = [a for k, v in params.items() for a in ("-var", k, str(v))]
+    start = time.time()
+    result = subprocess.run(lmp_command() + ["-in", str(HERE / "in.avalanches"), "-var", "scenes",
+                                             str(ROOT / "examples"), "-var", "out", str(workdir),
+                                             "-log", str(workdir / "log.lammps"), "-screen",
+                                             "none", "-nocite", *args],
+                            capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"in.avalanches {params}: {result.stdout[-2000:]}{result.stderr[-2000:]}")
+    series = np.loadtxt(workdir / "avalanches.flux")
+    return params, series, time.time() - start
+
+
+def events(series, feed_start):
+    """(quiet fraction, [event sizes], [event durations]) of the feed part of a flux series."""
+    feed = series[series[:, 1] >= feed_start]
+    flowing = feed[:, 2] > 0
+    labels, count = ndimage.label(flowing)
+    sizes = ndimage.sum_labels(feed[:, 2], labels, range(1, count + 1)) * FLUX_EVERY
+    durations = ndimage.sum_labels(flowing, labels, range(1, count + 1)) * FLUX_EVERY
+    return float(1.0 - flowing.mean()), list(map(float, sizes)), list(map(float, durations))
+
+
+def feed_start(params):
+    # the pour, then the 150 time units of rest (in.avalanches: settle_time)
+    return params["pour_time"] + 150.0
+
+
+def run_all(jobs):
+    rows, event_rows, series_by_point = [], [], {}
+    start = time.time()
+    with tempfile.TemporaryDirectory() as tmp, \
+            concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+        futures = [pool.submit(run, p, s, pathlib.Path(tmp) / f"{n}-{s}")
+                   for n, p in enumerate(POINTS) for s in SEEDS]
+        for future in futures:
+            params, series, wall = future.result()
+            quiet, sizes, durations = events(series, feed_start(params))
+            label = point_label(params)
+            rows.append({"point": label, "seed": params["seed"], "quiet_fraction": quiet,
+                         "events": len(sizes), "mean_size": float(np.mean(sizes)) if sizes else 0,
+                         "largest": max(sizes, default=0.0), "wall_s": wall})
+            event_rows += [{"point": label, "seed": params["seed"], "size": s, "duration": d}
+                           for s, d in zip(sizes, durations)]
+            if params["seed"] == SEEDS[0]:
+                series_by_point[label] = series
+            print(f"{label} seed {params['seed']}: quiet {quiet:.3f}, {len(sizes)} events",
+                  flush=True)
+    return rows, event_rows, series_by_point, time.time() - start
+
+
+def point_label(params):
+    return (f"d {params['dispersity']:g}, ambient {params['ambient']:g}, Rs {params['Rs']:g}")
+
+
+def write(path, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    for row in rows:
+        for k, v in row.items():
+            if k != "point":
+                row[k] = float(v)
+    return rows
+
+
+def draw(rows, event_rows, series_by_point, out=HERE):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    labels = list(dict.fromkeys(r["point"] for r in rows))
+    fig, axes = plt.subplots(1, 2 if not series_by_point else 3, figsize=(14, 3.6))
+    for label in labels:
+        sizes = np.sort([e["size"] for e in event_rows if e["point"] == label])[::-1]
+        if len(sizes):
+            axes[0].loglog(sizes, np.arange(1, len(sizes) + 1) / len(sizes), ".-", label=label)
+    axes[0].set_xlabel("avalanche size (flowing grains x time)")
+    axes[0].set_ylabel("fraction of events at least this large")
+    axes[0].legend(fontsize=6)
+    means = [confidence_interval([r["quiet_fraction"] for r in rows if r["point"] == label])
+             for label in labels]
+    axes[1].bar(range(len(labels)), [m[0] for m in means],
+                yerr=[np.nan_to_num(m[1]) for m in means], capsize=3)
+    axes[1].set_xticks(range(len(labels)))
+    axes[1].set_xticklabels(labels, rotation=20, fontsize=6)
+    axes[1].set_ylabel("quiet fraction of the feed (mean +- 95%)")
+    if series_by_point:
+        for label in labels[:2]:
+            s = series_by_point[label]
+            axes[2].plot(s[:, 1], s[:, 2], lw=0.5, label=label)
+        axes[2].set_xlabel("time")
+        axes[2].set_ylabel("flowing grains")
+        axes[2].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(out / "avalanches.png", dpi=90)
+    plt.close(fig)
+
+
+def gallery_lines(rows, event_rows, elapsed=None):
+    labels = list(dict.fromkeys(r["point"] for r in rows))
+    table = ["| point | seeds | quiet fraction (mean +- 95%) | events per seed | mean size | "
+             "largest | s per run |", "|---|---|---|---|---|---|---|"]
+    verdicts = []
+    for label in labels:
+        members = [r for r in rows if r["point"] == label]
+        quiet = confidence_interval([r["quiet_fraction"] for r in members])
+        count = confidence_interval([r["events"] for r in members])
+        sizes = [e["size"] for e in event_rows if e["point"] == label]
+        table.append(f"| {label} | {len(members)} | {quiet[0]:.3f} +- {quiet[1]:.3f} | "
+                     f"{count[0]:.0f} +- {count[1]:.0f} | {np.mean(sizes) if sizes else 0:.1f} | "
+                     f"{max(sizes, default=0):.1f} | {np.mean([r['wall_s'] for r in members]):.0f} |")
+        # bursts: the surface is quiet most of the time and the events are many
+        verdicts.append((label, "bursts" if quiet[0] > 0.5 else
+                         "continuous" if quiet[0] < 0.2 else "mixed", quiet[0], len(sizes)))
+    run_time = f"{elapsed / 60:.0f} min on 2 cores" if elapsed else "wall_s in the CSV"
+    return section("avalanches", "examples/avalanches/study.py", [
+        "## avalanches: bursts or continuous flow on a fed heap", "",
+        f"A 2d heap of {BASE['grains']} grains (`examples/avalanches/in.avalanches`, on "
+        f"in.repose's pour, size dispersity d) left at rest, then fed one grain (diameter 1, "
+        f"`fix deposit`, dropped from rest 20 above the floor) every {BASE['feed_every']} time "
+        f"units for {BASE['feed_time']} time units; ambient is `fix viscous`, Rs the reach of "
+        "the viscous links.  "
+        "The surface flux is the number of grains faster than 0.2 more than 3 from the apex, "
+        "every 0.25.  An avalanche is a run of samples with flow between quiet ones; its size "
+        "is the flux integrated over it.  The surface is said to flow in bursts when it is "
+        "quiet more than half the time, continuously when less than a fifth.", "",
+        "![avalanches](../examples/avalanches/avalanches.png)", "",
+        "`PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py` (" + run_time +
+        "; `--from-csv` redraws from `examples/avalanches/avalanches.csv` and `events.csv`).",
+        "", *table, "",
+        *[f"* {label}: {verdict} (quiet {quiet:.2f}, {n} events over the seeds)"
+          for label, verdict, quiet, n in verdicts], ""])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--from-csv", action="store_true")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    args = parser.parse_args()
+    elapsed, series = None, {}
+    if args.from_csv:
+        rows, event_rows = read(SUMMARY), read(EVENTS)
+    else:
+        rows, event_rows, series, elapsed = run_all(args.jobs)
+        write(SUMMARY, rows)
+        write(EVENTS, event_rows)
+    draw(rows, event_rows, series)
+    lines = gallery_lines(rows, event_rows, elapsed)
+    print("\n".join(lines))
+    if args.gallery:
+        replace_section(pathlib.Path(args.gallery), "avalanches", lines)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,103 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""The angle of repose (examples/repose, issue 17): the fit, the rest criterion, and what the
+study measured, on short seeded piles (150 grains in 2d, three seeds a point).
+
+The paper says the material sets a pile's base angle, high K giving sand.  The study
+(examples/repose/study.py, doc/gallery.md) finds that the size dispersity sets it (monodisperse
+discs stand on their crystal facets) and that K at a fixed damping ratio does not: these tests
+assert both facts, so a change of the model that moved either would show."""
+
+import math
+
+import numpy as np
+import pytest
+
+from meso_luciani import repose
+from meso_luciani.analysis import confidence_interval, repose_angle
+
+from conftest import open_lammps
+
+SHORT = {"dim": 2, "grains": 150, "pour_time": 75}
+SEEDS = (4767, 5113, 6271)
+
+
+def lammps_with(args):
+    return open_lammps(args=args)
+
+
+def piles(**change):
+    return [repose.run_pile(dict(SHORT, seed=s, **change), open_lammps=lammps_with)
+            for s in SEEDS]
+
+
+def test_the_fit_recovers_the_slope_of_a_drawn_heap():
+    """Discs stacked on a triangle of known slope (both flanks, with a rounded apex and a
+    spread toe): the fitted angle is that of the triangle."""
+    rng = np.random.default_rng(3)
+    slope = math.tan(math.radians(20.0))
+    x = rng.uniform(-30, 30, 4000)
+    surface = np.minimum(8.0, np.maximum(0.3, 10.0 - slope * np.abs(x)))
+    y = rng.uniform(0, 1, 4000) * surface
+    pts = np.column_stack([x, y, np.zeros_like(x)])
+    result = repose_angle(pts, np.full(len(x), 0.02), dim=2)
+    assert result["angle"] == pytest.approx(20.0, abs=1.0)
+    assert min(result["points"]) >= 10
+    # 3d: a cone of the same slope, radial profile
+    r, phi = rng.uniform(0, 30, 20000), rng.uniform(0, 2 * math.pi, 20000)
+    height = rng.uniform(0, 1, 20000) * np.maximum(0.3, 10.0 - slope * r)
+    cone = np.column_stack([r * np.cos(phi), r * np.sin(phi), height])
+    assert repose_angle(cone, np.full(len(r), 0.02), dim=3)["angle"] == pytest.approx(20.0, abs=1.0)
+
+
+def test_piles_come_to_rest_by_the_stated_criterion():
+    pile = repose.run_pile(dict(SHORT, seed=SEEDS[0]), open_lammps=lammps_with)
+    assert pile["at_rest"]
+    assert pile["ke_per_grain"] < repose.REST_ENERGY and pile["max_move"] < repose.REST_MOVE
+    assert pile["grains"] == SHORT["grains"]
+    assert pile["angle"] > 3.0
+
+
+def test_a_settling_pile_is_not_called_at_rest():
+    """Looked at once, right after the pour, the last grains still move: the criterion must
+    say so rather than report an angle at rest."""
+    pile = repose.run_pile(dict(SHORT, seed=SEEDS[0]), max_settle=repose.REST_STRETCH,
+                           open_lammps=lammps_with)
+    assert not pile["at_rest"]
+    assert pile["ke_per_grain"] > repose.REST_ENERGY or pile["max_move"] > repose.REST_MOVE
+
+
+def test_lammps_frictional_grains_stand_steeper_than_the_frictionless_model():
+    """Side by side on the same pour: LAMMPS's gran/hooke/history with friction 0.5 (on a floor
+    of frozen grains) against the meso base pile; both at rest."""
+    gran = repose.run_pile(dict(SHORT, seed=SEEDS[0], style="gran"), open_lammps=lammps_with)
+    meso = repose.run_pile(dict(SHORT, seed=SEEDS[0]), open_lammps=lammps_with)
+    assert gran["at_rest"] and meso["at_rest"]
+    assert gran["grains"] == meso["grains"] == SHORT["grains"]
+    assert gran["angle"] > meso["angle"] + 5.0
+
+
+def interval(results):
+    assert all(r["at_rest"] for r in results)
+    return confidence_interval([r["angle"] for r in results])
+
+
+def test_size_dispersity_sets_the_angle():
+    """Measured: monodisperse discs crystallise and stand steeply; a wide size mix flattens the
+    pile.  Every monodisperse pile stands steeper than every mixed one, and the means differ by
+    several degrees (with three seeds the t interval of the steep, scattered crystals is wide;
+    the study's five seeds resolve it)."""
+    mono, mixed = piles(dispersity=0.0), piles(dispersity=0.3)
+    interval(mono), interval(mixed)   # all at rest
+    steep, flat = [p["angle"] for p in mono], [p["angle"] for p in mixed]
+    assert min(steep) > max(flat) + 3.0
+    assert np.mean(steep) > np.mean(flat) + 8.0
+
+
+def test_K_at_a_fixed_damping_ratio_does_not_set_the_angle():
+    """The paper's map has sand at high K and fluid at low K.  At a fixed damping ratio, a
+    hundredfold K changes the angle of a pile at rest by less than the seeds resolve: the
+    measured fact, which contradicts K as the material's angle."""
+    soft, stiff = interval(piles(K=300)), interval(piles(K=30000))
+    assert abs(soft[0] - stiff[0]) < soft[1] + stiff[1]
+    assert min(soft[0], stiff[0]) > 3.0
