@@ -45,9 +45,10 @@ def study_module(folder):
     return module
 
 
-# The long studies (repose, avalanches: 10-15 minutes each) keep their sections from their
+# The long studies (repose, avalanches, material-map: 5-15 minutes each) keep their sections from their
 # committed CSVs here; their own commands rerun them.  force_chains.py reruns (20 s).
 repose_study, avalanche_study = study_module("repose"), study_module("avalanches")
+map_study = study_module("material-map")
 
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
@@ -834,14 +835,26 @@ def main():
     out += repose_study.gallery_lines(repose_study.read_csv()) + [""]
     out += force_chains_section() + [""]
     out += avalanche_study.gallery_lines(avalanche_study.read(avalanche_study.SUMMARY),
-                                         avalanche_study.read(avalanche_study.EVENTS)) + [""]
+                                         avalanche_study.read(avalanche_study.EVENTS),
+                                         avalanche_study.read(avalanche_study.SUBPILES)) + [""]
+    out += map_study.gallery_lines(map_study.read_csv()) + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",
             "* fluid-to-granular: with one small Z (0.1) for every K, the stiffest lane is nearly",
             "  elastic; its grains bounce and spread instead of piling.  Short mode, K = 30, 300,",
             "  3000, 30000: aspect " + ", ".join(f"{a:.3f}" for a in fixed_aspect) + ".  The scene",
-            "  keeps the contact damping ratio instead (Z grows with sqrt(K)).", ""]
+            "  keeps the contact damping ratio instead (Z grows with sqrt(K)).",
+            "* What sets a pile's angle is measured in repose: the size mix above all (a monodisperse 2d",
+            '  pile crystallises and stands on its facets), then ambient viscosity and viscous links; K at',
+            '  a fixed damping ratio does not.  The paper gives the angle to "the material" without saying',
+            '  which parameter it is.',
+            "* material-map: at a fixed damping ratio there is no fluid zone at low K over the paper's K",
+            '  range, and granular cells reach down to the lowest K; creamy cells appear as Rs grows, at',
+            "  high K.  Each claim of the paper's Figure 13 is checked there, with the numbers.",
+            "* Frictionless 3d piles spread almost flat (repose), lower than the literature's 5.7 degrees",
+            '  for frictionless spheres on a rough base.',
+            ""]
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md and", len(SCENES), "pictures")
 

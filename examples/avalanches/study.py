@@ -35,7 +35,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import confidence_interval  # noqa: E402
+from meso_luciani.analysis import confidence_interval, read_dump, rigid_clusters  # noqa: E402
 from meso_luciani.docs import replace_section, section  # noqa: E402
 
 SEEDS = (4767, 5113, 6271)
@@ -45,6 +45,10 @@ POINTS = [{"dispersity": 0.0}, {"dispersity": 0.2}, {"dispersity": 0.0, "ambient
           {"dispersity": 0.2, "ambient": 2.0}, {"dispersity": 0.2, "Rs": 1.2}]
 SUMMARY = HERE / "avalanches.csv"
 EVENTS = HERE / "events.csv"
+SUBPILES = HERE / "subpiles.csv"
+SUBPILE_FEED = 300      # the sub-pile runs: this much feed, a frame every SUBPILE_EVERY
+SUBPILE_EVERY = 0.5
+MOVING_FRAME = 10       # frames with at least this many moving grains are avalanches
 FLUX_EVERY = 0.25
 
 
@@ -52,9 +56,9 @@ def lmp_command():
     return [str(ROOT / "build" / "lmp-meso")]
 
 
-def run(point, seed, workdir):
+def run(point, seed, workdir, **extra):
     workdir.mkdir(parents=True, exist_ok=True)
-    params = dict(BASE, **point, seed=seed)
+    params = dict(BASE, **point, seed=seed, **extra)
     args = [a for k, v in params.items() for a in ("-var", k, str(v))]
     start = time.time()
     result = subprocess.run(lmp_command() + ["-in", str(HERE / "in.avalanches"), "-var", "scenes",
@@ -76,6 +80,33 @@ def events(series, feed_start):
     sizes = ndimage.sum_labels(feed[:, 2], labels, range(1, count + 1)) * FLUX_EVERY
     durations = ndimage.sum_labels(flowing, labels, range(1, count + 1)) * FLUX_EVERY
     return float(1.0 - flowing.mean()), list(map(float, sizes)), list(map(float, durations))
+
+
+def subpiles(point, seed, workdir):
+    """Blocks of grains moving as one (analysis.rigid_clusters) in the frames of a fed heap,
+    SUBPILE_EVERY apart, over the avalanche frames (MOVING_FRAME grains moving or more):
+    (row of statistics, the frame pair with the largest block)."""
+    params, _, wall = run(point, seed, workdir, feed_time=SUBPILE_FEED, dump_every=SUBPILE_EVERY)
+    frames = read_dump(workdir / "avalanches.dump")
+    steps = sorted(frames)
+    largest_fraction, blocks, best = [], [], (0, None)
+    for a, b in zip(steps, steps[1:]):
+        ids = np.intersect1d(frames[a]["id"], frames[b]["id"])
+        pick = [np.isin(frames[s]["id"], ids) for s in (a, b)]
+        before = np.column_stack([frames[a]["x"][pick[0]], frames[a]["y"][pick[0]]])
+        after = np.column_stack([frames[b]["x"][pick[1]], frames[b]["y"][pick[1]]])
+        sizes, moving = rigid_clusters(before, after, frames[a]["radius"][pick[0]])
+        if moving < MOVING_FRAME:
+            continue
+        largest_fraction.append(sizes[0] / moving)
+        blocks += [int(n) for n in sizes if n >= 2]
+        if sizes[0] > best[0]:
+            best = (int(sizes[0]), (before, after, frames[a]["radius"][pick[0]]))
+    row = {"point": point_label(params), "seed": seed, "frames": len(largest_fraction),
+           "largest_fraction": float(np.mean(largest_fraction)) if largest_fraction else 0.0,
+           "largest_block": best[0], "blocks": len(blocks),
+           "mean_block": float(np.mean(blocks)) if blocks else 0.0, "wall_s": wall}
+    return row, best[1]
 
 
 def feed_start(params):
@@ -103,7 +134,15 @@ def run_all(jobs):
                 series_by_point[label] = series
             print(f"{label} seed {params['seed']}: quiet {quiet:.3f}, {len(sizes)} events",
                   flush=True)
-    return rows, event_rows, series_by_point, time.time() - start
+        futures = [pool.submit(subpiles, p, SEEDS[0], pathlib.Path(tmp) / f"sub{n}")
+                   for n, p in enumerate(POINTS)]
+        block_rows, block_frames = [], {}
+        for future in futures:
+            row, frame = future.result()
+            block_rows.append(row)
+            block_frames[row["point"]] = frame
+            print(f"{row['point']}: sub-piles {row}", flush=True)
+    return rows, event_rows, series_by_point, block_rows, block_frames, time.time() - start
 
 
 def point_label(params):
@@ -125,6 +164,35 @@ def read(path):
             if k != "point":
                 row[k] = float(v)
     return rows
+
+
+def draw_blocks(block_frames, out=HERE):
+    """The avalanche frame with the largest block of each point: moving grains coloured by
+    block (grey: still), arrows of their displacement."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    frames = {k: v for k, v in block_frames.items() if v is not None}
+    if not frames:
+        return
+    fig, axes = plt.subplots(len(frames), 1, figsize=(11, 2.0 * len(frames)))
+    for ax, (label, (before, after, radius)) in zip(np.atleast_1d(axes), frames.items()):
+        move = np.linalg.norm(after - before, axis=1) > 0.05
+        sizes, _ = rigid_clusters(before, after, radius)
+        for (cx, cy), r, m in zip(before, radius, move):
+            ax.add_patch(plt.Circle((cx, cy), r, fc="tab:red" if m else "0.85", ec="0.5", lw=0.2))
+        d = after - before
+        ax.quiver(before[move, 0], before[move, 1], d[move, 0], d[move, 1], angles="xy",
+                  scale_units="xy", scale=0.1, width=0.002)
+        ax.set_xlim(-30, 30)
+        ax.set_ylim(-0.5, 10)
+        ax.set_aspect("equal")
+        ax.set_yticks([])
+        ax.set_title(f"{label}: {int(move.sum())} grains moving (red), largest block "
+                     f"{sizes[0]}; arrows: displacement x10 over {SUBPILE_EVERY}", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "subpiles.png", dpi=90)
+    plt.close(fig)
 
 
 def draw(rows, event_rows, series_by_point, out=HERE):
@@ -159,7 +227,7 @@ def draw(rows, event_rows, series_by_point, out=HERE):
     plt.close(fig)
 
 
-def gallery_lines(rows, event_rows, elapsed=None):
+def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
     labels = list(dict.fromkeys(r["point"] for r in rows))
     table = ["| point | seeds | quiet fraction (mean +- 95%) | events per seed | mean size | "
              "largest | s per run |", "|---|---|---|---|---|---|---|"]
@@ -192,24 +260,48 @@ def gallery_lines(rows, event_rows, elapsed=None):
         "; `--from-csv` redraws from `examples/avalanches/avalanches.csv` and `events.csv`).",
         "", *table, "",
         *[f"* {label}: {verdict} (quiet {quiet:.2f}, {n} events over the seeds)"
-          for label, verdict, quiet, n in verdicts], ""])
+          for label, verdict, quiet, n in verdicts], "",
+        "Sub-piles: in runs of the first seed with a frame every "
+        f"{SUBPILE_EVERY} time units over {SUBPILE_FEED} of feed, the frames where "
+        f"{MOVING_FRAME} grains or more move are avalanches; in each, the moving grains "
+        "(displaced more than 0.05) that keep their separations from touching neighbours to "
+        "within 0.02 form blocks (`meso_luciani.analysis.rigid_clusters`, connected components "
+        "of scipy.sparse.csgraph).", "",
+        "![sub-piles](../examples/avalanches/subpiles.png)", "",
+        "| point | avalanche frames | largest block / moving grains (mean) | largest block | "
+        "blocks of 2 or more | mean block |", "|---|---|---|---|---|---|",
+        *[f"| {r['point']} | {r['frames']:.0f} | {r['largest_fraction']:.2f} | "
+          f"{r['largest_block']:.0f} | {r['blocks']:.0f} | {r['mean_block']:.1f} |"
+          for r in block_rows], ""])
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--from-csv", action="store_true")
+    parser.add_argument("--subpiles", action="store_true",
+                        help="with --from-csv: run the sub-pile runs again (a minute)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     args = parser.parse_args()
     elapsed, series = None, {}
-    if args.from_csv:
+    if args.from_csv and args.subpiles:
         rows, event_rows = read(SUMMARY), read(EVENTS)
+        with tempfile.TemporaryDirectory() as tmp:
+            results = [subpiles(p, SEEDS[0], pathlib.Path(tmp) / f"sub{n}")
+                       for n, p in enumerate(POINTS)]
+        block_rows = [r for r, _ in results]
+        write(SUBPILES, block_rows)
+        draw_blocks({r["point"]: frame for r, frame in results})
+    elif args.from_csv:
+        rows, event_rows, block_rows = read(SUMMARY), read(EVENTS), read(SUBPILES)
     else:
-        rows, event_rows, series, elapsed = run_all(args.jobs)
+        rows, event_rows, series, block_rows, block_frames, elapsed = run_all(args.jobs)
         write(SUMMARY, rows)
         write(EVENTS, event_rows)
+        write(SUBPILES, block_rows)
+        draw_blocks(block_frames)
     draw(rows, event_rows, series)
-    lines = gallery_lines(rows, event_rows, elapsed)
+    lines = gallery_lines(rows, event_rows, block_rows, elapsed)
     print("\n".join(lines))
     if args.gallery:
         replace_section(pathlib.Path(args.gallery), "avalanches", lines)

@@ -11,10 +11,21 @@ def section(name, writer, lines):
     return [f"<!-- {name}: written by {writer} -->", *lines, f"<!-- /{name} -->"]
 
 
-def replace_section(page, name, lines):
-    """Put `lines` (from section()) in place of the page's section NAME, or at its end."""
+# A page's closing section, which new sections go before (doc/gallery.md's, as gallery.py
+# writes it last).
+CLOSING = "## Where this differs from the paper"
+
+
+def replace_section(page, name, lines, closing=CLOSING):
+    """Put `lines` (from section()) in place of the page's section NAME; a new one goes before
+    the page's closing section, or at its end."""
     text = page.read_text()
     block = "\n".join(lines) + "\n"
     pattern = re.compile(rf"<!-- {re.escape(name)}:.*?<!-- /{re.escape(name)} -->\n", re.S)
-    page.write_text(pattern.sub(lambda _: block, text) if pattern.search(text)
-                    else text.rstrip("\n") + "\n\n" + block)
+    if pattern.search(text):
+        text = pattern.sub(lambda _: block, text)
+    elif closing and f"\n{closing}\n" in text:
+        text = text.replace(f"\n{closing}\n", f"\n{block}\n{closing}\n", 1)
+    else:
+        text = text.rstrip("\n") + "\n\n" + block
+    page.write_text(text)

@@ -37,11 +37,14 @@ def lammps_variables(params):
     return args
 
 
-def run_pile(params, max_settle=400.0, log="none", open_lammps=None, contacts=False):
+def run_pile(params, max_settle=400.0, log="none", open_lammps=None, contacts=False, probe=None):
     """Pour one pile, then run in stretches of REST_STRETCH until it is at rest or max_settle has
     passed.  Returns the pile's angle and its rest record: kinetic energy per grain and largest
-    displacement over the last stretch, at_rest, the time it took, grains kept, wall time; with
-    `contacts`, also its grain-grain contact forces (contact_forces)."""
+    displacement over the last stretch, at_rest, the time it took, grains kept, wall time; how
+    it moved over the settling (creep_rate: the apex's fall per time over the last stretch;
+    spread_rate: the slope of the half-width against time); with `contacts`, also its
+    grain-grain contact forces (contact_forces); `probe(lmp, result)` measures more on the pile
+    as it ends (tilt_yield), before LAMMPS is closed."""
     from . import load
     start = time.time()
     if open_lammps is None:
@@ -58,7 +61,7 @@ def run_pile(params, max_settle=400.0, log="none", open_lammps=None, contacts=Fa
     grains = int(params.get("grains", 300))
     # the pour, then the first stretch: every grain must have been inserted by its end
     lmp.command(f"run {round(pour_time / dt)}")
-    settle, record = 0.0, None
+    settle, record, history = 0.0, None, []
     while True:
         before = positions(lmp)
         lmp.command(f"run {round(REST_STRETCH / dt)}")
@@ -68,6 +71,7 @@ def run_pile(params, max_settle=400.0, log="none", open_lammps=None, contacts=Fa
         ke = lmp.extract_compute("grain_ke", 0, 0) / max(n, 1)
         moved = max_move(before, after)
         record = {"ke_per_grain": ke, "max_move": moved}
+        history.append((settle, *extent(after, lmp, dim)))
         poured = n >= grains or settle > pour_time
         if poured and ke < REST_ENERGY and moved < REST_MOVE:
             at_rest = True
@@ -80,14 +84,56 @@ def run_pile(params, max_settle=400.0, log="none", open_lammps=None, contacts=Fa
     radius = np.array(gathered(lmp, "radius", 1))[grain, 0]
     ids = np.sort(np.array(lmp.numpy.extract_atom("id")[:lmp.extract_global("nlocal")]))[grain]
     network = contact_forces(lmp) if contacts else None
-    lmp.close()
     result = repose_angle(x, radius, dim)
+    history = np.array(history)
+    result["creep_rate"] = (float(history[-2, 1] - history[-1, 1]) / REST_STRETCH
+                            if len(history) > 1 else math.nan)
+    result["spread_rate"] = (float(np.polyfit(history[:, 0], history[:, 2], 1)[0])
+                             if len(history) > 2 else math.nan)
+    if probe is not None:
+        probe(lmp, result)
+    lmp.close()
     result.update(record)
     result.update({"at_rest": at_rest, "settle_time": settle, "grains": len(x),
                    "wall_s": time.time() - start, "x": x, "radius": radius, "ids": ids})
     if contacts:
         result["contacts"] = network
     return result
+
+
+def extent(where, lmp, dim):
+    """(apex height, half-width) of the grains at `where` (positions by ID): the highest centre
+    above the floor, and the 99th percentile of the distance from the pour axis."""
+    if not where:
+        return 0.0, 0.0
+    x = np.array(list(where.values()))
+    across = np.abs(x[:, 0]) if dim == 2 else np.hypot(x[:, 0], x[:, 1])
+    return float(x[:, 1 if dim == 2 else 2].max()), float(np.percentile(across, 99))
+
+
+def tilt_yield(lmp, dim=2, rate=0.25, largest=45.0, speed=0.05, every=2.0):
+    """Tilt gravity (as tilting the ground) from 0 by `rate` degrees per time, and return the
+    tilt in degrees at which the pile yields: its grains' mean speed along the ground first
+    exceeds `speed` (checked every `every` time units); NaN if it holds up to `largest`.  The
+    pour is over: its fix goes (fix pour wants a constant gravity)."""
+    assert dim == 2, "the tilt test is written for the 2d piles"
+    dt = lmp.extract_global("dt")
+    lmp.commands_string(f"""
+        variable tilt_start equal $(time)
+        variable tilt equal {rate}*PI/180*(time-v_tilt_start)
+        variable gx equal sin(v_tilt)
+        variable gy equal -cos(v_tilt)
+        unfix pour
+        unfix gravity
+        fix gravity all gravity 1.0 vector v_gx v_gy 0
+        compute meso_drift grains reduce ave vx
+        """)
+    steps = round(every / dt)
+    for k in range(1, int(largest / rate / every) + 1):
+        lmp.command(f"run {steps}")
+        if lmp.extract_compute("meso_drift", 0, 0) > speed:
+            return k * every * rate
+    return math.nan
 
 
 def contact_forces(lmp):

@@ -75,6 +75,17 @@ create_box {ntypes} box{box_extra}
 """
 
 
+def study_module(folder):
+    """examples/<folder>/study.py under a name of its own (every study is a study.py, and one
+    pytest process imports several)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(f"{folder.replace('-', '_')}_study",
+                                                  ROOT / "examples" / folder / "study.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def gathered(lmp, name, count=3):
     """A per-atom quantity ordered by atom ID, as a numpy array."""
     natoms = lmp.get_natoms()

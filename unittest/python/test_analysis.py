@@ -175,3 +175,25 @@ def test_channel_measures_of_known_flows(tmp_path):
     np.testing.assert_allclose(y, [0.5, 1.5])
     np.testing.assert_allclose(count, [4, 6])
     np.testing.assert_allclose(vx, [-1.0, 1.0])
+
+
+def test_rigid_clusters_find_a_sliding_block_among_scattered_grains():
+    from meso_luciani.analysis import rigid_clusters
+    block = [[i, 0.0] for i in range(10)] + [[i + 0.5, 0.87] for i in range(9)]
+    scattered = [[20.0 + 1.0 * i, 0.0] for i in range(6)]
+    before = np.array(block + scattered)
+    after = before.copy()
+    after[:19] += [0.3, -0.05]                              # the block slides as one
+    after[19:, 1] += 0.1 * (1 + np.arange(6))               # its neighbours each differently
+    sizes, moving = rigid_clusters(before, after, np.full(len(before), 0.5))
+    assert moving == 25
+    assert sizes[0] == 19 and set(sizes[1:]) == {1}
+    still = rigid_clusters(before, before, np.full(len(before), 0.5))
+    assert still[1] == 0 and len(still[0]) == 0
+
+
+def test_confidence_interval_is_students_t():
+    from meso_luciani.analysis import confidence_interval
+    mean, half = confidence_interval([1.0, 2.0, 3.0, float("nan")])
+    assert mean == pytest.approx(2.0)
+    assert half == pytest.approx(4.302653 / np.sqrt(3.0), rel=1e-6)   # t(0.975, 2) sem

@@ -4,16 +4,12 @@
 grains, 30 fed.  The study (examples/avalanches/study.py, doc/gallery.md) measured where the
 surface flows in bursts and where it flows most of the time; these assert both facts."""
 
-import pathlib
-import sys
-
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_lmp_meso
+from conftest import ROOT, run_lmp_meso, study_module
 
-sys.path.insert(0, str(ROOT / "examples" / "avalanches"))
-import study  # noqa: E402
+study = study_module("avalanches")
 
 SEEDS = (4767, 5113)
 

@@ -1,0 +1,43 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""The behaviour map remeasured at a fixed damping ratio (examples/material-map, issue 17), on
+cells of the map itself (K 30 and 1554; two of its seeds each, a few seconds a pile).  The study found granular cells
+at Rs 1 for every K, creamy ones (creeping, holding a tilt) at high Rs and high K, and no fluid
+cell down to K = 30: the paper's "fluid at low K" does not appear over the paper's K range at a
+fixed damping ratio.  These assert the three facts."""
+
+import pytest
+
+from conftest import open_lammps, study_module
+
+study = study_module("material-map")
+
+SEEDS = study.SEEDS[:2]
+
+
+def cell(K, Rs, seed):
+    return study.one_cell((K, Rs, seed), open_lammps=lambda args: open_lammps(args=args))
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_a_stiff_dry_cell_is_granular(seed):
+    row = cell(1554.0, 1.0, seed)
+    assert row["at_rest"] and row["yield_tilt"] > study.THRESHOLDS["YIELD_MIN"]
+    assert study.classify(row) == "A3"
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_a_stiff_cell_with_long_viscous_links_creeps_and_holds_a_tilt(seed):
+    row = cell(1554.0, 1.6, seed)
+    assert not row["at_rest"]                     # still creeping after 150 time units ...
+    assert abs(row["creep_rate"]) < study.THRESHOLDS["CREEP"]   # ... slowly
+    assert row["yield_tilt"] > 5.0                # and it stands a tilt: a paste
+    assert study.classify(row) == "B2"
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_softest_cell_is_not_a_fluid(seed):
+    """K = 30 (K d / m g = 30) at the same damping ratio comes to rest and holds a tilt."""
+    row = cell(30.0, 1.0, seed)
+    assert row["at_rest"] and row["yield_tilt"] > study.THRESHOLDS["YIELD_MIN"]
+    assert row["squeeze"] > 10 * cell(1554.0, 1.0, seed)["squeeze"]   # but soft
