@@ -845,15 +845,15 @@ def main():
             "  elastic; its grains bounce and spread instead of piling.  Short mode, K = 30, 300,",
             "  3000, 30000: aspect " + ", ".join(f"{a:.3f}" for a in fixed_aspect) + ".  The scene",
             "  keeps the contact damping ratio instead (Z grows with sqrt(K)).",
-            "* What sets a pile's angle is measured in repose: the size mix above all (a monodisperse 2d",
-            '  pile crystallises and stands on its facets), then ambient viscosity and viscous links; K at',
-            '  a fixed damping ratio does not.  The paper gives the angle to "the material" without saying',
-            '  which parameter it is.',
+            "* What sets a pile's angle is measured in repose: in 2d the size mix above all (a",
+            '  monodisperse pile crystallises and stands on its facets), then ambient viscosity and viscous',
+            '  links, and K at a fixed damping ratio does not; in 3d the ambient viscosity.  The paper gives',
+            '  the angle to "the material" without saying which parameter it is.',
             "* material-map: at a fixed damping ratio there is no fluid zone at low K over the paper's K",
             '  range, and granular cells reach down to the lowest K; creamy cells appear as Rs grows, at',
             "  high K.  Each claim of the paper's Figure 13 is checked there, with the numbers.",
-            "* Frictionless 3d piles spread almost flat (repose), lower than the literature's 5.7 degrees",
-            '  for frictionless spheres on a rough base.',
+            "* Dry frictionless 3d piles spread almost flat (repose), lower than the literature's 5.7",
+            '  degrees for frictionless spheres on a rough base.',
             ""]
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md and", len(SCENES), "pictures")

@@ -36,7 +36,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval, read_dump, rigid_clusters  # noqa: E402
-from meso_luciani.docs import replace_section, section  # noqa: E402
+from meso_luciani.docs import publish, section  # noqa: E402
 
 SEEDS = (4767, 5113, 6271)
 BASE = {"grains": 150, "pour_time": 150, "feed_time": 1500, "feed_every": 10,
@@ -302,9 +302,7 @@ def main():
         draw_blocks(block_frames)
     draw(rows, event_rows, series)
     lines = gallery_lines(rows, event_rows, block_rows, elapsed)
-    print("\n".join(lines))
-    if args.gallery:
-        replace_section(pathlib.Path(args.gallery), "avalanches", lines)
+    publish(lines, args.gallery, "avalanches")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ Each cell (examples/repose/in.repose, 2d, 120 grains, size dispersity 0.2, groun
     soft grains into each other; the strain under the pile's own load, its compressibility);
   * tilt: gravity turned by 0.25 degree per time unit until the grains' mean speed along the
     ground exceeds 0.05: the yield tilt (NaN: holds to 45 degrees).
+And per K (in.compression, 3 seeds): the bulk modulus B of a periodic packing of the same
+grains compressed by 1%, against the weight the grains carry (B d / m g).
 Zones (THRESHOLDS, the only thresholds; their sensitivity is reported):
   * granular (A3): at rest and yields only beyond YIELD_MIN;
   * creamy (B): not at rest, but creeps slower than CREEP and holds a tilt beyond YIELD_MIN;
@@ -36,7 +38,10 @@ import concurrent.futures
 import csv
 import math
 import pathlib
+import re
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -49,7 +54,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import replace_section, section  # noqa: E402
+from meso_luciani.docs import publish, section  # noqa: E402
 
 K_VALUES = [float(f"{k:.4g}") for k in np.geomspace(30, 30000, 8)]
 RS_VALUES = [float(f"{r:.3g}") for r in np.linspace(1.0, 1.7, 8)]
@@ -60,6 +65,7 @@ MAX_SETTLE = 150.0
 THRESHOLDS = {"YIELD_MIN": 2.0, "CREEP": 0.01, "SQUEEZE": 0.03,
               "REST_ENERGY": repose.REST_ENERGY, "REST_MOVE": repose.REST_MOVE}
 CSV = HERE / "material-map.csv"
+COMPRESSION_CSV = HERE / "compression.csv"
 COLUMNS = ["K", "Rs", "seed", "at_rest", "ke_per_grain", "max_move", "angle", "creep_rate",
            "spread_rate", "squeeze", "yield_tilt", "grains", "wall_s"]
 COLOURS = {"A1": "#9ecae1", "A2": "#3182bd", "A3": "#e6550d", "B1": "#c7e9c0", "B2": "#31a354"}
@@ -91,6 +97,32 @@ def one_cell(args, open_lammps=None):
             "angle": pile["angle"], "creep_rate": pile["creep_rate"],
             "spread_rate": pile["spread_rate"], "squeeze": squeeze(pile["x"], pile["radius"]),
             "yield_tilt": tilt["yield"], "grains": pile["grains"], "wall_s": pile["wall_s"]}
+
+
+def bulk_modulus(K, seed, lmp_command=None):
+    """B of in.compression at stiffness K (lmp_command: the LAMMPS to run, a list)."""
+    command = lmp_command or [str(ROOT / "build" / "lmp-meso")]
+    with tempfile.TemporaryDirectory() as tmp:
+        result = subprocess.run(command + ["-in", str(HERE / "in.compression"), "-var", "K",
+                                           str(K), "-var", "seed", str(seed), "-log", "none",
+                                           "-nocite"], cwd=tmp, capture_output=True, text=True)
+    modulus = parse_bulk_modulus(result.stdout)
+    if result.returncode != 0 or modulus is None:
+        raise RuntimeError(f"in.compression K {K}: {result.stdout[-1500:]}{result.stderr[-500:]}")
+    return modulus
+
+
+def parse_bulk_modulus(output):
+    """The B that in.compression prints, or None."""
+    found = re.search(r"^bulk modulus (\S+)", output, re.M)
+    return float(found.group(1)) if found else None
+
+
+def compression_rows(seeds, jobs):
+    runs = [(K, s) for K in K_VALUES for s in seeds]
+    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+        moduli = list(pool.map(lambda ks: bulk_modulus(*ks), runs))
+    return [{"K": K, "seed": s, "bulk_modulus": B} for (K, s), B in zip(runs, moduli)]
 
 
 def classify(row, t=THRESHOLDS):
@@ -141,6 +173,13 @@ def run_all(seeds, jobs):
     return rows, time.time() - start
 
 
+def write_rows(rows, path):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
 def read_csv(path=CSV):
     with open(path) as f:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
@@ -186,7 +225,7 @@ def draw(rows, out=HERE):
     plt.close(fig)
 
 
-def gallery_lines(rows, elapsed=None):
+def gallery_lines(rows, elapsed=None, moduli=()):
     zones = cell_zones(rows)
     header = "| Rs \\ K | " + " | ".join(f"{k:g}" for k in K_VALUES) + " |"
     grid = [header, "|---" * (len(K_VALUES) + 1) + "|"]
@@ -216,6 +255,14 @@ def gallery_lines(rows, elapsed=None):
     rises = stats.spearmanr(RS_VALUES, creamy_by_rs)[0] if len(set(creamy_by_rs)) > 1 else 0.0
     low_k = K_VALUES[:2]
     squeezed = [float(np.mean([r["squeeze"] for r in rows if r["K"] == K])) for K in K_VALUES]
+    # B d / (m g): the bulk modulus against the weight of one grain per diameter (m = g = d = 1)
+    by_k = {K: confidence_interval([m["bulk_modulus"] for m in moduli if m["K"] == K])
+            for K in K_VALUES} if moduli else {}
+    bulk = ("; the bulk modulus of a compressed packing (in.compression, 3 seeds) B d / m g = " +
+            ", ".join(f"{by_k[K][0]:.3g} +- {by_k[K][1]:.2g}" for K in K_VALUES) +
+            f" along K, B / K = {np.mean([by_k[K][0] / K for K in K_VALUES]):.2f}: linear springs, "
+            "so the grains are compressible exactly where K is small against their weight"
+            if by_k else "")
     claims = [
         ("granular at high K and low Rs", zones[(K_VALUES[-1], RS_VALUES[0])] == "A3",
          f"the cell K {K_VALUES[-1]:g}, Rs {RS_VALUES[0]:g} is {zones[(K_VALUES[-1], RS_VALUES[0])]}; "
@@ -231,7 +278,7 @@ def gallery_lines(rows, elapsed=None):
          "the squeeze under the pile's weight (all Rs), K " +
          ", ".join(f"{k:g}: {q:.3f}" for k, q in zip(K_VALUES, squeezed)) +
          f" (threshold {THRESHOLDS['SQUEEZE']:g}); the zones A1 and B1 need a fluid or creamy "
-         f"cell too, and there are {len(compressible)}")]
+         f"cell too, and there are {len(compressible)}" + bulk)]
     verdict = [f"* The paper: {claim}.  Measured: {'holds' if holds else 'does not hold'}; "
                f"{detail}." for claim, holds, detail in claims]
     return section("material-map", "examples/material-map/study.py", [
@@ -260,6 +307,8 @@ def main():
     parser.add_argument("--seeds", type=int, default=len(SEEDS))
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    parser.add_argument("--compression", action="store_true",
+                        help="with --from-csv: measure the bulk moduli again (a minute)")
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:
@@ -267,11 +316,12 @@ def main():
     else:
         rows, elapsed = run_all(SEEDS[:args.seeds], args.jobs)
         write_csv(rows)
+    if not args.from_csv or args.compression:
+        write_rows(compression_rows(SEEDS[:args.seeds], args.jobs), COMPRESSION_CSV)
+    moduli = read_csv(COMPRESSION_CSV) if COMPRESSION_CSV.exists() else []
     draw(rows)
-    lines = gallery_lines(rows, elapsed)
-    print("\n".join(lines))
-    if args.gallery:
-        replace_section(pathlib.Path(args.gallery), "material-map", lines)
+    lines = gallery_lines(rows, elapsed, moduli)
+    publish(lines, args.gallery, "material-map")
 
 
 if __name__ == "__main__":

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import contact_force_statistics  # noqa: E402
-from meso_luciani.docs import replace_section, section  # noqa: E402
+from meso_luciani.docs import publish, section  # noqa: E402
 
 PILES = {"dispersity 0.2 (the study's base)": {"dim": 2, "dispersity": 0.2, "seed": 4767},
          "monodisperse": {"dim": 2, "dispersity": 0.0, "seed": 4767}}
@@ -92,9 +92,7 @@ def main():
            "chains of strong contacts that arch over weakly loaded grains, the paper's "
            "heterogeneous inner constraints." if abs(s["tail_decay"] - 1.0) < 0.3 else
            "not the exponential tail of force chains.") for title, _, s in rows], ""])
-    print("\n".join(lines))
-    if args.gallery:
-        replace_section(pathlib.Path(args.gallery), "repose-force-chains", lines)
+    publish(lines, args.gallery, "repose-force-chains")
 
 
 if __name__ == "__main__":

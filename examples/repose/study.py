@@ -4,8 +4,8 @@
 
 Piles of in.repose, poured with fix pour onto fix meso/ground and run until at rest (the
 criterion of meso_luciani.repose), each point over SEEDS seeds with a 95% Student-t interval:
-in 2d against size dispersity, ground spacing, K at a fixed damping ratio, Rs and ambient
-viscosity; in 3d against dispersity, spacing and Rs; beside LAMMPS's gran/hooke/history with
+in 2d and in 3d against size dispersity, ground spacing, K at a fixed damping ratio, Rs and
+ambient viscosity (3d with fewer values); beside LAMMPS's gran/hooke/history with
 friction 0.5 on the same pour, and the frictionless literature value (Peyneau and Roux 2008:
 macroscopic friction 0.1, about 5.7 degrees, for frictionless spheres).
 
@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import replace_section, section  # noqa: E402
+from meso_luciani.docs import publish, section  # noqa: E402
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)
 BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacing": 0.5,
@@ -43,8 +43,8 @@ BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacin
 SWEEPS = {2: [("dispersity", [0.0, 0.1, 0.2, 0.3]), ("spacing", [0.25, 0.5, 0.75, 1.0]),
               ("K", [300, 3000, 30000]), ("Rs", [1.0, 1.1, 1.2, 1.3]),
               ("ambient", [0.0, 0.5, 2.0]), ("style", ["gran"])],
-          3: [("dispersity", [0.0, 0.2]), ("spacing", [0.5, 1.0]), ("Rs", [1.0, 1.2]),
-              ("style", ["gran"])]}
+          3: [("dispersity", [0.0, 0.2]), ("spacing", [0.5, 1.0]), ("K", [300, 3000, 30000]),
+              ("Rs", [1.0, 1.2]), ("ambient", [0.0, 2.0]), ("style", ["gran"])]}
 FRICTIONLESS_LITERATURE = math.degrees(math.atan(0.1))
 CSV = HERE / "repose.csv"
 COLUMNS = ["dim", "style", "grains", "dispersity", "spacing", "K", "zeta", "Rs", "ambient",
@@ -229,10 +229,16 @@ def gallery_lines(rows, elapsed=None):
                 f"{high[1][0]:.1f} +- {high[1][1]:.1f} deg at {high[0]:g} "
                 f"({'resolved' if resolved else 'within the intervals'})"
                 for _, dim, variable, low, high, resolved in effects]
-    largest = next((e for e in effects if e[5]), None)
-    headline = (f"**What sets the angle: {largest[2]} ({largest[1]}d), the largest effect the "
-                f"seeds resolve**, {largest[3][1][0]:.1f} to {largest[4][1][0]:.1f} deg."
-                if largest else "**No variable changes the angle beyond the seeds' intervals.**")
+    headlines = []
+    for dim in (2, 3):
+        largest = next((e for e in effects if e[5] and e[1] == dim), None)
+        headlines.append(f"{dim}d: {largest[2]}, {largest[3][1][0]:.1f} to "
+                         f"{largest[4][1][0]:.1f} deg" if largest else
+                         f"{dim}d: no variable beyond the seeds' intervals")
+    headline = ("**What sets the angle (the largest effect the seeds resolve): " +
+                "; ".join(headlines) + ".**  A pile that creeps slower than 0.001 d per time "
+                "unit passes the rest criterion: under strong ambient damping (fix viscous 2) "
+                "an arrested heap and a very slow creep look alike over 10 time units.")
     base2, base3 = at(2), at(3)
     gran2, gran3 = at(2, style="gran"), at(3, style="gran")
     findings += [
@@ -295,9 +301,7 @@ def main():
                 shapes[key(params)] = (pile["x"], pile["radius"])
     draw(rows, shapes)   # piles.png only with the runs' shapes
     lines = gallery_lines(rows, elapsed)
-    print("\n".join(lines))
-    if args.gallery:
-        replace_section(pathlib.Path(args.gallery), "repose", lines)
+    publish(lines, args.gallery, "repose")
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import read_dump  # noqa: E402
-from meso_luciani.docs import replace_section, section  # noqa: E402
+from meso_luciani.docs import publish, section  # noqa: E402
 from meso_luciani.ground import ground_points  # noqa: E402
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
@@ -117,9 +117,7 @@ def main():
                         help="the gallery page whose silo section is rewritten ('' for none)")
     args = parser.parse_args()
     lines = silo_section(pathlib.Path(args.out), args.short, args.seeds or (1 if args.short else 3))
-    print("\n".join(lines))
-    if args.gallery:
-        replace_section(pathlib.Path(args.gallery), "silo-3d", lines)
+    publish(lines, args.gallery, "silo-3d")
 
 
 def silo_section(out, short=False, seeds=3):

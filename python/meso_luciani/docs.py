@@ -29,3 +29,11 @@ def replace_section(page, name, lines, closing=CLOSING):
     else:
         text = text.rstrip("\n") + "\n\n" + block
     page.write_text(text)
+
+
+def publish(lines, gallery, name):
+    """Print a study's section, and put it in the page `gallery` (a path; empty: nowhere)."""
+    import pathlib
+    print("\n".join(lines))
+    if gallery:
+        replace_section(pathlib.Path(gallery), name, lines)

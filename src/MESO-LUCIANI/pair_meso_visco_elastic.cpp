@@ -103,6 +103,16 @@ size_t PairMesoViscoElastic::index(int i, int j) const
   return size_t(i) * (atom->ntypes + 1) + j;
 }
 
+// "KEYWORD FIRST|SECOND" at arg[iarg]: whether the value is SECOND; anything else is an error.
+bool PairMesoViscoElastic::second_choice(int narg, char **arg, int iarg, const char *first,
+                                         const char *second)
+{
+  const std::string value = iarg + 1 < narg ? arg[iarg + 1] : "";
+  if (value != first && value != second)
+    error->all(FLERR, "{}: '{}' needs {} or {}, got '{}'", STYLE, arg[iarg], first, second, value);
+  return value == second;
+}
+
 void PairMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
@@ -110,24 +120,12 @@ void PairMesoViscoElastic::settings(int narg, char **arg)
     if (strcmp(arg[iarg], "dtcheck") == 0) {
       iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg, true);
     } else if (strcmp(arg[iarg], "kernel") == 0) {
-      const std::string kind = iarg + 1 < narg ? arg[iarg + 1] : "";
-      if (kind == "auto")
-        general_kernel = false;
-      else if (kind == "general")
-        general_kernel = true;
-      else
-        error->all(FLERR, "{}: 'kernel' needs auto or general, got '{}'", STYLE, kind);
+      general_kernel = second_choice(narg, arg, iarg, "auto", "general");
       iarg += 2;
     } else if (strcmp(arg[iarg], "crossing") == 0) {
       iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
     } else if (strcmp(arg[iarg], "size") == 0) {
-      const std::string kind = iarg + 1 < narg ? arg[iarg + 1] : "";
-      if (kind == "type")
-        size_by_radius = false;
-      else if (kind == "radius")
-        size_by_radius = true;
-      else
-        error->all(FLERR, "{}: 'size' needs type or radius, got '{}'", STYLE, kind);
+      size_by_radius = second_choice(narg, arg, iarg, "type", "radius");
       iarg += 2;
     } else {
       error->all(FLERR,

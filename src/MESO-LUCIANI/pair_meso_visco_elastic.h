@@ -73,6 +73,7 @@ class PairMesoViscoElastic : public Pair {
   double **K, **Z, **De, **Dv;
 
   void allocate();
+  bool second_choice(int narg, char **arg, int iarg, const char *first, const char *second);
   size_t index(int i, int j) const;
   MesoLuciani::PairLaw current_law(int i, int j);
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);

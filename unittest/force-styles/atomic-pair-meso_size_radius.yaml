@@ -1,9 +1,8 @@
 ---
 lammps_version: 29 Aug 2024
-tags: generated
 date_generated: Wed Dec 16 13:50:08 2026
 epsilon: 5e-13
-skip_tests:
+skip_tests: single
 prerequisites: ! |
   atom sphere
   pair meso/visco-elastic

@@ -86,6 +86,25 @@ def study_module(folder):
     return module
 
 
+def restart_round_trip(script, path, steps=100):
+    """Run `script` plus fix nve for `steps`, write a restart file, run `steps` more: the
+    reference.  Then read the file in a fresh LAMMPS with nothing else (pair_style, its
+    settings and coefficients must come from the file) and run `steps`.  Returns the positions
+    of both by ID and the restarted run's step."""
+    lmp = open_lammps()
+    lmp.commands_string(script + f"\nfix move all nve\nrun {steps}")
+    lmp.command(f"write_restart {path}/state.restart")
+    lmp.command(f"run {steps}")
+    reference = gathered(lmp, "x")
+    lmp.close()
+    lmp = open_lammps()
+    lmp.command(f"read_restart {path}/state.restart")
+    lmp.commands_string(f"neigh_modify delay 0 every 1 check yes\nfix move all nve\nrun {steps}")
+    continued, step = gathered(lmp, "x"), lmp.extract_global("ntimestep")
+    lmp.close()
+    return reference, continued, step
+
+
 def gathered(lmp, name, count=3):
     """A per-atom quantity ordered by atom ID, as a numpy array."""
     natoms = lmp.get_natoms()

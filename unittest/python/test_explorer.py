@@ -520,13 +520,15 @@ def raw_websocket_close_code(server, frames, with_handshake=False):
         assert received.startswith(b"HTTP/1.1 101"), received[:200]
         received = received.split(b"\r\n\r\n", 1)[1]
 
-        def read(wait):
-            # also between sends (wait 0): once the server closes, a reset from it would
-            # discard what is still unread here, its close frame included
+        def read(wait, longest=None):
+            # also between sends: once the server closes, a reset from it would discard what
+            # is still unread here, its close frame included.  Reads until `wait` passes with
+            # nothing new, or `longest` has passed in all (the server streams frames).
             nonlocal received
             sock.settimeout(wait)
+            end = None if longest is None else time.monotonic() + longest
             try:
-                while True:
+                while end is None or time.monotonic() < end:
                     data = sock.recv(65536)
                     if not data:
                         break
@@ -539,11 +541,20 @@ def raw_websocket_close_code(server, frames, with_handshake=False):
             if not with_handshake:
                 for frame in frames:
                     sock.sendall(frame)
-                    read(0.0)
+                    # a moment for the server's answer, and no more sends once it came: a frame
+                    # sent after the server closed draws a reset that would discard the close
+                    # frame not read yet (seen under load with no wait)
+                    read(0.05, longest=0.05)
+                    if close_code(received) is not None:
+                        break
         except (BrokenPipeError, ConnectionResetError):
             pass                            # closed already, mid-message
         read(10)
-    # walk the server's (unmasked) frames to its close frame, opcode 8
+    return close_code(received)
+
+
+def close_code(received):
+    """The code of the first close frame (opcode 8) in the server's (unmasked) frames, or None."""
     at = 0
     while at + 2 <= len(received):
         opcode, length = received[at] & 0x0F, received[at + 1] & 0x7F

@@ -5,7 +5,7 @@
 import numpy as np
 import pytest
 
-from conftest import box, gathered, open_lammps, read_dump, run_lmp_meso
+from conftest import box, gathered, open_lammps, read_dump, restart_round_trip, run_lmp_meso
 
 # Three types: 1 and 2 four-parameter (their 1-2 pair is mixed), 3 piecewise (set explicitly).
 COEFFS = """
@@ -40,21 +40,9 @@ timestep 0.002
 
 
 def test_restart_continues_the_same_trajectory(tmp_path):
-    lmp = open_lammps()
-    lmp.commands_string(box_script())
-    lmp.command("run 100")
-    lmp.command(f"write_restart {tmp_path}/state.restart")
-    lmp.command("run 100")
-    reference = gathered(lmp, "x")
-    lmp.close()
-
-    lmp = open_lammps()
-    # No pair_style, pair_coeff or comm_modify: all of it must come from the restart file.
-    lmp.command(f"read_restart {tmp_path}/state.restart")
-    lmp.commands_string("neigh_modify delay 0 every 1 check yes\nfix move all nve\nrun 100")
-    continued = gathered(lmp, "x")
-    assert lmp.extract_global("ntimestep") == 200
-    lmp.close()
+    # No pair_style, pair_coeff or comm_modify after read_restart: all of it from the file.
+    reference, continued, step = restart_round_trip(box_script(), tmp_path)
+    assert step == 200
     np.testing.assert_allclose(continued, reference, atol=1e-9)
 
 

@@ -8,7 +8,7 @@ fixed damping ratio.  These assert the three facts."""
 
 import pytest
 
-from conftest import open_lammps, study_module
+from conftest import ROOT, open_lammps, run_lmp_meso, study_module
 
 study = study_module("material-map")
 
@@ -41,3 +41,16 @@ def test_the_softest_cell_is_not_a_fluid(seed):
     row = cell(30.0, 1.0, seed)
     assert row["at_rest"] and row["yield_tilt"] > study.THRESHOLDS["YIELD_MIN"]
     assert row["squeeze"] > 10 * cell(1554.0, 1.0, seed)["squeeze"]   # but soft
+
+
+def test_the_bulk_modulus_grows_as_K(tmp_path):
+    """Linear contact springs: a hundredfold K makes a hundredfold bulk modulus (within the
+    packing's scatter), which is why the soft cells are the squeezed ones."""
+    moduli = []
+    for K in (30, 3000):
+        result = run_lmp_meso((ROOT / "examples" / "material-map" / "in.compression").read_text(),
+                              tmp_path / str(K), args=["-var", "K", str(K)])
+        assert result.returncode == 0, result.stdout[-2000:]
+        moduli.append(study.parse_bulk_modulus(result.stdout))
+    assert moduli[0] > 5.0
+    assert 60.0 < moduli[1] / moduli[0] < 160.0

@@ -101,3 +101,14 @@ def test_K_at_a_fixed_damping_ratio_does_not_set_the_angle():
     soft, stiff = interval(piles(K=300)), interval(piles(K=30000))
     assert abs(soft[0] - stiff[0]) < soft[1] + stiff[1]
     assert min(soft[0], stiff[0]) > 3.0
+
+
+def test_in_3d_a_surrounding_fluid_sets_the_angle():
+    """Measured in 3d: dry frictionless piles spread nearly flat, and fix viscous 2 holds them
+    up steeply (the study: 0.5 +- 0.3 against 17.3 +- 1.4 degrees)."""
+    short3d = {"dim": 3, "grains": 300, "pour_time": 75}
+    dry, damped = ([repose.run_pile(dict(short3d, seed=s, ambient=a), open_lammps=lammps_with)
+                    for s in SEEDS[:2]] for a in (0.0, 2.0))
+    assert all(p["at_rest"] for p in dry + damped)
+    assert max(p["angle"] for p in dry) < 3.0
+    assert min(p["angle"] for p in damped) > 10.0

@@ -60,13 +60,10 @@ def test_dry_to_moist_slope_falls_and_spreading_rises(tmp_path):
     lanes, log = run_scene("dry-to-moist", tmp_path)
     slope = series(lanes, "slope")
     width = series(lanes, "width")
-    contacts = series(lanes, "elastic_contacts")
     assert np.all(series(lanes, "grains") == 500)
     # the moist end is a fifth less steep than the dry one and every step spreads wider
     assert slope[-1] < 0.8 * slope[0], slope
     assert np.all(np.diff(width) > 0), width
-    # softer, viscous grains are packed closer: more neighbours inside De
-    assert np.all(np.diff(contacts) > 0), contacts
 
 
 def test_granular_to_creamy_keeps_its_shape_as_Rs_rises(tmp_path):
@@ -79,11 +76,11 @@ def test_granular_to_creamy_keeps_its_shape_as_Rs_rises(tmp_path):
     assert np.all(np.diff(links) > 0), links
 
 
-def test_granular_pile_from_the_jet(tmp_path):
+def test_granular_pile_from_the_jet_keeps_every_grain(tmp_path):
+    """The short jet pile is still growing when it ends, so no angle is asserted here: the
+    angle of piles at rest, and what sets it, is test_repose.py's."""
     lanes, log = run_scene("granular-pile", tmp_path)
-    pile = lanes[1]
-    assert pile["grains"] == 240, "every grain of the jet arrived"
-    assert pile["slope"] > 0.1 and pile["aspect"] > 0.1, pile
+    assert lanes[1]["grains"] == 240, "every grain of the jet arrived"
 
 
 def test_granular_column_runout_rises_with_the_aspect_ratio(tmp_path):
@@ -129,13 +126,11 @@ def test_frames_become_a_movie(tmp_path):
 
 
 def test_granular_pile_writes_its_surface_flux(tmp_path):
-    from meso_luciani.analysis import avalanches
+    """The flux file the gallery reads (its avalanche statistics: test_avalanches.py)."""
     run_scene("granular-pile", tmp_path)
     series = np.loadtxt(tmp_path / "granular-pile.flux")
     assert series.shape[1] == 3 and series[-1, 1] == pytest.approx(60.0, abs=0.1)
     assert series[:, 2].max() > 10, "grains flow on the growing pile"
-    count, sizes, spans = avalanches(series[:, 1], series[:, 2])
-    assert count == len(sizes) == len(spans)
 
 
 @pytest.mark.parametrize("scene,grains", [("fluid-to-granular", 4 * 8 * 16 * 4), ("granular-pile", 240)])

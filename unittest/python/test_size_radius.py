@@ -13,8 +13,8 @@ import pytest
 from lammps import LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_STYLE_ATOM
 
 from conftest import (box, coeff_args, compute_vector, gathered, laws_by_type_pair, open_lammps,
-                      pair_forces, read_dump, reference_energy, reference_force, run_failing,
-                      run_lmp_meso, scaled)
+                      pair_forces, read_dump, reference_energy, reference_force,
+                      restart_round_trip, run_failing, run_lmp_meso, scaled)
 
 # Ratios of the contact distance: 1 touches at R_i + R_j.  Type 3 is piecewise (a cohesive
 # shelf), 1-3 set on its own, 1-2 mixed.
@@ -186,19 +186,10 @@ def test_contacts_are_counted_at_the_scaled_thresholds():
 
 
 def test_restart_keeps_the_setting_and_continues_the_trajectory(tmp_path):
-    lmp = open_lammps()
-    lmp.commands_string(script() + "fix move all nve\nrun 100")
-    lmp.command(f"write_restart {tmp_path}/state.restart")
-    lmp.command("run 100")
-    reference_x = gathered(lmp, "x")
-    lmp.close()
-    lmp = open_lammps()
-    # no pair_style: 'size radius' must come from the restart file
-    lmp.command(f"read_restart {tmp_path}/state.restart")
-    lmp.commands_string("neigh_modify delay 0 every 1 check yes\nfix move all nve\nrun 100")
-    continued = gathered(lmp, "x")
-    lmp.close()
+    # no pair_style after read_restart: 'size radius' must come from the restart file
+    reference_x, continued, _ = restart_round_trip(script(), tmp_path)
     np.testing.assert_allclose(continued, reference_x, atol=1e-9)
+    assert np.abs(continued - grains()[0]).max() > 0.01
 
 
 def test_data_file_keeps_the_radii_and_the_forces(tmp_path):
