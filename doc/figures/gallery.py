@@ -837,7 +837,8 @@ def main():
     out += avalanche_study.gallery_lines(avalanche_study.read(avalanche_study.SUMMARY),
                                          avalanche_study.read(avalanche_study.EVENTS),
                                          avalanche_study.read(avalanche_study.SUBPILES)) + [""]
-    out += map_study.gallery_lines(map_study.read_csv()) + [""]
+    out += map_study.gallery_lines(map_study.read_csv(), None,
+                                   map_study.read_csv(map_study.COMPRESSION_CSV)) + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",
