@@ -20,12 +20,13 @@ import time
 
 import numpy as np
 
+from . import examples_dir
 from .analysis import repose_angle
 
 REST_ENERGY = 1e-6     # kinetic energy per grain, m g d
 REST_MOVE = 0.01       # largest displacement over the stretch, d
 REST_STRETCH = 10.0    # time units
-SCENE = pathlib.Path(__file__).resolve().parents[2] / "examples" / "repose" / "in.repose"
+SCENE = pathlib.Path(examples_dir()) / "repose" / "in.repose"   # installed or this checkout's
 
 
 def lammps_variables(params):

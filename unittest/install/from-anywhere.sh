@@ -51,6 +51,8 @@ pair_coeff 1 1 2000 1.0 10 1.0''')
     assert lmp.extract_setting('ntypes') == 1
     lmp.command('clear')
 meso_luciani.run_scene(lmp, 'ground-rest', steps=10)
+from meso_luciani import repose   # the studies' scene, from the installed examples
+assert str(repose.SCENE).startswith('$prefix/') and repose.SCENE.exists(), repose.SCENE
 print('installed package: ok')
 "
 
