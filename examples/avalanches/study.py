@@ -243,7 +243,9 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
         # bursts: the surface is quiet most of the time and the events are many
         verdicts.append((label, "bursts" if quiet[0] > 0.5 else
                          "continuous" if quiet[0] < 0.2 else "mixed", quiet[0], len(sizes)))
-    run_time = f"{elapsed / 60:.0f} min on 2 cores" if elapsed else "wall_s in the CSV"
+    run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
+                f"{(sum(r['wall_s'] for r in rows) + sum(r['wall_s'] for r in block_rows)) / 120:.0f}"
+                " min on 2 cores, from the CSVs' wall_s")
     return section("avalanches", "examples/avalanches/study.py", [
         "## avalanches: bursts or continuous flow on a fed heap", "",
         f"A 2d heap of {BASE['grains']} grains (`examples/avalanches/in.avalanches`, on "

@@ -9,7 +9,7 @@ ambient viscosity (3d with fewer values); beside LAMMPS's gran/hooke/history wit
 friction 0.5 on the same pour, and the frictionless literature value (Peyneau and Roux 2008:
 macroscopic friction 0.1, about 5.7 degrees, for frictionless spheres).
 
-  PYTHONPATH=python /usr/bin/python3 examples/repose/study.py            # run it all (~15 min)
+  PYTHONPATH=python /usr/bin/python3 examples/repose/study.py            # run it all (~20 min)
   PYTHONPATH=python /usr/bin/python3 examples/repose/study.py --from-csv # redraw, no runs
 
 Writes examples/repose/{repose.csv,repose.png,piles.png} and the repose section of
@@ -249,7 +249,7 @@ def gallery_lines(rows, elapsed=None):
         f"({gran2[3]}/{gran2[2]} at rest), {gran3[0]:.1f} +- {gran3[1]:.1f} deg in 3d "
         f"({gran3[3]}/{gran3[2]} at rest)."]
     run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
-                "its run time is in the CSV (wall_s per pile, two at a time)")
+                f"{sum(r['wall_s'] for r in rows) / 120:.0f} min on 2 cores, from the CSV's wall_s")
     return section("repose", "examples/repose/study.py", [
         "## repose: what sets the angle of a pile", "",
         "Piles poured with LAMMPS's `fix pour` (diameters uniform in 1 +- d, `pair_style "
