@@ -8,6 +8,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_meso_bond_state.h"
+#include "meso_lammps_compat.h"
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -167,8 +168,10 @@ void FixMesoBondState::unpack_restart(int i, int nth)
   int offset = 0;
   for (int k = 0; k < nth; k++) offset += static_cast<int>(extra[i][offset]);
   if (static_cast<int>(extra[i][offset]) != 2 * slots + 1)
-    error->one(FLERR, "{}: the restart file holds a state for {} bonds per atom, not {}", STYLE,
-               (static_cast<int>(extra[i][offset]) - 1) / 2, slots);
+    MesoCompat::error_one(lmp, FLERR,
+                          fmt::format("{}: the restart file holds a state for {} bonds per atom, "
+                                      "not {}",
+                                      STYLE, (static_cast<int>(extra[i][offset]) - 1) / 2, slots));
   unpack_exchange(i, &extra[i][offset + 1]);
 }
 

@@ -150,6 +150,21 @@ template <class DomainType> Region *find_region(DomainType *domain, const std::s
   return detail::find_region(domain, id, modern_api());
 }
 
+// Error::one for an error that one rank alone sees.  29Aug2024 throws, and its main() aborts MPI
+// before stdio is flushed, so a piped screen and the log lose the ERROR line: flush what LAMMPS
+// wrote, then let the exception go on.  (29Sep2021's one() flushes and aborts itself.)
+template <class LammpsType>
+void error_one(LammpsType *lmp, const char *file, int line, const std::string &message)
+{
+  try {
+    lmp->error->one(file, line, message);
+  } catch (...) {
+    if (lmp->screen) fflush(lmp->screen);
+    if (lmp->logfile) fflush(lmp->logfile);
+    throw;
+  }
+}
+
 } // namespace MesoCompat
 } // namespace LAMMPS_NS
 

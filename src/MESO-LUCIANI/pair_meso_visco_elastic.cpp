@@ -824,10 +824,11 @@ double PairMesoViscoElastic::single(int i, int j, int itype, int jtype, double r
   // pair_write asks for atoms 0 and 1, whichever they are: under "size radius" the law is one of
   // ratios, and the answer is for their radii (doc/pair_meso_visco_elastic.rst).
   if (size_by_radius && std::max(i, j) >= atom->nlocal + atom->nghost)
-    error->one(FLERR,
-               "{}: size radius: single() or pair_write needs atoms {} and {} for their radii, "
-               "and this rank has {}; create two atoms of the sizes to tabulate first",
-               STYLE, i, j, atom->nlocal + atom->nghost);
+    MesoCompat::error_one(lmp, FLERR,
+                          fmt::format("{}: size radius: single() or pair_write needs atoms {} and "
+                                      "{} for their radii, and this rank has {}; create two "
+                                      "atoms of the sizes to tabulate first",
+                                      STYLE, i, j, atom->nlocal + atom->nghost));
   const double s = threshold_scale(i, j);
   if (rsq >= p.cutsq * s * s || !(s > 0.0)) return 0.0;
   const double r = std::sqrt(rsq);

@@ -105,6 +105,31 @@ def restart_round_trip(script, path, steps=100):
     return reference, continued, step
 
 
+def data_file_round_trip(script, path, pairflag="pair ij", atom_style="atomic",
+                         pair_style="meso/visco-elastic"):
+    """Forces after `script` + run 0, written with write_data (pairflag), and the same after
+    read_data in a fresh LAMMPS given only the atom style and the pair style (its settings: a
+    data file holds the coefficients, not them).  Returns (before, after, the file's text)."""
+    lmp = open_lammps()
+    lmp.commands_string(script + "\nrun 0")
+    before = gathered(lmp, "f")
+    lmp.command(f"write_data {path}/state.data {pairflag}")
+    lmp.close()
+    lmp = open_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style {atom_style}
+        atom_modify map array
+        comm_modify vel yes
+        pair_style {pair_style}
+        read_data {path}/state.data
+        run 0
+        """)
+    after = gathered(lmp, "f")
+    lmp.close()
+    return before, after, (pathlib.Path(path) / "state.data").read_text()
+
+
 def gathered(lmp, name, count=3):
     """A per-atom quantity ordered by atom ID, as a numpy array."""
     natoms = lmp.get_natoms()

@@ -5,7 +5,7 @@
 import numpy as np
 import pytest
 
-from conftest import box, gathered, open_lammps, read_dump, restart_round_trip, run_lmp_meso
+from conftest import box, data_file_round_trip, read_dump, restart_round_trip, run_lmp_meso
 
 # Three types: 1 and 2 four-parameter (their 1-2 pair is mixed), 3 piecewise (set explicitly).
 COEFFS = """
@@ -48,32 +48,13 @@ def test_restart_continues_the_same_trajectory(tmp_path):
 
 @pytest.mark.parametrize("pairflag", ["pair ij", "pair ii"])
 def test_data_file_coefficients_read_back(tmp_path, pairflag):
-    lmp = open_lammps()
     script = box_script()
     if pairflag == "pair ii":    # "Pair Coeffs" hold I,I only: every I,J must come from mixing
         script = script.replace("pair_coeff 1 3 elastic 30 1.1 0 1.1 viscous 1.0 0 1.4", "")
         script = script.replace("pair_coeff 2 3 25 1.1 1.0 1.1", "")
         script = script.replace("pair_coeff 3 3 elastic", "pair_coeff 3 3 15 0.9 0.3 1.4 #")
-    lmp.commands_string(script)
-    lmp.command("run 0")
-    f_before = gathered(lmp, "f")
-    lmp.command(f"write_data {tmp_path}/state.data {pairflag}")
-    lmp.close()
-
-    text = (tmp_path / "state.data").read_text()
+    f_before, f_after, text = data_file_round_trip(script, tmp_path, pairflag)
     assert ("PairIJ Coeffs" in text) == (pairflag == "pair ij")
-    lmp = open_lammps()
-    lmp.commands_string(f"""
-        units lj
-        atom_style atomic
-        atom_modify map array
-        comm_modify vel yes
-        pair_style meso/visco-elastic
-        read_data {tmp_path}/state.data
-        run 0
-        """)
-    f_after = gathered(lmp, "f")
-    lmp.close()
     assert np.abs(f_before).max() > 1.0
     np.testing.assert_allclose(f_after, f_before, atol=1e-12)
 

@@ -71,6 +71,22 @@ create_bonds single/bond 1 1 2
 fix move all nve
 """
 
+# Two spheres of diameter 1 under "size radius" (radii that may change: atom_style sphere 1).
+SPHERES = """
+units lj
+atom_style sphere 1
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 1 single 2.6 0 0 units box
+pair_style meso/visco-elastic size radius
+pair_coeff * * 2000 1.0 5 1.0
+timestep 0.001
+"""
+
 ERROR_CASES = [
     # lattice indices: a far origin or a ground that has travelled far must not hang a loop
     ("ground origin far away",
@@ -172,6 +188,13 @@ ERROR_CASES = [
     ("size radius without per-atom radii",
      ground_case("pair_style meso/visco-elastic size radius\npair_coeff * * 2000 1 5 1\nrun 1"),
      "'size radius' needs per-atom radii (atom_style sphere"),
+    ("size radius: a grain grown past the neighbour lists' reach",
+     SPHERES + "variable d equal 3.0\nfix grow all adapt 1 atom diameter v_d\nfix move all nve\n"
+     "run 5", "an atom of type 1 has radius 1.5, larger than the 0.5"),
+    ("size radius: pair_write with too few atoms for the radii",
+     SPHERES.replace("create_atoms 1 single 2.6 0 0 units box\n", "") +
+     "pair_write 1 1 10 r 0.5 1.5 table.txt MESO",
+     "single() or pair_write needs atoms 0 and 1 for their radii"),
 ]
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_STYLE_ATOM
 
-from conftest import (box, coeff_args, compute_vector, gathered, laws_by_type_pair, open_lammps,
+from conftest import (box, coeff_args, compute_vector, data_file_round_trip, gathered, laws_by_type_pair, open_lammps,
                       pair_forces, read_dump, reference_energy, reference_force,
                       restart_round_trip, run_failing, run_lmp_meso, scaled)
 
@@ -193,23 +193,8 @@ def test_restart_keeps_the_setting_and_continues_the_trajectory(tmp_path):
 
 
 def test_data_file_keeps_the_radii_and_the_forces(tmp_path):
-    lmp = open_lammps()
-    lmp.commands_string(script() + "run 0")
-    before = gathered(lmp, "f")
-    lmp.command(f"write_data {tmp_path}/state.data pair ij")
-    lmp.close()
-    lmp = open_lammps()
-    lmp.commands_string(f"""
-        units lj
-        atom_style sphere
-        atom_modify map array
-        comm_modify vel yes
-        pair_style meso/visco-elastic size radius
-        read_data {tmp_path}/state.data
-        run 0
-        """)
-    after = gathered(lmp, "f")
-    lmp.close()
+    before, after, _ = data_file_round_trip(script(), tmp_path, atom_style="sphere",
+                                            pair_style="meso/visco-elastic size radius")
     assert np.abs(before).max() > 10.0
     np.testing.assert_allclose(after, before, atol=1e-10)
 
