@@ -71,7 +71,7 @@ comm_modify vel yes
 {f"lattice {lattice}" if lattice else ""}
 region box block {bounds}
 create_box {ntypes} box{box_extra}
-{"" if atom_style == "sphere" else "mass * 1.0"}
+{"" if atom_style.startswith("sphere") else "mass * 1.0"}
 """
 
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import read_dump, run_lmp_meso
+from conftest import box, read_dump, run_lmp_meso
 
 TIME_BOUND = 120    # seconds; every case here takes a few when it behaves
 
@@ -72,14 +72,7 @@ fix move all nve
 """
 
 # Two spheres of diameter 1 under "size radius" (radii that may change: atom_style sphere 1).
-SPHERES = """
-units lj
-atom_style sphere 1
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -5 5 -5 5 -5 5
-create_box 1 box
+SPHERES = box(1, -5.0, 5.0, "f f f", atom_style="sphere 1") + """
 create_atoms 1 single 0 0 0 units box
 create_atoms 1 single 2.6 0 0 units box
 pair_style meso/visco-elastic size radius
