@@ -35,20 +35,23 @@ sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
 import analyse as silo_3d  # noqa: E402
 
 
-def study_module(folder):
-    """examples/<folder>/study.py as a module of its own name (each study is a study.py)."""
+def study_module(folder, script="study.py"):
+    """examples/<folder>/<script> as a module of its own name (each study is a study.py)."""
     import importlib.util
-    spec = importlib.util.spec_from_file_location(f"{folder}_study",
-                                                  ROOT / "examples" / folder / "study.py")
+    spec = importlib.util.spec_from_file_location(f"{folder}_{script[:-3]}",
+                                                  ROOT / "examples" / folder / script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
-# The long studies (repose, avalanches, material-map: 5-15 minutes each) keep their sections from their
-# committed CSVs here; their own commands rerun them.  force_chains.py reruns (20 s).
+# The long studies (repose, avalanches, material-map, fluid-properties, kelvin-helmholtz, the
+# flow numbers: 5-45 minutes each) keep their sections from their committed CSVs here; their own
+# commands rerun them.  force_chains.py reruns (20 s).
 repose_study, avalanche_study = study_module("repose"), study_module("avalanches")
 map_study = study_module("material-map")
+fluid_study, kh_study = study_module("fluid-properties"), study_module("kelvin-helmholtz")
+flow_numbers = study_module("fluid-properties", "flow_numbers.py")
 
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
@@ -839,6 +842,10 @@ def main():
                                          avalanche_study.read(avalanche_study.SUBPILES)) + [""]
     out += map_study.gallery_lines(map_study.read_csv(), None,
                                    map_study.read_csv(map_study.COMPRESSION_CSV)) + [""]
+    out += fluid_study.gallery_lines(fluid_study.read_csv()) + [""]
+    out += kh_study.gallery_lines(kh_study.refit(kh_study.read(kh_study.GROWTH_CSV)),
+                                  kh_study.read(kh_study.IP2_CSV)) + [""]
+    out += flow_numbers.gallery_lines(flow_numbers.read_csv()) + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

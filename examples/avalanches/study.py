@@ -36,7 +36,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval, read_dump, rigid_clusters  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section  # noqa: E402
 
 SEEDS = (4767, 5113, 6271)
 BASE = {"grains": 150, "pour_time": 150, "feed_time": 1500, "feed_every": 10,
@@ -243,9 +243,8 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
         # bursts: the surface is quiet most of the time and the events are many
         verdicts.append((label, "bursts" if quiet[0] > 0.5 else
                          "continuous" if quiet[0] < 0.2 else "mixed", quiet[0], len(sizes)))
-    run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
-                f"{(sum(r['wall_s'] for r in rows) + sum(r['wall_s'] for r in block_rows)) / 120:.0f}"
-                " min on 2 cores, from the CSVs' wall_s")
+    took = run_time(elapsed, sum(r["wall_s"] for r in rows) +
+                    sum(r["wall_s"] for r in block_rows))
     return section("avalanches", "examples/avalanches/study.py", [
         "## avalanches: bursts or continuous flow on a fed heap", "",
         f"A 2d heap of {BASE['grains']} grains (`examples/avalanches/in.avalanches`, on "
@@ -258,7 +257,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
         "is the flux integrated over it.  The surface is said to flow in bursts when it is "
         "quiet more than half the time, continuously when less than a fifth.", "",
         "![avalanches](../examples/avalanches/avalanches.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py` (" + run_time +
+        "`PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py` (" + took +
         "; `--from-csv` redraws from `examples/avalanches/avalanches.csv` and `events.csv`).",
         "", *table, "",
         *[f"* {label}: {verdict} (quiet {quiet:.2f}, {n} events over the seeds)"

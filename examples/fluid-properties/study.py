@@ -1,17 +1,23 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Each fluid law characterised with LAMMPS's own tools (issue 18, first part): IP1, IP2 and IP4
-as the Kelvin-Helmholtz scene has them, at density 1 and temperature 0.1 (lj units), in a
-periodic 2d box (in.fluid-properties):
-  * shear viscosity two ways: homogeneous shear (fix deform + fix nvt/sllod) at two shear rates,
-    and reverse non-equilibrium (fix viscosity, Muller-Plathe), 3 seeds each, 95% intervals;
-  * the equation of state P(rho) at the same temperature, rho 0.8 to 1.2;
-  * the isothermal sound speed c_T = sqrt(dP/drho) at rho 1 (meso_luciani.fluid), and the Mach
-    number of the Kelvin-Helmholtz scene's stream speed U = 1 against it.
+as the Kelvin-Helmholtz scene has them, at density 1 (lj units), in a periodic 2d box
+(in.fluid-properties), no walls:
+  * shear viscosity by homogeneous shear (Lees-Edwards images, fix deform ... remap v, a
+    Langevin thermostat about the profile) at four temperatures, and at T 0.1 at two more shear
+    rates; by Green-Kubo at constant energy (IP1 only: conservative); by reverse
+    non-equilibrium (fix viscosity, Muller-Plathe) under a weak thermostat (IP1, IP4);
+  * whether they agree: each Green-Kubo and Muller-Plathe value against the homogeneous-shear
+    viscosity at its own temperature (a fit of ln eta against 1/T), the criterion: their mean
+    ratio within 15% of 1;
+  * the dashpots' share from g(r) (meso_luciani.fluid.dashpot_viscosity) and, for IP2, the
+    g = 1 value pi rho^2 Z Dv^4 / 32;
+  * the equation of state P(rho) at T 0.1, rho 0.8 to 1.2, and the isothermal sound speed
+    c_T = sqrt(dP/drho) at rho 1.
 Runs in the 29Aug2024 LAMMPS of `make plugin-lammps` (fix viscosity is in EXTRA-FIX, which
 Debian's LAMMPS lacks), with the plugin loaded from LAMMPS_PLUGIN_PATH.
 
-  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py            # ~3 min
+  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py            # ~15 min
   PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py --from-csv # redraw
 
 Writes examples/fluid-properties/{fluid-properties.csv,fluid-properties.png} and the
@@ -31,22 +37,36 @@ import tempfile
 import time
 
 import numpy as np
+from scipy import stats
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
-from meso_luciani.fluid import isothermal_sound_speed, muller_plathe_viscosity  # noqa: E402
+from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa: E402
+                                isothermal_sound_speed, muller_plathe_viscosity)
 
-LAWS = {"ip1": "K 5, De 1.2", "ip2": "Z 0.3, Dv 1.5", "ip4": "K 5, De 1.2, Z 0.3, Dv 0.8"}
-SEEDS = (4767, 5113, 6271)
-RATES = (0.005, 0.01)
+# K, De, Z, Dv of each law, as in examples/kelvin-helmholtz
+LAWS = {"ip1": (5.0, 1.2, 0.0, 0.0), "ip2": (0.0, 0.0, 0.3, 1.5), "ip4": (5.0, 1.2, 0.3, 0.8)}
+SEEDS = (4767, 5113)
+SHEAR_TEMPERATURES = (0.05, 0.075, 0.1, 0.125, 0.15)
+SHEAR_RATE, RATES = 0.02, (0.01, 0.03)
+MP_TEMPERATURES, MP_DAMP = (0.1, 0.125, 0.15), 100
+GK_TEMPERATURES = (0.08, 0.1, 0.12)
 DENSITIES = (0.8, 0.9, 1.0, 1.1, 1.2)
-T, SIDE, KH_U = 0.1, 40, 1.0
+T, SIDE, TIME, DT, GK_EVERY = 0.1, 40, 800, 0.01, 2
+GK_TIME = 3000               # Green-Kubo's noise falls as the run's square root
+AGREE = 0.15
 CSV = HERE / "fluid-properties.csv"
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+
+
+def describe(law):
+    K, De, Z, Dv = LAWS[law]
+    return ", ".join(f"{name} {value:g}" for name, value in
+                     (("K", K), ("De", De), ("Z", Z), ("Dv", Dv)) if value)
 
 
 def lammps():
@@ -58,58 +78,101 @@ def lammps():
     return [str(folder / "lmp")], env
 
 
-def run(job):
-    """One run of in.fluid-properties: a row of the CSV."""
-    law, method, seed, value = job
-    command, env = lammps()
-    extra = {"sllod": ["-var", "rate", str(value)], "eos": ["-var", "rho", str(value)],
-             "mp": []}[method]
+def measure(law, method, seed, variables, command, env, duration=None):
+    """One run of in.fluid-properties and what it measured: a dict of the CSV's columns.
+    `command` and `env` start a LAMMPS that has the plugin (tests pass build/lmp-meso's)."""
+    K, De, Z, Dv = LAWS[law]
+    duration = duration or (GK_TIME if method == "gk" else TIME)
+    args = ["-var", "law", law, "-var", "method", method, "-var", "seed", str(seed),
+            "-var", "side", str(SIDE), "-var", "time", str(duration), "-var", "dt", str(DT)]
+    for key, value in variables.items():
+        args += ["-var", key, str(value)]
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        result = subprocess.run(command + ["-in", str(HERE / "in.fluid-properties"), "-var", "law",
-                                           law, "-var", "method", method, "-var", "seed", str(seed),
-                                           "-var", "T", str(T), "-var", "side", str(SIDE), *extra,
+        result = subprocess.run(command + ["-in", str(HERE / "in.fluid-properties"), *args,
                                            "-log", "log.lammps", "-nocite"],
                                 cwd=tmp, env=env, capture_output=True, text=True)
-        out = result.stdout
+        out, folder = result.stdout, pathlib.Path(tmp)
         if result.returncode != 0:
-            raise RuntimeError(f"{job}: {out[-2000:]}{result.stderr[-500:]}")
-        row = {"law": law, "method": method, "seed": seed, "value": value, "wall_s": 0.0}
-        if method == "sllod":
-            m = re.search(r"^sllod eta (\S+) T (\S+)", out, re.M)
-            row.update(eta=float(m.group(1)), T=float(m.group(2)), P=math.nan, r2=math.nan)
+            raise RuntimeError(f"{law} {method} {variables}: {out[-2000:]}{result.stderr[-500:]}")
+        row = {"law": law, "method": method, "seed": seed, **key_of(variables),
+               "eta": math.nan, "eta_dashpots": math.nan, "P": math.nan, "r2": math.nan,
+               "profile_rate": math.nan}
+        if method == "shear":
+            m = re.search(r"^shear eta (\S+) T (\S+)", out, re.M)
+            row.update(eta=float(m.group(1)), T=float(m.group(2)),
+                       eta_dashpots=dashpot_viscosity(folder / "shear.rdf", 1.0, Z, Dv))
         elif method == "eos":
             m = re.search(r"^eos P (\S+) T (\S+)", out, re.M)
-            row.update(eta=math.nan, T=float(m.group(2)), P=float(m.group(1)), r2=math.nan)
+            row.update(P=float(m.group(1)), T=float(m.group(2)))
+        elif method == "gk":
+            m = re.search(r"^gk done T (\S+) area (\S+)", out, re.M)
+            row["T"] = float(m.group(1))
+            row["eta"] = green_kubo_viscosity(folder / "gk.correlation", float(m.group(2)),
+                                              row["T"], DT)[0]
         else:
             m = re.search(r"^mp done T (\S+)", out, re.M)
-            eta, _, _, r2 = muller_plathe_viscosity(pathlib.Path(tmp) / "mp.flux",
-                                                    pathlib.Path(tmp) / "mp.profile", SIDE,
-                                                    2 * SIDE)
-            row.update(eta=eta, T=float(m.group(1)), P=math.nan, r2=r2)
+            eta, _, rate, r2 = muller_plathe_viscosity(folder / "mp.flux", folder / "mp.profile",
+                                                       SIDE, 2 * SIDE)
+            row.update(eta=eta, T=float(m.group(1)), profile_rate=rate, r2=r2)
     row["wall_s"] = time.time() - start
     return row
 
 
+def key_of(variables):
+    """The settings of a run as the CSV has them (in.fluid-properties's defaults filled in)."""
+    return {"target_T": variables.get("T", T), "rate": variables.get("rate", math.nan),
+            "rho": variables.get("rho", 1.0), "damp": variables.get("damp", 10.0),
+            "thermostat": variables.get("thermostat", "langevin")}
+
+
+def same_run(row, law, method, seed, variables):
+    key = key_of(variables)
+    return (row["law"], row["method"], row["seed"], row["thermostat"]) == \
+        (law, method, seed, key["thermostat"]) and all(
+            math.isclose(row[k], key[k]) or (math.isnan(row[k]) and math.isnan(key[k]))
+            for k in ("target_T", "rate", "rho", "damp"))
+
+
 def jobs():
+    """(law, method, seed, variables) of every run of the study."""
     out = []
-    for law in LAWS:
-        out += [(law, "sllod", s, r) for r in RATES for s in SEEDS]
-        out += [(law, "mp", s, 0) for s in SEEDS]
-        out += [(law, "eos", SEEDS[0], rho) for rho in DENSITIES]
+    for seed in SEEDS:
+        for law in ("ip1", "ip4"):
+            out += [(law, "shear", seed, {"T": t, "rate": SHEAR_RATE})
+                    for t in SHEAR_TEMPERATURES]
+            out += [(law, "mp", seed, {"T": t, "damp": MP_DAMP}) for t in MP_TEMPERATURES]
+        out += [("ip1", "gk", seed, {"T": t, "damp": 0, "gk_every": GK_EVERY})
+                for t in GK_TEMPERATURES]
+        out += [(law, "shear", seed, {"T": T, "rate": r}) for law in LAWS for r in RATES]
+        out += [("ip2", "shear", seed, {"T": T, "rate": SHEAR_RATE})]
+    # the flawed thermostat, to show what it does to a dissipative law
+    out += [("ip4", "shear", SEEDS[0], {"T": T, "rate": r, "thermostat": "nvt"}) for r in RATES]
+    # the pressure is static: a strong thermostat holds even IP2's dissipative gas at T
+    out += [(law, "eos", SEEDS[0], {"rho": rho, "damp": 0.1}) for law in LAWS
+            for rho in DENSITIES]
     return out
 
 
-def run_all(workers):
-    rows, start = [], time.time()
+def run_all(workers, done=()):
+    """Every job of the study not among the rows `done`: those rows and the new ones."""
+    command, env = lammps()
+    rows, start = list(done), time.time()
+    todo = [job for job in jobs() if not any(same_run(r, *job) for r in done)]
     with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        for row in pool.map(run, jobs()):
-            rows.append(row)
-            print(f"{len(rows)}: {row}", flush=True)
+        futures = [pool.submit(measure, *job, command, env) for job in todo]
+        try:
+            for future in futures:
+                rows.append(future.result())
+                print(f"{len(rows)}: {rows[-1]}", flush=True)
+        except Exception:
+            pool.shutdown(cancel_futures=True)  # a failed run: say so now, not at the end
+            raise
     return rows, time.time() - start
 
 
-COLUMNS = ["law", "method", "seed", "value", "eta", "T", "P", "r2", "wall_s"]
+COLUMNS = ["law", "method", "seed", "target_T", "rate", "rho", "damp", "thermostat", "eta",
+           "eta_dashpots", "T", "P", "r2", "profile_rate", "wall_s"]
 
 
 def write_csv(rows):
@@ -119,47 +182,103 @@ def write_csv(rows):
         writer.writerows({k: r[k] for k in COLUMNS} for r in rows)
 
 
-def read_csv():
-    with open(CSV) as f:
-        return [{k: (v if k in ("law", "method") else float(v)) for k, v in r.items()}
-                for r in csv.DictReader(f)]
+def read_csv(path=CSV):
+    with open(path) as f:
+        return [{k: (v if k in ("law", "method", "thermostat") else float(v))
+                 for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def picked(rows, law, method, thermostat="langevin", **match):
+    return [r for r in rows if r["law"] == law and r["method"] == method and
+            r["thermostat"] == thermostat and all(math.isclose(r[k], v) for k, v in match.items())]
+
+
+def viscosity_fit(rows, law):
+    """ln eta = a + b / T (Arrhenius, which these dense liquids follow) through the
+    homogeneous-shear runs at the standard rate: eta(T) and the range of T it was fitted over."""
+    points = picked(rows, law, "shear", rate=SHEAR_RATE)
+    temps = np.array([r["T"] for r in points])
+    fit = stats.linregress(1.0 / temps, np.log([r["eta"] for r in points]))
+    return (lambda t: math.exp(fit.intercept + fit.slope / t)), (temps.min(), temps.max())
 
 
 def summary(rows):
-    """Per law: viscosities (mean, half-width) by method and rate, EOS, c_T, Ma."""
+    """Per law: the viscosities and how the methods compare, the EOS and c_T."""
     out = {}
     for law in LAWS:
-        mine = [r for r in rows if r["law"] == law]
-        eta = {f"sllod {rate:g}": confidence_interval([r["eta"] for r in mine if r["method"] ==
-                                                       "sllod" and r["value"] == rate])
-               for rate in RATES}
-        eta["mp"] = confidence_interval([r["eta"] for r in mine if r["method"] == "mp"])
-        eos = sorted((r["value"], r["P"]) for r in mine if r["method"] == "eos")
-        c, slope = isothermal_sound_speed([e[0] for e in eos], [e[1] for e in eos])
-        temps = [r["T"] for r in mine if r["method"] != "eos"]
-        out[law] = {"eta": eta, "eos": eos, "c": c, "slope": slope, "Ma": KH_U / c,
-                    "T": (min(temps), max(temps))}
+        s = {}
+        if law != "ip2":
+            eta_at, span = viscosity_fit(rows, law)
+            s.update(eta_at=eta_at, span=span, eta_T=eta_at(T))
+            for method in ("gk", "mp"):
+                ratios = [r["eta"] / eta_at(r["T"]) for r in picked(rows, law, method)]
+                if ratios:
+                    mine = picked(rows, law, method)
+                    s[method] = {"ratio": confidence_interval(ratios),
+                                 "worst": max(abs(x - 1) for x in ratios),
+                                 "T": (min(r["T"] for r in mine), max(r["T"] for r in mine)),
+                                 "r2": min(r["r2"] for r in mine)}
+        at_T = [r for r in picked(rows, law, "shear") if math.isclose(r["target_T"], T)]
+        s["rates"] = {rate: confidence_interval([r["eta"] for r in at_T
+                                                 if math.isclose(r["rate"], rate)])
+                      for rate in sorted({r["rate"] for r in at_T})}
+        s["T_at_target"] = confidence_interval([r["T"] for r in at_T])
+        s["dashpots"] = confidence_interval([r["eta_dashpots"] for r in at_T])
+        eos = sorted((r["rho"], r["P"], r["T"]) for r in picked(rows, law, "eos"))
+        s["eos"] = eos
+        s["c"], s["slope"] = isothermal_sound_speed([e[0] for e in eos], [e[1] for e in eos])
+        out[law] = s
+    K, De, Z, Dv = LAWS["ip2"]
+    out["ip2"]["eta_ideal"] = math.pi * Z * Dv ** 4 / 32.0
+    out["ip2"]["eta_T"] = confidence_interval([r["eta"] for r in picked(rows, "ip2", "shear")])[0]
     return out
+
+
+def agreement(s):
+    """Whether the Green-Kubo and the Muller-Plathe viscosities of a law are on average within
+    AGREE of the homogeneous-shear viscosity at their own temperatures."""
+    return all(abs(s[m]["ratio"][0] - 1.0) <= AGREE for m in ("gk", "mp") if m in s)
+
+
+def agrees(law, s):
+    """The table's verdict: IP2's second way is the analytic dashpot viscosity of g = 1."""
+    if law == "ip2":
+        close = abs(s["eta_T"] / s["eta_ideal"] - 1.0) <= AGREE
+        return f"{'yes' if close else 'no'}: pi rho^2 Z Dv^4 / 32 = {s['eta_ideal']:.3f}"
+    return "yes" if agreement(s) else "no"
 
 
 def draw(rows):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    stats = summary(rows)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for k, (law, s) in enumerate(stats.items()):
-        labels = list(s["eta"])
-        axes[0].errorbar(np.arange(len(labels)) + 0.1 * k, [s["eta"][m][0] for m in labels],
-                         yerr=[s["eta"][m][1] for m in labels], fmt="o", capsize=3,
-                         label=f"{law} ({LAWS[law]})")
-        axes[0].set_xticks(range(len(labels)))
-        axes[0].set_xticklabels(["SLLOD rate " + m.split()[1] if m != "mp" else "Muller-Plathe"
-                                 for m in labels], fontsize=7)
-        axes[1].plot([e[0] for e in s["eos"]], [e[1] for e in s["eos"]], "o-", label=law)
+    stats_ = summary(rows)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    marks = {"shear": "o", "gk": "s", "mp": "^"}
+    names = {"shear": "homogeneous shear", "gk": "Green-Kubo (NVE)",
+             "mp": "Muller-Plathe"}
+    for k, law in enumerate(LAWS):
+        colour = f"C{k}"
+        for method, mark in marks.items():
+            mine = picked(rows, law, method)
+            if mine:
+                axes[0].plot([r["T"] for r in mine], [r["eta"] for r in mine], mark,
+                             color=colour, mfc="none" if method != "shear" else colour, ms=5,
+                             label=f"{law}, {names[method]}")
+        if "eta_at" in stats_[law]:
+            grid = np.linspace(*stats_[law]["span"], 50)
+            axes[0].plot(grid, [stats_[law]["eta_at"](t) for t in grid], "-", color=colour,
+                         lw=1)
+        eos = stats_[law]["eos"]
+        axes[1].plot([e[0] for e in eos], [e[1] for e in eos], "o-", color=colour,
+                     label=f"{law} ({describe(law)})")
+    axes[0].axhline(stats_["ip2"]["eta_ideal"], color="C1", ls=":", lw=1,
+                    label="ip2, pi rho^2 Z Dv^4/32 (g = 1)")
+    axes[0].set_yscale("log")
+    axes[0].set_xlabel("temperature during the run")
+    axes[0].set_ylabel("shear viscosity (lj, 2d)")
+    axes[0].legend(fontsize=6, ncol=2)
     axes[1].plot(DENSITIES, [rho * T for rho in DENSITIES], "k--", lw=1, label="rho T (ideal)")
-    axes[0].set_ylabel("shear viscosity (lj, 2d), mean +- 95%")
-    axes[0].legend(fontsize=7)
     axes[1].set_xlabel("number density rho")
     axes[1].set_ylabel(f"pressure at T = {T}")
     axes[1].legend(fontsize=7)
@@ -168,47 +287,83 @@ def draw(rows):
     plt.close(fig)
 
 
+def interval(pair, digits=3):
+    mean, half = pair
+    return f"{mean:.{digits}f} +- {half:.{digits}f}" if math.isfinite(half) else \
+        f"{mean:.{digits}f}"
+
+
 def gallery_lines(rows, elapsed=None):
-    stats = summary(rows)
-    table = ["| law | coefficients | eta SLLOD rate 0.005 | eta SLLOD rate 0.01 | "
-             "eta Muller-Plathe | agree (95%) | T during the runs | dP/drho at rho 1 | c_T | "
-             "Ma of U = 1 |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for law, s in stats.items():
-        e = s["eta"]
-        lo = max(v[0] - v[1] for v in e.values())
-        hi = min(v[0] + v[1] for v in e.values())
-        agree = "yes" if lo <= hi else "no"
-        table.append(f"| {law} | {LAWS[law]} | " + " | ".join(
-            f"{e[m][0]:.3f} +- {e[m][1]:.3f}" for m in e) +
-            f" | {agree} | {s['T'][0]:.3f} to {s['T'][1]:.3f} | {s['slope']:.3f} | "
-            f"{s['c']:.3f} | {s['Ma']:.1f} |")
-    eos = ["| rho | " + " | ".join(LAWS) + " |", "|---" * (len(LAWS) + 1) + "|"]
+    st = summary(rows)
+    table = ["| law | coefficients | eta at T 0.1 (shear) | eta at shear rates "
+             + ", ".join(f"{r:g}" for r in (RATES[0], SHEAR_RATE, RATES[1]))
+             + " | Green-Kubo / shear at its T | Muller-Plathe / shear at its T | agree "
+             f"(mean within {AGREE:.0%}) | dashpots' share (g(r)) | dP/drho at rho 1 | c_T |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for law, s in st.items():
+        ratio = {m: (f"{interval(s[m]['ratio'], 2)}, worst {s[m]['worst']:.0%} (T "
+                     f"{s[m]['T'][0]:.3f}-{s[m]['T'][1]:.3f})" if m in s else "not valid here")
+                 for m in ("gk", "mp")}
+        rates = ", ".join(interval(v) for v in s["rates"].values())
+        table.append(
+            f"| {law} | {describe(law)} | {s['eta_T']:.3f} | {rates} | {ratio['gk']} | "
+            f"{ratio['mp']} | {agrees(law, s)} | {interval(s['dashpots'], 4)} | "
+            f"{s['slope']:.3f} | {s['c']:.3f} |")
+    eos = ["| rho | " + " | ".join(f"{law} P (T)" for law in LAWS) + " |",
+           "|---" * (len(LAWS) + 1) + "|"]
     for k, rho in enumerate(DENSITIES):
-        eos.append(f"| {rho:g} | " + " | ".join(f"{stats[law]['eos'][k][1]:.4f}" for law in LAWS)
-                   + " |")
-    run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
-                f"{sum(r['wall_s'] for r in rows) / 120:.0f} min on 2 cores, from the CSV's wall_s")
+        eos.append(f"| {rho:g} | " + " | ".join(
+            f"{st[law]['eos'][k][1]:.4f} ({st[law]['eos'][k][2]:.3f})" for law in LAWS) + " |")
+    took = run_time(elapsed, sum(r["wall_s"] for r in rows))
+    ip2 = st["ip2"]
+    nvt = {r["rate"]: r["eta"] for r in picked(rows, "ip4", "shear", thermostat="nvt")}
     return section("fluid-properties", "examples/fluid-properties/study.py", [
         "## fluid-properties: viscosity, equation of state and sound speed of the fluid laws", "",
-        f"IP1, IP2 and IP4 as the Kelvin-Helmholtz scene has them, at density 1 and temperature "
-        f"{T} in a periodic 2d box ({SIDE} x {SIDE}; Muller-Plathe {SIDE} x {2 * SIDE}), no "
-        "walls.  Viscosity by homogeneous shear (`fix deform ... remap v`, `fix nvt/sllod`, eta "
-        "= -<Pxy>/rate) at two rates, and by reverse non-equilibrium (`fix viscosity`, thermostat "
-        "on vy only), 3 seeds each; the pressure at 5 densities (`fix nvt`); c_T = sqrt(dP/drho) "
-        "at rho 1 (isothermal: the adiabatic sound speed is higher, so the Mach number here is "
-        "an upper bound).  LAMMPS 29Aug2024.", "",
+        "Not a figure of the paper: what the Reynolds and Mach numbers of the flow scenes are "
+        f"made of.  IP1, IP2 and IP4 as the Kelvin-Helmholtz scene has them, density 1, a "
+        f"periodic 2d box ({SIDE} x {SIDE}; Muller-Plathe {SIDE} x {2 * SIDE}), no walls, "
+        f"{len(SEEDS)} seeds, LAMMPS 29Aug2024 (`examples/fluid-properties`).  Viscosity three "
+        "ways: homogeneous shear between Lees-Edwards images (`fix deform ... remap v`, eta = "
+        f"-<Pxy>/rate, a Langevin thermostat about the profile, damp 10) at "
+        f"{len(SHEAR_TEMPERATURES)} temperatures; "
+        "Green-Kubo (`fix ave/correlate` of Pxy and (Pxx-Pyy)/2 at constant energy: only for "
+        "IP1, whose forces are conservative); reverse non-equilibrium (`fix viscosity`, "
+        f"Langevin damp {MP_DAMP}).  The viscosity depends steeply on temperature (a dense soft "
+        "fluid near freezing), and each method heats differently, so each Green-Kubo and "
+        "Muller-Plathe value is compared with the shear viscosity at its own temperature, from "
+        "a fit of ln eta against 1/T (Arrhenius) through the shear runs.", "",
         "![fluid properties](../examples/fluid-properties/fluid-properties.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py` ({run_time}).",
-        "", *table, "", "Equation of state P(rho) at T = " + f"{T}:", "", *eos, "",
-        "IP2 has no conservative force: its pressure is the kinetic rho T, the analytic check of "
-        "the column (the dashpots' virial averages to zero at rest).  The Mach number of the "
-        "Kelvin-Helmholtz streams (U = 1) against c_T says how compressible that scene is: above "
-        "0.3 it is not the incompressible layer of linear theory.", ""])
+        f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py` ({took}).",
+        "", *table, "",
+        f"Equation of state at T = {T} (a strong Langevin, damp 0.1, holds even IP2 there; the "
+        "temperature reached in brackets):", "", *eos, "",
+        "A thermostat must not rescale every velocity here (`fix nvt`, `fix nvt/sllod`, which "
+        "`-var thermostat nvt` keeps): the dashpots dissipate, and the rescaling hands the heat "
+        "back coherently, into long waves the dashpots barely damp.  Under `fix nvt/sllod` IP4 "
+        f"shows a viscosity {nvt[0.01]:.2f} at rate 0.01 and {nvt[0.03]:.2f} at 0.03, a shear "
+        f"stress that hardly depends on the rate ({nvt[0.01] * 0.01:.4f} and "
+        f"{nvt[0.03] * 0.03:.4f}), where the Langevin gives "
+        f"{st['ip4']['rates'][0.01][0]:.2f} and {st['ip4']['rates'][0.03][0]:.2f}.  The "
+        "Langevin's noise heats each particle on its own.", "",
+        f"IP4's dashpots carry {st['ip4']['dashpots'][0] / st['ip4']['eta_T']:.1%} of its "
+        "viscosity: pairs rarely come within Dv = 0.8 at this density (g(r) < 1 there), so its "
+        "viscosity is its collisions', like IP1's at the same temperature.  IP2's viscosity, "
+        f"{ip2['eta_T']:.3f} at every rate, is what the dashpots give with g = 1 "
+        f"(pi rho^2 Z Dv^4 / 32 = {ip2['eta_ideal']:.3f}).  Its measured g(r) is not 1: the "
+        f"particles cluster (the g(r) integral gives {ip2['dashpots'][0]:.3f}), but the pairs "
+        "of a cluster move together and do not strain their dashpots.  IP2 has no pressure but "
+        "the kinetic rho T (the column above), and under shear its dashpots cool it to T "
+        f"{ip2['T_at_target'][0]:.3f} against a thermostat at {T}: a dissipative gas without "
+        "pressure support, which clusters.  Muller-Plathe cannot measure it (its profile is not "
+        "straight), and its sound speed sqrt(T) goes to zero as it cools: a shear layer of IP2 "
+        "is hypersonic.", ""])
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true")
+    parser.add_argument("--from-csv", action="store_true", help="redraw from the CSV")
+    parser.add_argument("--missing", action="store_true",
+                        help="run only the jobs the CSV does not have yet, and add them")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     args = parser.parse_args()
@@ -216,8 +371,10 @@ def main():
     if args.from_csv:
         rows = read_csv()
     else:
-        rows, elapsed = run_all(args.jobs)
+        rows, elapsed = run_all(args.jobs, read_csv() if args.missing else ())
         write_csv(rows)
+        if args.missing:
+            elapsed = None  # the run time of the whole study is the CSV's
     draw(rows)
     publish(gallery_lines(rows, elapsed), args.gallery, "fluid-properties")
 

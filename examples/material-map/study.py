@@ -54,7 +54,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section  # noqa: E402
 
 K_VALUES = [float(f"{k:.4g}") for k in np.geomspace(30, 30000, 8)]
 RS_VALUES = [float(f"{r:.3g}") for r in np.linspace(1.0, 1.7, 8)]
@@ -249,8 +249,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
         values = sorted({c[axis] for c in cells})
         return f"{values[0]:g} to {values[-1]:g}" if values else "none"
 
-    run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
-                f"{sum(r['wall_s'] for r in rows) / 120:.0f} min on 2 cores, from the CSV's wall_s")
+    took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     creamy_by_rs = [sum(1 for K in K_VALUES if zones[(K, Rs)].startswith("B")) for Rs in RS_VALUES]
     rises = stats.spearmanr(RS_VALUES, creamy_by_rs)[0] if len(set(creamy_by_rs)) > 1 else 0.0
     low_k = K_VALUES[:2]
@@ -292,7 +291,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
         "the creep rate, the yield tilt and the squeeze under the pile's weight (rules: "
         "`examples/material-map/study.py`).  The zone is the seeds' majority.", "",
         "![material map](../examples/material-map/material-map.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/material-map/study.py` ({run_time}; "
+        f"`PYTHONPATH=python /usr/bin/python3 examples/material-map/study.py` ({took}; "
         "`--from-csv` redraws from `examples/material-map/material-map.csv`).", "",
         *grid, "", "Against the paper's Figure 13 as its text describes it (section 5.1.8), "
         "claim by claim:", "", *verdict, "",

@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section  # noqa: E402
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)
 BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacing": 0.5,
@@ -248,8 +248,7 @@ def gallery_lines(rows, elapsed=None):
         f"* LAMMPS's frictional reference: {gran2[0]:.1f} +- {gran2[1]:.1f} deg in 2d "
         f"({gran2[3]}/{gran2[2]} at rest), {gran3[0]:.1f} +- {gran3[1]:.1f} deg in 3d "
         f"({gran3[3]}/{gran3[2]} at rest)."]
-    run_time = (f"{elapsed / 60:.0f} min on 2 cores" if elapsed else
-                f"{sum(r['wall_s'] for r in rows) / 120:.0f} min on 2 cores, from the CSV's wall_s")
+    took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     return section("repose", "examples/repose/study.py", [
         "## repose: what sets the angle of a pile", "",
         "Piles poured with LAMMPS's `fix pour` (diameters uniform in 1 +- d, `pair_style "
@@ -266,7 +265,7 @@ def gallery_lines(rows, elapsed=None):
         "Peyneau and Roux, Phys. Rev. E 78, 011307, 2008).", "",
         "![repose](../examples/repose/repose.png)", "",
         "![piles](../examples/repose/piles.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 examples/repose/study.py` (" + run_time +
+        "`PYTHONPATH=python /usr/bin/python3 examples/repose/study.py` (" + took +
         "; `--from-csv` redraws this from `examples/repose/repose.csv`).", "",
         *table, "",
         headline, "", "Each variable, from its lowest to its highest mean angle (largest effect "

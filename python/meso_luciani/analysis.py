@@ -401,6 +401,20 @@ def vorticity(u, v, Lx, Ly):
     return dvdx - dudy
 
 
+def thermal_temperature(x, y, vx, vy, Lx, Ly, cell=4.0):
+    """The temperature of a flow (2d, mass 1, kB 1): <|v - u|^2> / 2 with u the mean velocity
+    of the particle's cell (`velocity_field`), each cell's mean costing its particles one
+    degree of freedom per direction (so a cell of n holds n - 1 of them)."""
+    x, y, vx, vy = (np.asarray(a, float) for a in (x, y, vx, vy))
+    u, v, counts = velocity_field(x, y, vx, vy, Lx, Ly, cell)
+    ny, nx = u.shape
+    i = np.floor(np.mod(x, Lx) / Lx * nx).astype(int) % nx
+    j = np.floor(np.mod(y, Ly) / Ly * ny).astype(int) % ny
+    n = counts[j, i]
+    weight = np.where(n > 1, n / np.maximum(n - 1, 1), 0.0)
+    return float(np.sum(weight * ((vx - u[j, i]) ** 2 + (vy - v[j, i]) ** 2)) / 2 / len(vx))
+
+
 def mode_amplitude(v, mode, rows=None):
     """Amplitude of the Fourier mode `mode` (cycles per box length) of a periodic signal along
     x: of a 1-d series (an interface's heights), or of each row of a grid field (the

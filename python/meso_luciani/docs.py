@@ -31,6 +31,14 @@ def replace_section(page, name, lines, closing=CLOSING):
     page.write_text(text)
 
 
+def run_time(elapsed, run_seconds, cores=2):
+    """How long a study took, for its section: the wall time of the run that wrote it, or, when
+    redrawn from its CSVs, the sum of its runs' own wall times over the cores that ran them."""
+    if elapsed:
+        return f"{elapsed / 60:.0f} min on {cores} cores"
+    return f"{run_seconds / 60 / cores:.0f} min on {cores} cores, from the CSV's wall_s"
+
+
 def publish(lines, gallery, name):
     """Print a study's section, and put it in the page `gallery` (a path; empty: nowhere)."""
     import pathlib

@@ -75,12 +75,12 @@ create_box {ntypes} box{box_extra}
 """
 
 
-def study_module(folder):
-    """examples/<folder>/study.py under a name of its own (every study is a study.py, and one
+def study_module(folder, script="study.py"):
+    """examples/<folder>/<script> under a name of its own (every study is a study.py, and one
     pytest process imports several)."""
     import importlib.util
-    spec = importlib.util.spec_from_file_location(f"{folder.replace('-', '_')}_study",
-                                                  ROOT / "examples" / folder / "study.py")
+    spec = importlib.util.spec_from_file_location(f"{folder.replace('-', '_')}_{script[:-3]}",
+                                                  ROOT / "examples" / folder / script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -161,6 +161,16 @@ def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600):
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs), *cmd]
     return subprocess.run(cmd, cwd=workdir, env=MPI_ENV, capture_output=True, text=True,
                           timeout=timeout)
+
+
+def lammps_command():
+    """(command, environment) that start a LAMMPS with this package from a script file (the
+    studies' runners take them): build/lmp-meso, or the target's lmp, which loads the plugin
+    from LAMMPS_PLUGIN_PATH."""
+    if TARGET == "plugin":
+        return [str(PLUGIN_LMP)], dict(MPI_ENV, LAMMPS_PLUGIN_PATH=str(
+            pathlib.Path(meso_luciani.plugin_path()).parent))
+    return [str(LMP_MESO)], dict(MPI_ENV)
 
 
 def run_failing(script, workdir):

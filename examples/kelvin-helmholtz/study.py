@@ -1,0 +1,486 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""Kelvin-Helmholtz measured against linear theory, and the IP2 question (issue 18, part 3).
+
+1. Growth against theory (in.kelvin-helmholtz-linear): tanh shear layers U tanh(y / delta) of
+   the warm fluid laws IP1 and IP4 (T 0.1, U 0.45 so that U / c_T is 0.3), the base flow
+   held against viscous spreading by a body force built from the viscosity that
+   examples/fluid-properties measured.  Each run is kicked at the wavenumber that
+   meso_luciani.stability finds fastest at the law's Reynolds number U delta / nu, in
+   antithetic pairs (the same seed kicked at +-KICK U: half their difference cancels the
+   thermal long waves, which the instability amplifies too).  The growth rate: the slope of
+   ln |Y|, Y the mode of the particles' vertical displacement since the kick, from where k |Y|
+   passes EARLY (past the kick's transient) to where it passes LINEAR; both layers of SEEDS
+   seeds, 95% intervals.  Theory: the viscous
+   Orr-Sommerfeld rate at the run's Re and k, and the inviscid 0.19 U / delta of Michalke
+   (1964).
+2. The IP2 question (in.kelvin-helmholtz, the periodic layer of the gallery, U 1): IP2 swept in
+   density, starting temperature, Z and Dv, beside IP1 at each density.  For each: the marker
+   mixing and the interface wave at the end, the thermal temperature the layer has then (the
+   velocity about the local mean flow), the Mach number U / sqrt(T) of its streams (IP2's only
+   pressure is rho T), and how clumped it is (the variance of the particle count in 2 x 2 cells
+   over its mean: 1 for an ideal gas).
+
+  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py            # ~45 min
+  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py --from-csv # redraw
+
+Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and the
+kelvin-helmholtz-theory section of doc/gallery.md.
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import importlib.util
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from scipy import stats
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+from meso_luciani.analysis import (confidence_interval, interface_height,  # noqa: E402
+                                   marker_mixing, mode_amplitude, read_dump,
+                                   thermal_temperature)
+from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402
+
+SEEDS = (2024, 2025)
+GROWTH_LAWS = ("ip1", "ip4")
+U, DELTA, T, RHO = 0.45, 10, 0.1, 1.0
+GROWTH_TIME = 700
+LINEAR = 0.3                 # k |displacement| up to which a mode counts as linear
+EARLY = 0.03                 # and from which it has left the kick's transient
+KICK = 0.02                  # the transverse velocity of the kick, relative to U
+MICHALKE = 0.1897            # the inviscid tanh layer's largest growth rate, in U / delta
+# the IP2 sweep: (density, starting temperature, Z, Dv)
+IP2_SWEEP = [(rho, t0, Z, Dv) for rho in (1.0, 2.0) for t0 in (0.01, 10.0) for Z in (0.1, 0.3)
+             for Dv in (1.5, 2.5)]
+KH_U, KH_TIME, KH_SIZE = 1.0, 160, (160, 80)
+GROWTH_CSV, IP2_CSV = HERE / "kh-growth.csv", HERE / "kh-ip2.csv"
+MODES = HERE / "kh-growth-modes"          # each growth run's mode series, for the figure
+
+
+def fluid_properties():
+    """examples/fluid-properties/study.py: the viscosities measured there."""
+    spec = importlib.util.spec_from_file_location(
+        "fluid_properties_study", ROOT / "examples" / "fluid-properties" / "study.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def kinematic_viscosity(law, temperature=T):
+    fluid = fluid_properties()
+    eta_at, _ = fluid.viscosity_fit(fluid.read_csv(), law)
+    return eta_at(temperature) / RHO
+
+
+def plan(law):
+    """(nu, Re, k delta) of a growth run: the fastest wavenumber at the law's Re."""
+    nu = kinematic_viscosity(law)
+    reynolds = U * DELTA / nu
+    k, _ = fastest_mode(reynolds)
+    return nu, reynolds, k
+
+
+def lammps():
+    """The plugin LAMMPS and the environment that auto-loads our plugin in it."""
+    return fluid_properties().lammps()
+
+
+def run_scene(script, variables, command, env, keep=None):
+    """Run examples/kelvin-helmholtz/<script> with -var settings in a scratch folder; return
+    (stdout, the folder's files as {name: path}) inside the callback `keep(folder, out)`."""
+    args = []
+    for key, value in variables.items():
+        args += ["-var", key, str(value)]
+    with tempfile.TemporaryDirectory() as tmp:
+        result = subprocess.run(command + ["-in", str(HERE / script), "-var", "out", ".", *args,
+                                           "-log", "log.lammps", "-nocite"],
+                                cwd=tmp, env=env, capture_output=True, text=True)
+        if result.returncode != 0:
+            raise RuntimeError(f"{script} {variables}: {result.stdout[-2000:]}"
+                               f"{result.stderr[-500:]}")
+        return keep(pathlib.Path(tmp), result.stdout)
+
+
+def measured_growth(modes_path, k):
+    """Per layer: (growth rate, its standard error, the end of the fit) from a .modes file
+    (time, then the sin and cos parts of the displacement's mode at each layer; k in inverse
+    length): the slope of ln |Y| from where k |Y| first exceeds EARLY, past the kick's
+    transient (the displacement starts at 0 and a kick is not the eigenmode), to where it first
+    exceeds LINEAR."""
+    rows = np.loadtxt(modes_path, ndmin=2)
+    t = rows[:, 0]
+    out = []
+    for column in (1, 3):
+        kY = k * np.hypot(rows[:, column], rows[:, column + 1])
+        past = np.nonzero(kY > EARLY)[0]
+        begin = past[0] if len(past) else len(t)
+        beyond = np.nonzero(kY[begin:] > LINEAR)[0]
+        end = begin + (beyond[0] if len(beyond) else len(t) - begin)
+        if end - begin < 6:
+            out.append((math.nan, math.nan, math.nan, math.nan))
+            continue
+        fit = stats.linregress(t[begin:end], np.log(kY[begin:end]))
+        out.append((float(fit.slope), float(fit.stderr), float(t[begin]), float(t[end - 1])))
+    return out
+
+
+def refit(growth_rows):
+    """The rates of the CSV's rows from the mode series in MODES, by measured_growth."""
+    for row in growth_rows:
+        path = MODES / f"{row['law']}-{int(row['seed'])}.modes"
+        rate, err, t0, t1 = measured_growth(path, row["k_delta"] / DELTA)[int(row["layer"])]
+        row.update(rate=rate, stderr=err, t_from=t0, t_to=t1)
+    return growth_rows
+
+
+def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
+    """Rows (one per layer) of one antithetic pair of growth runs: the same seed, so the same
+    thermal start, kicked at +KICK and -KICK.  Half the difference of their displacement modes
+    is the kick's response alone: the long waves of the thermal motion, which live for
+    1 / (nu k^2), about 2000 time units, and which the instability amplifies like the kick,
+    are common to both and cancel (to linear order, until the two runs' molecular chaos
+    decorrelates their new fluctuations)."""
+    nu, reynolds, k = plan(law)
+    variables = {"law": law, "U": U, "delta": DELTA, "T": T, "k": k, "nu": nu, "seed": seed,
+                 "time": time_, **extra}
+    start = time.time()
+
+    def keep(folder, out):
+        temperature = float(out.split("kh-linear T ")[1].split()[0])
+        k_run = float(out.split("k_delta ")[1].split()[0])
+        profile = read_profile(folder / "kelvin-helmholtz-linear.profile")
+        return np.loadtxt(folder / "kelvin-helmholtz-linear.modes"), temperature, k_run, profile
+
+    plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * KICK),
+                             command, env, keep) for sign in (1, -1))
+    MODES.mkdir(exist_ok=True)
+    series = np.column_stack([plus[0][:, 0], (plus[0][:, 1:] - minus[0][:, 1:]) / 2])
+    path = MODES / f"{law}-{seed}.modes"
+    np.savetxt(path, series, header="time, (kicked + minus kicked - ) / 2 of: sin_lower "
+               "cos_lower sin_upper cos_upper of the displacement mode")
+    temperature = (plus[1] + minus[1]) / 2
+    k_run, thickness = plus[2], (plus[3] + minus[3]) / 2
+    layers = measured_growth(path, k_run / DELTA)
+    # the run's own Re: nu at the temperature it ran at
+    reynolds_run = U * DELTA / kinematic_viscosity(law, temperature)
+    theory = growth_rate(k_run, reynolds_run, points=160) * U / DELTA
+    return [{"law": law, "seed": seed, "layer": n, "nu": nu, "Re": reynolds_run, "k_delta": k_run,
+             "T": temperature, "rate": rate, "stderr": err, "t_from": t0, "t_to": t1,
+             "theory": theory, "michalke": MICHALKE * U / DELTA, "delta_end": thickness,
+             "wall_s": time.time() - start}
+            for n, (rate, err, t0, t1) in enumerate(layers)]
+
+
+def read_profile(path, delta=DELTA, U_=U):
+    """The thickness of the lower layer from the last mean-vx profile, in units of delta:
+    int (1 - (u/U)^2) dy / 2 over the lower half, which is delta for U tanh(y/delta)."""
+    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
+    start = max(k for k, words in enumerate(lines) if len(words) == 3)
+    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
+    y, u = rows[:, 1], rows[:, 3]
+    lower = y < y.max() / 2
+    return float(np.trapz(1 - np.clip(u[lower] / U_, -1, 1) ** 2, y[lower]) / 2 / delta)
+
+
+def clumping(x, y, Lx, Ly, cell=2.0):
+    """Variance over mean of the particle count in cells `cell` wide: 1 for an ideal gas."""
+    nx, ny = int(round(Lx / cell)), int(round(Ly / cell))
+    counts, _, _ = np.histogram2d(np.mod(x, Lx), np.mod(y, Ly), bins=(nx, ny),
+                                  range=((0, Lx), (0, Ly)))
+    return float(counts.var() / counts.mean())
+
+
+def layer_run(law, rho, t0, Z, Dv, command, env, seed=SEEDS[0]):
+    """One run of the periodic layer: what the IP2 question needs."""
+    Lx, Ly = KH_SIZE
+    variables = {"law": "custom" if law == "ip2" else law, "K": 0, "De": 0, "Z": Z, "Dv": Dv,
+                 "density": rho, "temperature": t0, "seed": seed, "image": "no",
+                 "dt": 0.005 if rho > 1 or Dv > 2 else 0.01}
+    start = time.time()
+
+    def keep(folder, out):
+        frames = read_dump(folder / "kelvin-helmholtz.dump")
+        steps = sorted(frames)
+        times = np.array(steps, float) * variables["dt"]
+        amp = np.array([mode_amplitude(interface_height(frames[s]["type"], frames[s]["x"],
+                                                        frames[s]["y"], Lx, Ly, 32), 2)
+                        for s in steps])
+        early = (times > 0) & (times <= 0.5 * times[-1])
+        rate = float(np.polyfit(times[early], np.log(np.maximum(amp[early], 1e-9)), 1)[0])
+        last = frames[steps[-1]]
+        return {"mixing": marker_mixing(last["type"], last["y"], Ly), "wave": float(amp[-1]),
+                "wave_rate": rate, "T_end": thermal_temperature(last["x"], last["y"], last["vx"], last["vy"], Lx, Ly),
+                "clumping": clumping(last["x"], last["y"], Lx, Ly)}
+
+    row = run_scene("in.kelvin-helmholtz", variables, command, env, keep)
+    row.update(law=law, rho=rho, T0=t0, Z=Z if law == "ip2" else 0.0,
+               Dv=Dv if law == "ip2" else 0.0, seed=seed, wall_s=time.time() - start)
+    # IP2's pressure is rho T only: its isothermal sound speed is sqrt(T)
+    row["Ma"] = KH_U / math.sqrt(row["T_end"]) if law == "ip2" else math.nan
+    return row
+
+
+GROWTH_COLUMNS = ["law", "seed", "layer", "nu", "Re", "k_delta", "T", "rate", "stderr", "t_from",
+                  "t_to", "theory", "michalke", "delta_end", "wall_s"]
+IP2_COLUMNS = ["law", "rho", "T0", "Z", "Dv", "seed", "mixing", "wave", "wave_rate", "T_end",
+               "Ma", "clumping", "wall_s"]
+
+
+def write(path, columns, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, columns)
+        writer.writeheader()
+        writer.writerows({k: r[k] for k in columns} for r in rows)
+
+
+def read(path):
+    with open(path) as f:
+        return [{k: (v if k == "law" else float(v)) for k, v in r.items()}
+                for r in csv.DictReader(f)]
+
+
+def run_all(workers):
+    command, env = lammps()
+    start = time.time()
+    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+        growth = [pool.submit(growth_run, law, seed, command, env) for law in GROWTH_LAWS
+                  for seed in SEEDS]
+        layers = [pool.submit(layer_run, "ip2", *point, command, env) for point in IP2_SWEEP]
+        layers += [pool.submit(layer_run, "ip1", rho, 0.01, 0, 0, command, env)
+                   for rho in (1.0, 2.0)]
+        growth_rows = [row for future in growth for row in future.result()]
+        layer_rows = [future.result() for future in layers]
+    return growth_rows, layer_rows, time.time() - start
+
+
+def fastest_local_rate(path, k, span=80.0, band=(0.01, 0.2)):
+    """The largest slope of ln |Y| over `span` time units while k |Y| stays in `band`, both
+    layers: a modal growth never exceeds the inviscid 0.19 U / delta."""
+    rows = np.loadtxt(path, ndmin=2)
+    t, best = rows[:, 0], -math.inf
+    step = int(round(span / (t[1] - t[0])))
+    for column in (1, 3):
+        kY = k * np.hypot(rows[:, column], rows[:, column + 1])
+        for i in range(len(t) - step):
+            if band[0] < kY[i] and kY[i + step] < band[1]:
+                best = max(best, math.log(kY[i + step] / kY[i]) / (t[i + step] - t[i]))
+    return best
+
+
+def growth_summary(rows):
+    out = {}
+    for law in GROWTH_LAWS:
+        mine = [r for r in rows if r["law"] == law and math.isfinite(r["rate"])]
+        out[law] = {"rate": confidence_interval([r["rate"] for r in mine]),
+                    "theory": float(np.mean([r["theory"] for r in mine])),
+                    "michalke": mine[0]["michalke"], "Re": float(np.mean([r["Re"] for r in mine])),
+                    "k": mine[0]["k_delta"], "T": float(np.mean([r["T"] for r in mine])),
+                    "delta_end": float(np.mean([r["delta_end"] for r in mine])),
+                    "window": (min(r["t_from"] for r in mine), max(r["t_to"] for r in mine)),
+                    "runs": len(mine)}
+        out[law]["ratio"] = out[law]["rate"][0] / out[law]["theory"]
+        k = mine[0]["k_delta"] / DELTA
+        out[law]["fastest"] = max(fastest_local_rate(path, k)
+                                  for path in sorted(MODES.glob(f"{law}-*.modes")))
+    return out
+
+
+def ip2_verdict(rows):
+    """For each IP2 point: whether it rolls up as IP1 does at its density (its interface wave
+    at least half IP1's and growing)."""
+    control = {r["rho"]: r for r in rows if r["law"] == "ip1"}
+    return [(r, r["wave"] >= 0.5 * control[r["rho"]]["wave"] and r["wave_rate"] > 0)
+            for r in rows if r["law"] == "ip2"], control
+
+
+def draw(growth_rows, layer_rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8))
+    res = np.geomspace(3, 300, 30)
+    axes[0].plot(res, [fastest_mode(r)[1] for r in res], "k-", lw=1,
+                 label="Orr-Sommerfeld, fastest mode (meso_luciani.stability)")
+    axes[0].axhline(MICHALKE, color="k", ls=":", lw=1, label="inviscid, Michalke (1964)")
+    for index, law in enumerate(GROWTH_LAWS):
+        colour = f"C{index}"
+        mine = [r for r in growth_rows if r["law"] == law and math.isfinite(r["rate"])]
+        axes[0].errorbar([r["Re"] for r in mine], [r["rate"] * DELTA / U for r in mine],
+                         yerr=[2 * r["stderr"] * DELTA / U for r in mine], fmt="o", ms=4,
+                         color=colour, label=f"{law}, measured (both layers, {len(SEEDS)} seeds)")
+        theory = np.mean([r["theory"] for r in mine])
+        k = mine[0]["k_delta"] / DELTA
+        for n, path in enumerate(sorted(MODES.glob(f"{law}-*.modes"))):
+            series = np.loadtxt(path)
+            for column in (1, 3):
+                Y = np.hypot(series[:, column], series[:, column + 1])
+                axes[2].plot(series[:, 0], k * Y, color=colour,
+                             lw=0.7, alpha=0.7, label=law if n == 0 and column == 1 else None)
+        t = np.linspace(0, GROWTH_TIME, 50)
+        end = np.mean([r["t_to"] for r in mine])
+        axes[2].plot(t, LINEAR * np.exp(theory * (t - end)), color=colour,
+                     ls="--", lw=1.2, label=f"{law}: slope of the theory")
+    axes[0].set_xscale("log")
+    axes[0].set_xlabel("Re = U delta / nu")
+    axes[0].set_ylabel("growth rate x delta / U")
+    axes[0].legend(fontsize=7)
+    axes[2].set_yscale("log")
+    axes[2].axhline(LINEAR, color="gray", ls=":", lw=1)
+    axes[2].set_xlabel("time")
+    axes[2].set_ylabel("k |displacement mode|")
+    axes[2].legend(fontsize=7)
+    verdicts, control = ip2_verdict(layer_rows)
+    axes[1].scatter([r["Ma"] for r, _ in verdicts], [r["wave"] / control[r["rho"]]["wave"]
+                                                     for r, _ in verdicts],
+                    c=[r["clumping"] for r, _ in verdicts], cmap="viridis", s=30)
+    axes[1].set_xscale("log")
+    axes[1].axhline(0.5, color="gray", ls=":", lw=1)
+    axes[1].set_xlabel("Mach number U / sqrt(T) of the IP2 streams at the end")
+    axes[1].set_ylabel("interface wave / IP1's at the same density")
+    fig.colorbar(axes[1].collections[0], ax=axes[1], label="clumping (1: ideal gas)")
+    fig.tight_layout()
+    fig.savefig(HERE / "kh-growth.png", dpi=90)
+    plt.close(fig)
+
+
+def gallery_lines(growth_rows, layer_rows, elapsed=None):
+    g = growth_summary(growth_rows)
+    table = ["| law | T during the run | Re = U delta / nu | k delta | measured growth rate | "
+             "Orr-Sommerfeld at its Re | measured / theory | inviscid 0.19 U / delta | "
+             "layer thickness at the end / delta |", "|---|---|---|---|---|---|---|---|---|"]
+    for law, s in g.items():
+        table.append(f"| {law} | {s['T']:.3f} | {s['Re']:.1f} | {s['k']:.3f} | "
+                     f"{s['rate'][0]:.4f} +- {s['rate'][1]:.4f} | {s['theory']:.4f} | "
+                     f"{s['ratio']:.2f} | {s['michalke']:.4f} | {s['delta_end']:.2f} |")
+    verdicts, control = ip2_verdict(layer_rows)
+    sweep = ["| law | density | starting T | Z | Dv | mixing | interface wave | its growth rate | "
+             "T at the end | Ma = U / sqrt(T) | clumping | rolls up |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(control.values(), key=lambda r: r["rho"]):
+        sweep.append(f"| ip1 | {r['rho']:g} | {r['T0']:g} | | | {r['mixing']:.2f} | "
+                     f"{r['wave']:.2f} | {r['wave_rate']:.3f} | {r['T_end']:.3f} | | "
+                     f"{r['clumping']:.2f} | yes (control) |")
+    for r, rolls in verdicts:
+        sweep.append(f"| ip2 | {r['rho']:g} | {r['T0']:g} | {r['Z']:g} | {r['Dv']:g} | "
+                     f"{r['mixing']:.2f} | {r['wave']:.2f} | {r['wave_rate']:.3f} | "
+                     f"{r['T_end']:.4f} | {r['Ma']:.1f} | {r['clumping']:.2f} | "
+                     f"{'yes' if rolls else 'no'} |")
+    # two rows (layers) per growth run
+    took = run_time(elapsed, sum(r["wall_s"] for r in growth_rows) / 2 +
+                    sum(r["wall_s"] for r in layer_rows))
+    return section("kelvin-helmholtz-theory", "examples/kelvin-helmholtz/study.py", [
+        "## kelvin-helmholtz-theory: growth against linear theory, and the IP2 question", "",
+        f"Shear layers U tanh(y / delta) of the warm fluid laws (T {T}, U {U}, delta {DELTA}, "
+        "density 1) in `examples/kelvin-helmholtz/in.kelvin-helmholtz-linear`, the base flow "
+        "held against viscous spreading by a body force -m nu u'' with nu from the "
+        "fluid-properties section (that it holds an unkicked layer is tested), "
+        "each run kicked at the fastest wavenumber at its Reynolds number, in antithetic pairs "
+        f"(the same thermal start kicked at +-{KICK} U: half their difference cancels the "
+        "thermal long waves, which the instability amplifies too).  The growth rate is that of "
+        "the mode Y of the particles' vertical displacement since the kick: the slope of "
+        f"ln |Y| from where k |Y| passes {EARLY} (past the kick's transient) to where it "
+        f"passes {LINEAR} "
+        f"({len(SEEDS)} seeds, both layers, 95% intervals).  Theory: "
+        "the viscous Orr-Sommerfeld problem of the tanh layer (`meso_luciani.stability`, "
+        "Chebyshev collocation, which gives Michalke's inviscid 0.1897 at k delta 0.4446 as "
+        "its test), at the Re of the temperature each run had.  Mach number U / c_T: "
+        "0.3 (c_T from the fluid-properties section).", "",
+        "![growth against theory; IP2 sweep](../examples/kelvin-helmholtz/kh-growth.png)", "",
+        f"`PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py` ({took}).",
+        "", *table, "", growth_paragraph(g), "",
+        "The IP2 question, in the periodic layer of the kelvin-helmholtz section (U 1, 160 x 80, "
+        "perturbed at wavelength 80): IP2 swept in density, starting temperature, Z and Dv, "
+        "beside IP1 at each density.  'Rolls up': the interface wave at least half IP1's at the "
+        "same density, and growing.  The temperature is the thermal one at the end (velocities "
+        "about the mean of 4 x 4 cells); IP2's only pressure is rho T, so its sound speed is "
+        "sqrt(T); clumping is the variance of the count in 2 x 2 cells over its mean (1 for an "
+        "ideal gas).", "", *sweep, "",
+        *ip2_paragraph(verdicts, control), ""])
+
+
+def growth_paragraph(g):
+    """What the growth table says, from its numbers."""
+    out = []
+    for law, s in g.items():
+        lo, hi = s["rate"][0] - s["rate"][1], s["rate"][0] + s["rate"][1]
+        verdict = ("is within" if lo <= s["theory"] <= hi else
+                   "lies above" if hi < s["theory"] else "lies below")
+        out.append(f"{law}: the Orr-Sommerfeld rate at its Re {verdict} the measured rate's 95% "
+                   f"interval (the measured rate is "
+                   f"{s['ratio']:.2f} +- {s['rate'][1] / s['theory']:.2f} of it)")
+    return ("; ".join(out) + ".  The layers end "
+            f"{min(s['delta_end'] for s in g.values()):.2f} to "
+            f"{max(s['delta_end'] for s in g.values()):.2f} delta thick: the body force holds an "
+            "unkicked layer (test_kelvin_helmholtz_theory.py), but once the mode grows, its "
+            "Reynolds stress thickens the mean flow, and the run's heat lowers nu below the "
+            "force's (T above 0.1 for IP1).  The displacement mode also grows in bursts rather "
+            "than as one exponential (right panel), because the thermal long waves, which the "
+            "antithetic pairs cancel only until the two runs' molecular chaos parts them, are "
+            "as strong as a kick that stays linear.  So this is not yet a test of linear "
+            "theory: a cleaner one needs a larger box (the thermal mode falls as 1 / delta) or "
+            "many more seeds.")
+
+
+def ip2_paragraph(verdicts, control):
+    """What the IP2 sweep says, from its numbers."""
+    rolled = [r for r, rolls in verdicts if rolls]
+    mach = [r["Ma"] for r, _ in verdicts]
+    cold = [r for r, _ in verdicts if r["T0"] < 1]
+    hot = [r for r, _ in verdicts if r["T0"] >= 1]
+    text = (f"IP2 rolls up by this criterion at {len(rolled)} of its {len(verdicts)} points"
+            + (" (" + "; ".join(f"density {r['rho']:g}, starting T {r['T0']:g}, Z {r['Z']:g}, "
+                                f"Dv {r['Dv']:g}: wave {r['wave']:.2f} against IP1's "
+                                f"{control[r['rho']]['wave']:.2f}, ending at Mach "
+                                f"{r['Ma']:.0f}" for r in rolled) + "; whether that wave is a "
+                                "billow was not checked: no picture of it is made here)"
+               if rolled else "") +
+            f".  Every IP2 layer ends cold: T {min(r['T_end'] for r, _ in verdicts):.1e} to "
+            f"{max(r['T_end'] for r, _ in verdicts):.1e}, so its streams end at Mach "
+            f"{min(mach):.0f} to {max(mach):.0f} against its only pressure, rho T.  Started "
+            f"cold, it stays about as even as the lattice it started on (clumping "
+            f"{min(r['clumping'] for r in cold):.2f} to {max(r['clumping'] for r in cold):.2f}, "
+            f"an ideal gas's being 1); started hot (T {hot[0]['T0']:g}), the dashpots take the "
+            f"heat out within the run and it clumps ({min(r['clumping'] for r in hot):.1f} to "
+            f"{max(r['clumping'] for r in hot):.1f}), its marker mixing then coming from the "
+            "thermal flight of the start, not from billows.  IP1, the control, ends at T "
+            f"{min(r['T_end'] for r in control.values()):.2f} to "
+            f"{max(r['T_end'] for r in control.values()):.2f}.  A supersonic shear layer is "
+            "stabilised (compressible mixing layers grow several times more slowly than "
+            "incompressible ones once the convective Mach number nears 1; Papamoschou and "
+            "Roshko 1988), and IP2's is hypersonic whatever it starts at.  So the paper's claim "
+            "needs pressure that stays, which IP2 lacks and IP4's repulsion beyond Dv gives.")
+    return [text]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--from-csv", action="store_true", help="redraw from the CSVs")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    args = parser.parse_args()
+    elapsed = None
+    if args.from_csv:
+        growth_rows, layer_rows = refit(read(GROWTH_CSV)), read(IP2_CSV)
+    else:
+        growth_rows, layer_rows, elapsed = run_all(args.jobs)
+        write(GROWTH_CSV, GROWTH_COLUMNS, growth_rows)
+        write(IP2_CSV, IP2_COLUMNS, layer_rows)
+    draw(growth_rows, layer_rows)
+    publish(gallery_lines(growth_rows, layer_rows, elapsed), args.gallery,
+            "kelvin-helmholtz-theory")
+
+
+if __name__ == "__main__":
+    main()

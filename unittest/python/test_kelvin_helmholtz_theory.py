@@ -1,0 +1,75 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""examples/kelvin-helmholtz/study.py (issue 18, part 3): the growth-rate fit on a series of
+known rate, the held base flow of in.kelvin-helmholtz-linear in a short run, and what the
+committed study measured."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import lammps_command, study_module
+
+STUDY = study_module("kelvin-helmholtz")
+
+
+def test_growth_fit_on_a_known_exponential(tmp_path):
+    """A displacement mode that rises fast at first (the kick's transient), then grows as
+    exp(sigma t) with noise, then saturates beyond the linear range: the fit takes the middle
+    part alone and recovers sigma."""
+    rng = np.random.default_rng(5)
+    k, t = 0.03, np.arange(0, 900, 5.0)
+    sigma = {"lower": 0.005, "upper": 0.004}
+    start = 0.02 / k                   # k |Y| = 0.02 at t = 100, below EARLY
+    columns = [t]
+    for layer in ("lower", "upper"):
+        Y = np.where(t < 100, start * (t / 100) ** 3, start * np.exp(sigma[layer] * (t - 100)))
+        Y = Y * (1 + rng.normal(0, 0.01, len(t)))
+        Y = np.minimum(Y, 2 * STUDY.LINEAR / k)          # saturated, beyond the fit
+        phase = 0.3
+        columns += [Y * math.cos(phase), Y * math.sin(phase)]
+    np.savetxt(tmp_path / "x.modes", np.column_stack(columns))
+    (lower, err, begin, end), (upper, *_) = STUDY.measured_growth(tmp_path / "x.modes", k)
+    assert lower == pytest.approx(sigma["lower"], rel=0.02) and err < 1e-4
+    assert upper == pytest.approx(sigma["upper"], rel=0.02)
+    assert begin > 100 and k * start * math.exp(sigma["lower"] * (end - 100)) <= STUDY.LINEAR
+
+
+def held_thickness(tmp_path, nu):
+    command, env = lammps_command()
+    variables = {"law": "ip1", "delta": 8, "k": 0.3, "nu": nu, "time": 100, "settle": 20,
+                 "amplitude": 0.0, "seed": 7}
+    return STUDY.run_scene("in.kelvin-helmholtz-linear", variables, command, env,
+                           lambda folder, out: STUDY.read_profile(
+                               folder / "kelvin-helmholtz-linear.profile", delta=8))
+
+
+def test_the_measured_viscosity_holds_the_base_flow(tmp_path):
+    """The body force -m nu u'' cancels the layer's viscous spreading when nu is the fluid's:
+    with the viscosity fluid-properties measured, the tanh layer keeps its thickness over
+    100 time units (within 15%); without the force it spreads by more than 40%."""
+    nu = STUDY.kinematic_viscosity("ip1")
+    assert held_thickness(tmp_path, nu) == pytest.approx(1.0, abs=0.15)
+    assert held_thickness(tmp_path, 0.0) > 1.4
+
+
+def test_the_committed_growth_rates_are_modal_growth():
+    """The committed runs, refitted from their mode series: every law's mean growth rate is
+    positive and below the inviscid tanh layer's 0.19 U / delta, which no modal growth can
+    exceed; the Orr-Sommerfeld rate at each run's Re is below that bound too."""
+    summary = STUDY.growth_summary(STUDY.refit(STUDY.read(STUDY.GROWTH_CSV)))
+    for law, s in summary.items():
+        assert 0 < s["rate"][0] < s["michalke"], (law, s)
+        assert 0 < s["theory"] < s["michalke"]
+
+
+def test_the_ip2_sweep_ends_hypersonic():
+    """The committed IP2 sweep: every IP2 layer ends colder than 0.005 (Mach above 10 against
+    its sqrt(T)), while the IP1 controls end warmer than 0.1; IP2 passes the roll-up
+    criterion at no more than one point in eight."""
+    rows = STUDY.read(STUDY.IP2_CSV)
+    verdicts, control = STUDY.ip2_verdict(rows)
+    assert all(r["T_end"] < 0.005 and r["Ma"] > 10 for r, _ in verdicts)
+    assert all(r["T_end"] > 0.1 for r in control.values())
+    assert sum(rolls for _, rolls in verdicts) <= len(verdicts) / 8
