@@ -328,8 +328,8 @@ def gallery_lines(rows, elapsed=None):
         f"{len(SHEAR_TEMPERATURES)} temperatures; "
         "Green-Kubo (`fix ave/correlate` of Pxy and (Pxx-Pyy)/2 at constant energy: only for "
         "IP1, whose forces are conservative); reverse non-equilibrium (`fix viscosity`, "
-        f"Langevin damp {MP_DAMP}).  The viscosity depends steeply on temperature (a dense soft "
-        "fluid near freezing), and each method heats differently, so each Green-Kubo and "
+        f"Langevin damp {MP_DAMP}).  The viscosity depends steeply on temperature (Arrhenius-like: "
+        "ln eta is straight in 1/T), and each method heats differently, so each Green-Kubo and "
         "Muller-Plathe value is compared with the shear viscosity at its own temperature, from "
         "a fit of ln eta against 1/T (Arrhenius) through the shear runs.", "",
         "![fluid properties](../examples/fluid-properties/fluid-properties.png)", "",
