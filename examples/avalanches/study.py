@@ -19,7 +19,6 @@ Writes examples/avalanches/{avalanches.csv,events.csv,avalanches.png} and the av
 section of doc/gallery.md.
 """
 
-import argparse
 import concurrent.futures
 import csv
 import pathlib
@@ -36,7 +35,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval, read_dump, rigid_clusters  # noqa: E402
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 SEEDS = (4767, 5113, 6271)
 BASE = {"grains": 150, "pour_time": 150, "feed_time": 1500, "feed_every": 10,
@@ -277,12 +276,9 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true")
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     parser.add_argument("--subpiles", action="store_true",
                         help="with --from-csv: run the sub-pile runs again (a minute)")
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     args = parser.parse_args()
     elapsed, series = None, {}
     if args.from_csv and args.subpiles:

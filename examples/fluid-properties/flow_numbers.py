@@ -22,7 +22,6 @@ Writes examples/fluid-properties/flow-numbers.csv and the flow-numbers section o
 doc/gallery.md.
 """
 
-import argparse
 import concurrent.futures
 import csv
 import math
@@ -38,7 +37,7 @@ sys.path.insert(0, str(ROOT / "python"))
 sys.path.insert(0, str(HERE))
 
 from meso_luciani.analysis import read_dump, thermal_temperature  # noqa: E402
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 import study  # noqa: E402  (examples/fluid-properties/study.py)
 
@@ -162,7 +161,8 @@ def gallery_lines(rows, elapsed=None):
         "particles' velocities about the mean of 4 x 4 cells), its viscosity at that "
         "temperature and its sound speed from the fluid-properties section.  The laws with "
         "springs and Z (K 5, De 1.2, Dv 0.8, Z 0.05 to 0.3) take IP4's viscosity curve, its "
-        "dashpots carrying under 1% of it; IP1 its own; IP2's viscosity is its dashpots', its sound speed sqrt(T).  "
+        "dashpots carrying under 1% of it; IP1 its own; IP2's viscosity is its dashpots', its "
+        "sound speed sqrt(T).  "
         "Not here: gas-jets, a dilute gas whose viscosity and sound speed no study here "
         "measures.", "",
         f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/flow_numbers.py` "
@@ -177,10 +177,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true", help="redraw from the CSV")
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

@@ -24,7 +24,6 @@ Writes examples/fluid-properties/{fluid-properties.csv,fluid-properties.png} and
 fluid-properties section of doc/gallery.md.
 """
 
-import argparse
 import concurrent.futures
 import csv
 import math
@@ -44,7 +43,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa: E402
                                 isothermal_sound_speed, muller_plathe_viscosity)
 
@@ -360,12 +359,9 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true", help="redraw from the CSV")
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     parser.add_argument("--missing", action="store_true",
                         help="run only the jobs the CSV does not have yet, and add them")
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

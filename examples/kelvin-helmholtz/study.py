@@ -28,7 +28,6 @@ Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and th
 kelvin-helmholtz-theory section of doc/gallery.md.
 """
 
-import argparse
 import concurrent.futures
 import csv
 import importlib.util
@@ -50,7 +49,7 @@ sys.path.insert(0, str(ROOT / "python"))
 from meso_luciani.analysis import (confidence_interval, interface_height,  # noqa: E402
                                    marker_mixing, mode_amplitude, read_dump,
                                    thermal_temperature)
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402
 
 SEEDS = (2024, 2025)
@@ -221,7 +220,8 @@ def layer_run(law, rho, t0, Z, Dv, command, env, seed=SEEDS[0]):
         rate = float(np.polyfit(times[early], np.log(np.maximum(amp[early], 1e-9)), 1)[0])
         last = frames[steps[-1]]
         return {"mixing": marker_mixing(last["type"], last["y"], Ly), "wave": float(amp[-1]),
-                "wave_rate": rate, "T_end": thermal_temperature(last["x"], last["y"], last["vx"], last["vy"], Lx, Ly),
+                "wave_rate": rate,
+                "T_end": thermal_temperature(last["x"], last["y"], last["vx"], last["vy"], Lx, Ly),
                 "clumping": clumping(last["x"], last["y"], Lx, Ly)}
 
     row = run_scene("in.kelvin-helmholtz", variables, command, env, keep)
@@ -465,10 +465,7 @@ def ip2_paragraph(verdicts, control):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true", help="redraw from the CSVs")
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

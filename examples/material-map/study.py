@@ -33,7 +33,6 @@ Writes examples/material-map/{material-map.csv,material-map.png} and the materia
 doc/gallery.md.
 """
 
-import argparse
 import concurrent.futures
 import csv
 import math
@@ -54,7 +53,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 K_VALUES = [float(f"{k:.4g}") for k in np.geomspace(30, 30000, 8)]
 RS_VALUES = [float(f"{r:.3g}") for r in np.linspace(1.0, 1.7, 8)]
@@ -301,11 +300,8 @@ def gallery_lines(rows, elapsed=None, moduli=()):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true")
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     parser.add_argument("--seeds", type=int, default=len(SEEDS))
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     parser.add_argument("--compression", action="store_true",
                         help="with --from-csv: measure the bulk moduli again (a minute)")
     args = parser.parse_args()

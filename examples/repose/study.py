@@ -16,7 +16,6 @@ Writes examples/repose/{repose.csv,repose.png,piles.png} and the repose section 
 doc/gallery.md.  Two runs at a time (--jobs).
 """
 
-import argparse
 import concurrent.futures
 import csv
 import math
@@ -32,7 +31,7 @@ sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section  # noqa: E402
+from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)
 BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacing": 0.5,
@@ -273,14 +272,11 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--from-csv", action="store_true", help="redraw from repose.csv")
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     parser.add_argument("--missing", action="store_true",
                         help="run only the piles repose.csv lacks, and add them to it")
     parser.add_argument("--dims", default="2,3")
     parser.add_argument("--seeds", type=int, default=len(SEEDS))
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
     args = parser.parse_args()
     elapsed, shapes = None, {}
     if args.from_csv:   # the table and the plot again; piles.png needs the runs
