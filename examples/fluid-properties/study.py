@@ -110,9 +110,9 @@ def measure(law, method, seed, variables, command, env, duration=None):
             row["eta"] = green_kubo_viscosity(folder / "gk.correlation", float(m.group(2)),
                                               row["T"], DT)[0]
         else:
-            m = re.search(r"^mp done T (\S+)", out, re.M)
+            m = re.search(r"^mp done T (\S+) Lx (\S+) Ly (\S+)", out, re.M)
             eta, _, rate, r2 = muller_plathe_viscosity(folder / "mp.flux", folder / "mp.profile",
-                                                       SIDE, 2 * SIDE)
+                                                       float(m.group(2)), float(m.group(3)))
             row.update(eta=eta, T=float(m.group(1)), profile_rate=rate, r2=r2)
     row["wall_s"] = time.time() - start
     return row
@@ -215,8 +215,7 @@ def summary(rows):
                     mine = picked(rows, law, method)
                     s[method] = {"ratio": confidence_interval(ratios),
                                  "worst": max(abs(x - 1) for x in ratios),
-                                 "T": (min(r["T"] for r in mine), max(r["T"] for r in mine)),
-                                 "r2": min(r["r2"] for r in mine)}
+                                 "T": (min(r["T"] for r in mine), max(r["T"] for r in mine))}
         at_T = [r for r in picked(rows, law, "shear") if math.isclose(r["target_T"], T)]
         s["rates"] = {rate: confidence_interval([r["eta"] for r in at_T
                                                  if math.isclose(r["rate"], rate)])

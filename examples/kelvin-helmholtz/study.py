@@ -47,8 +47,8 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import (confidence_interval, interface_height,  # noqa: E402
-                                   marker_mixing, mode_amplitude, read_dump,
-                                   thermal_temperature)
+                                   marker_mixing, mode_amplitude, read_chunk_profile,
+                                   read_dump, thermal_temperature)
 from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402
 
@@ -63,7 +63,7 @@ MICHALKE = 0.1897            # the inviscid tanh layer's largest growth rate, in
 # the IP2 sweep: (density, starting temperature, Z, Dv)
 IP2_SWEEP = [(rho, t0, Z, Dv) for rho in (1.0, 2.0) for t0 in (0.01, 10.0) for Z in (0.1, 0.3)
              for Dv in (1.5, 2.5)]
-KH_U, KH_TIME, KH_SIZE = 1.0, 160, (160, 80)
+KH_U, KH_SIZE = 1.0, (160, 80)     # in.kelvin-helmholtz's stream speed and box
 GROWTH_CSV, IP2_CSV = HERE / "kh-growth.csv", HERE / "kh-ip2.csv"
 MODES = HERE / "kh-growth-modes"          # each growth run's mode series, for the figure
 
@@ -182,15 +182,12 @@ def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
             for n, (rate, err, t0, t1) in enumerate(layers)]
 
 
-def read_profile(path, delta=DELTA, U_=U):
+def read_profile(path, delta=DELTA):
     """The thickness of the lower layer from the last mean-vx profile, in units of delta:
     int (1 - (u/U)^2) dy / 2 over the lower half, which is delta for U tanh(y/delta)."""
-    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
-    start = max(k for k, words in enumerate(lines) if len(words) == 3)
-    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
-    y, u = rows[:, 1], rows[:, 3]
+    y, _, u = read_chunk_profile(path)
     lower = y < y.max() / 2
-    return float(np.trapz(1 - np.clip(u[lower] / U_, -1, 1) ** 2, y[lower]) / 2 / delta)
+    return float(np.trapz(1 - np.clip(u[lower] / U, -1, 1) ** 2, y[lower]) / 2 / delta)
 
 
 def clumping(x, y, Lx, Ly, cell=2.0):
@@ -265,20 +262,6 @@ def run_all(workers):
     return growth_rows, layer_rows, time.time() - start
 
 
-def fastest_local_rate(path, k, span=80.0, band=(0.01, 0.2)):
-    """The largest slope of ln |Y| over `span` time units while k |Y| stays in `band`, both
-    layers: a modal growth never exceeds the inviscid 0.19 U / delta."""
-    rows = np.loadtxt(path, ndmin=2)
-    t, best = rows[:, 0], -math.inf
-    step = int(round(span / (t[1] - t[0])))
-    for column in (1, 3):
-        kY = k * np.hypot(rows[:, column], rows[:, column + 1])
-        for i in range(len(t) - step):
-            if band[0] < kY[i] and kY[i + step] < band[1]:
-                best = max(best, math.log(kY[i + step] / kY[i]) / (t[i + step] - t[i]))
-    return best
-
-
 def growth_summary(rows):
     out = {}
     for law in GROWTH_LAWS:
@@ -287,13 +270,8 @@ def growth_summary(rows):
                     "theory": float(np.mean([r["theory"] for r in mine])),
                     "michalke": mine[0]["michalke"], "Re": float(np.mean([r["Re"] for r in mine])),
                     "k": mine[0]["k_delta"], "T": float(np.mean([r["T"] for r in mine])),
-                    "delta_end": float(np.mean([r["delta_end"] for r in mine])),
-                    "window": (min(r["t_from"] for r in mine), max(r["t_to"] for r in mine)),
-                    "runs": len(mine)}
+                    "delta_end": float(np.mean([r["delta_end"] for r in mine]))}
         out[law]["ratio"] = out[law]["rate"][0] / out[law]["theory"]
-        k = mine[0]["k_delta"] / DELTA
-        out[law]["fastest"] = max(fastest_local_rate(path, k)
-                                  for path in sorted(MODES.glob(f"{law}-*.modes")))
     return out
 
 

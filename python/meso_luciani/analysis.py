@@ -519,13 +519,19 @@ def interface_height(types, x, y, Lx, Ly, columns=32, marker=2, lower=True):
     return heights
 
 
+def last_block(path, header_words):
+    """The rows of the last block of a LAMMPS output of blocks: fix ave/chunk (a header line
+    of 3 words: timestep, chunks, count), fix ave/time in vector mode or fix ave/correlate (2:
+    timestep, rows), each header followed by its rows, which have more words."""
+    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
+    start = max(k for k, words in enumerate(lines) if len(words) == header_words)
+    return np.array([[float(w) for w in words] for words in lines[start + 1:]])
+
+
 def read_chunk_profile(path):
     """The last block of a `fix ave/chunk` file of 1d bins with one value: (coordinate, count,
     value) arrays, one entry per bin."""
-    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
-    # each block: a header line (timestep, chunks, count), then one line per chunk
-    start = max(k for k, words in enumerate(lines) if len(words) == 3)
-    rows = np.array([[float(w) for w in words] for words in lines[start + 1:]])
+    rows = last_block(path, 3)
     return rows[:, 1], rows[:, 2], rows[:, 3]
 
 

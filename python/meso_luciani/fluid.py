@@ -29,7 +29,7 @@ import math
 import numpy as np
 from scipy import integrate, stats
 
-from .analysis import read_chunk_profile
+from .analysis import last_block, read_chunk_profile
 
 
 def muller_plathe_viscosity(flux_path, profile_path, Lx, Ly):
@@ -47,17 +47,10 @@ def muller_plathe_viscosity(flux_path, profile_path, Lx, Ly):
     return abs(J) / rate, abs(J), rate, float(min(f.rvalue ** 2 for f in fits))
 
 
-def last_block(path):
-    """The last block of a fix ave/time (mode vector) or ave/correlate file: its rows."""
-    lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
-    start = max(k for k, words in enumerate(lines) if len(words) == 2)
-    return np.array([[float(w) for w in words] for words in lines[start + 1:]])
-
-
 def green_kubo_viscosity(correlation_path, area, temperature, dt, plateau=(0.2, 0.8)):
     """(eta, eta from Pxy, eta from (Pxx-Pyy)/2): the running integrals averaged over the
     `plateau` fraction of the lags kept."""
-    rows = last_block(correlation_path)
+    rows = last_block(correlation_path, 2)
     lag_time = rows[:, 1] * dt
     etas = []
     for column in (3, 4):
@@ -69,7 +62,7 @@ def green_kubo_viscosity(correlation_path, area, temperature, dt, plateau=(0.2, 
 
 def dashpot_viscosity(rdf_path, rho, Z, Dv):
     """eta_Z from the last g(r) of a compute rdf written by fix ave/time, integrated to Dv."""
-    rows = last_block(rdf_path)
+    rows = last_block(rdf_path, 2)
     r, g = rows[:, 1], rows[:, 2]
     width = r[1] - r[0]
     # g is a bin average: the midpoint rule per bin, the bin that straddles Dv by its share
