@@ -33,25 +33,17 @@ BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 # the 3D silo measures itself (examples/silo-3d/analyse.py, also run alone)
 sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
 import analyse as silo_3d  # noqa: E402
-
-
-def study_module(folder, script="study.py"):
-    """examples/<folder>/<script> as a module of its own name (each study is a study.py)."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location(f"{folder}_{script[:-3]}",
-                                                  ROOT / "examples" / folder / script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from meso_luciani.docs import study_module  # noqa: E402
 
 
 # The long studies (repose, avalanches, material-map, fluid-properties, kelvin-helmholtz, the
-# flow numbers: 5-45 minutes each) keep their sections from their committed CSVs here; their own
-# commands rerun them.  force_chains.py reruns (20 s).
+# flow numbers, the Strouhal sweep, the jet's spreading: 5-45 minutes each) keep their sections
+# from their committed CSVs here; their own commands rerun them.  force_chains.py reruns (20 s).
 repose_study, avalanche_study = study_module("repose"), study_module("avalanches")
 map_study = study_module("material-map")
 fluid_study, kh_study = study_module("fluid-properties"), study_module("kelvin-helmholtz")
 flow_numbers = study_module("fluid-properties", "flow_numbers.py")
+strouhal_study, jet_study = study_module("von-karman"), study_module("jet-into-medium")
 
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
@@ -393,11 +385,14 @@ def jet_into_medium(tmp, figures):
     fig.tight_layout()
     fig.savefig(figures / "jet-into-medium-flow.png", dpi=100)
     growing = area[-1] > 3 * area[1] and np.all(np.diff(area[1:]) > -0.25 * area[1:-1])
+    row = next(r for r in flow_numbers.read_csv() if r["scene"] == "jet-into-medium")
+    _, _, jet_re, jet_ma, _ = flow_numbers.numbers(row, fluid_study.read_csv())
     return ["## jet-into-medium", "",
             "Paper: section 5.1.4, Figure 7 bottom (\"turbulences and their propagation in an "
             "interacting jet-medium object\", IP4).  A jet 12 wide at U = 3 enters a resting, "
-            "warm (temperature 0.1) IP4 medium (K 5, De 1.2 > Dv 0.8, Z 0.05) in a 160 x 80 "
-            "channel; coloured by vx.", "",
+            "warm IP4 medium (K 5, De 1.2 > Dv 0.8, Z 0.05; temperature 0.1, settled for 20 "
+            "time units under a thermostat before the jet starts) in a 160 x 80 channel; "
+            "coloured by vx.", "",
             "![jet-into-medium](figures/gallery/jet-into-medium.png)", "",
             "![turning area against time; vorticity and streamlines](figures/gallery/jet-into-medium-flow.png)",
             "", "`build/lmp-meso -in examples/jet-into-medium/in.jet-into-medium` (the control: "
@@ -418,7 +413,10 @@ def jet_into_medium(tmp, figures):
             f"is {front[-1]:.0f} beyond the inlet at t = {times[-1]:.0f}, an average "
             f"{front[-1] / times[-1]:.2f} per unit time, a tenth of U.  It pushes the medium "
             f"ahead of it, which must flow aside.  A cold medium (temperature 0.01) is a "
-            f"compressed crystal at this density and stops the jet within about 15 units.", ""]
+            f"compressed crystal at this density and stops the jet within about 15 units.  "
+            f"As shipped the jet is supersonic (Ma {jet_ma:.1f}, Re {jet_re:.0f}: the "
+            "flow-numbers section); the jet-into-medium-spreading section measures a Ma 0.5 jet "
+            "against the plane-jet similarity laws.", ""]
 
 
 def viscometer(tmp, figures):
@@ -641,8 +639,8 @@ def evaporation(tmp, figures):
 
 
 def von_karman(tmp, figures):
-    """examples/von-karman in full with its obstacle and without (the control), and the
-    viscometer at the same law for the Reynolds number."""
+    """examples/von-karman in full with its obstacle and without (the control); its Reynolds and
+    Mach numbers from the flow-numbers study."""
     spectra = {}
     for d in (10, 0):
         work = pathlib.Path(tmp) / f"vk-{d}"
@@ -654,10 +652,9 @@ def von_karman(tmp, figures):
     f, _, freqs, power = spectra[10]
     control = spectra[0][3]
     peak = int(np.argmax(power))
-    work = pathlib.Path(tmp) / "viscometer"
-    run_example("viscometer", work, "-var", "Z", "0.05")
-    eta, _, _ = effective_viscosity(work / "viscometer.stress", work / "viscometer.profile", 40, 24)
     U, d = 1.5, 10.0
+    row = next(r for r in flow_numbers.read_csv() if r["scene"] == "von-karman")
+    nu, c, re, ma, _ = flow_numbers.numbers(row, fluid_study.read_csv())
     return ["## von-karman", "",
             "Paper: section 5.1.4, Figure 7 bottom (IP4: von Karman paths behind an object in a "
             "jet).  An IP4 stream (K 5, De 1.2 > Dv 0.8, Z 0.05) at U = 1.5 past a disk of "
@@ -672,11 +669,11 @@ def von_karman(tmp, figures):
             f"{spectra[10][1]:.1f} times above the median of the nearby frequencies" +
             (", a broad hump rather than a line: the shedding is irregular." if spectra[10][1] < 10
              else ": a clear line.") +
-            f"  The viscometer at the same law "
-            f"gives an effective viscosity {eta:.2f} (rough: see its README), so the Reynolds "
-            f"number is about U d / eta = {U * d / eta:.0f}.  That is below the about 47 at which "
-            f"a cylinder in an incompressible fluid starts to shed, and this soft particle "
-            f"fluid is compressible, so the comparison with cylinder wakes is loose.", ""]
+            f"  From the flow-numbers section (the viscosity measured at the scene's own "
+            f"temperature {row['T']:.3f}): Re = U d / nu = {re:.0f}, Ma = U / c_T = {ma:.2f}.  "
+            "As shipped this is a fast, small picture of the paper's claim, not a cylinder "
+            "wake: the von-karman-strouhal section sweeps Re from below the onset of shedding "
+            "to 150 at Ma 0.5 and compares St with cylinder data.", ""]
 
 
 def main():
@@ -846,6 +843,8 @@ def main():
     out += kh_study.gallery_lines(kh_study.refit(kh_study.read(kh_study.GROWTH_CSV)),
                                   kh_study.read(kh_study.IP2_CSV)) + [""]
     out += flow_numbers.gallery_lines(flow_numbers.read_csv()) + [""]
+    out += strouhal_study.gallery_lines(strouhal_study.read_csv()) + [""]
+    out += jet_study.gallery_lines(*jet_study.read_csv()[:1]) + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

@@ -9,8 +9,9 @@ temperature of its moving particles is measured about the local mean flow (4 x 4
     Re = U L / nu(T),  Ma = U / c_T,
 
 U and L the scene's own speed and length (stated per row).  nu(T) = eta(T) / rho from the
-Arrhenius fit of the homogeneous-shear runs for the laws with springs (K 5, De 1.2, Dv 0.8:
-their dashpots carry under 1% of the viscosity, so any Z up to 0.3 counts as IP4); for IP2, the
+fit (ln eta quadratic in 1/T) of the homogeneous-shear runs for the laws with springs (K 5,
+De 1.2, Dv 0.8: their dashpots carry under 1% of the viscosity, so any Z up to 0.3 counts as
+IP4); for IP2, the
 dashpots' pi rho^2 Z Dv^4 / 32, which does not depend on T.  c_T: 1.49 for the laws with
 springs (their pressure is the springs'; measured at T 0.1), sqrt(T) for IP2 (its pressure is
 rho T).  A temperature outside the fitted range is flagged: its nu is extrapolated.
@@ -104,7 +105,7 @@ def run_scene(entry, command, env):
 
 def numbers(row, fluid_rows):
     """(nu, c_T, Re, Ma, outside): nu and Re are NaN where the scene's temperature is outside
-    the range the viscosity was measured over (an Arrhenius fit is no guide there: colder, the
+    the range the viscosity was measured over (a fit is no guide there: colder, the
     matter freezes)."""
     if row["family"] == "ip2":
         _, _, Z, Dv = study.LAWS["ip2"]
@@ -172,8 +173,13 @@ def gallery_lines(rows, elapsed=None):
         "speed was measured, at U = 1 to 3: the laws with springs run transonic or "
         "supersonic, and IP2, whose dashpots cool it to an almost pressureless state, "
         "hypersonic.  What they show are compressible flows.  Where a scene ends outside the "
-        "temperatures the viscosity was measured at, no Reynolds number is given.  The growth "
-        "against linear theory (kelvin-helmholtz-theory) runs at Ma 0.3.", ""])
+        "temperatures the viscosity was measured at, no Reynolds number is given.  The scenes "
+        "stay as shipped, fast pictures of the paper's claims; the measurements of these flows "
+        "run slower: the growth against linear theory (kelvin-helmholtz-theory) at Ma 0.3, the "
+        "Strouhal sweep (von-karman-strouhal) and the jet's spreading "
+        "(jet-into-medium-spreading) at Ma 0.5, because a particle fluid's kinetic viscosity "
+        "floor makes Re 150 at Ma 0.3 cost 16 times that sweep (the von-karman-strouhal "
+        "section).", ""])
 
 
 def main():

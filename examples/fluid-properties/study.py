@@ -25,7 +25,6 @@ fluid-properties section of doc/gallery.md.
 """
 
 import concurrent.futures
-import csv
 import math
 import os
 import pathlib
@@ -43,7 +42,8 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.analysis import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
+                               study_arguments, write_rows)
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa: E402
                                 isothermal_sound_speed, muller_plathe_viscosity)
 
@@ -51,13 +51,19 @@ from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa
 LAWS = {"ip1": (5.0, 1.2, 0.0, 0.0), "ip2": (0.0, 0.0, 0.3, 1.5), "ip4": (5.0, 1.2, 0.3, 0.8)}
 SEEDS = (4767, 5113)
 SHEAR_TEMPERATURES = (0.05, 0.075, 0.1, 0.125, 0.15)
+# IP1 also hotter, for the von Karman sweep's high Reynolds numbers (IP4's dashpots cool it: a
+# Langevin at 0.3 holds it near 0.19)
+HOT_TEMPERATURES = (0.2, 0.25)
 SHEAR_RATE, RATES = 0.02, (0.01, 0.03)
 MP_TEMPERATURES, MP_DAMP = (0.1, 0.125, 0.15), 100
 GK_TEMPERATURES = (0.08, 0.1, 0.12)
 DENSITIES = (0.8, 0.9, 1.0, 1.1, 1.2)
+HOT_DENSITIES = (0.9, 1.0, 1.1)   # IP1's c_T at HOT_TEMPERATURES
 T, SIDE, TIME, DT, GK_EVERY = 0.1, 40, 800, 0.01, 2
 GK_TIME = 3000               # Green-Kubo's noise falls as the run's square root
 AGREE = 0.15
+# the thermostat each method's runs are compared under (Green-Kubo's run at constant energy)
+THERMOSTAT = {"shear": "langevin", "gk": "none", "mp": "langevin"}
 CSV = HERE / "fluid-properties.csv"
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
@@ -122,7 +128,8 @@ def key_of(variables):
     """The settings of a run as the CSV has them (in.fluid-properties's defaults filled in)."""
     return {"target_T": variables.get("T", T), "rate": variables.get("rate", math.nan),
             "rho": variables.get("rho", 1.0), "damp": variables.get("damp", 10.0),
-            "thermostat": variables.get("thermostat", "langevin")}
+            "thermostat": variables.get("thermostat",
+                                        "none" if variables.get("damp") == 0 else "langevin")}
 
 
 def same_run(row, law, method, seed, variables):
@@ -141,6 +148,7 @@ def jobs():
             out += [(law, "shear", seed, {"T": t, "rate": SHEAR_RATE})
                     for t in SHEAR_TEMPERATURES]
             out += [(law, "mp", seed, {"T": t, "damp": MP_DAMP}) for t in MP_TEMPERATURES]
+        out += [("ip1", "shear", seed, {"T": t, "rate": SHEAR_RATE}) for t in HOT_TEMPERATURES]
         out += [("ip1", "gk", seed, {"T": t, "damp": 0, "gk_every": GK_EVERY})
                 for t in GK_TEMPERATURES]
         out += [(law, "shear", seed, {"T": T, "rate": r}) for law in LAWS for r in RATES]
@@ -150,6 +158,8 @@ def jobs():
     # the pressure is static: a strong thermostat holds even IP2's dissipative gas at T
     out += [(law, "eos", SEEDS[0], {"rho": rho, "damp": 0.1}) for law in LAWS
             for rho in DENSITIES]
+    out += [("ip1", "eos", SEEDS[0], {"T": t, "rho": rho, "damp": 0.1})
+            for t in HOT_TEMPERATURES for rho in HOT_DENSITIES]
     return out
 
 
@@ -175,16 +185,11 @@ COLUMNS = ["law", "method", "seed", "target_T", "rate", "rho", "damp", "thermost
 
 
 def write_csv(rows):
-    with open(CSV, "w", newline="") as f:
-        writer = csv.DictWriter(f, COLUMNS)
-        writer.writeheader()
-        writer.writerows({k: r[k] for k in COLUMNS} for r in rows)
+    write_rows(CSV, COLUMNS, rows)
 
 
 def read_csv(path=CSV):
-    with open(path) as f:
-        return [{k: (v if k in ("law", "method", "thermostat") else float(v))
-                 for k, v in r.items()} for r in csv.DictReader(f)]
+    return read_rows(path, text=("law", "method", "thermostat"))
 
 
 def picked(rows, law, method, thermostat="langevin", **match):
@@ -193,12 +198,25 @@ def picked(rows, law, method, thermostat="langevin", **match):
 
 
 def viscosity_fit(rows, law):
-    """ln eta = a + b / T (Arrhenius, which these dense liquids follow) through the
-    homogeneous-shear runs at the standard rate: eta(T) and the range of T it was fitted over."""
+    """ln eta quadratic in 1 / T through the homogeneous-shear runs at the standard rate: near
+    straight (Arrhenius) over the cool liquid, flattening toward the kinetic floor where IP1 is
+    hot (0.22 at T 0.2, 0.21 at 0.25).  Returns eta(T) and the range of T it was fitted over."""
     points = picked(rows, law, "shear", rate=SHEAR_RATE)
     temps = np.array([r["T"] for r in points])
-    fit = stats.linregress(1.0 / temps, np.log([r["eta"] for r in points]))
-    return (lambda t: math.exp(fit.intercept + fit.slope / t)), (temps.min(), temps.max())
+    coefficients = np.polyfit(1.0 / temps, np.log([r["eta"] for r in points]), 2)
+    return ((lambda t: math.exp(np.polyval(coefficients, 1.0 / t))),
+            (float(temps.min()), float(temps.max())))
+
+
+def sound_speed(rows, law, temperature):
+    """c_T at rho 1 and at `temperature`, linear in T between the temperatures its equation of
+    state was measured at (held at the nearest outside them)."""
+    points = sorted({r["target_T"] for r in picked(rows, law, "eos")})
+    speeds = []
+    for t in points:
+        eos = sorted((r["rho"], r["P"]) for r in picked(rows, law, "eos", target_T=t))
+        speeds.append(isothermal_sound_speed([e[0] for e in eos], [e[1] for e in eos])[0])
+    return float(np.interp(temperature, points, speeds))
 
 
 def summary(rows):
@@ -210,9 +228,9 @@ def summary(rows):
             eta_at, span = viscosity_fit(rows, law)
             s.update(eta_at=eta_at, span=span, eta_T=eta_at(T))
             for method in ("gk", "mp"):
-                ratios = [r["eta"] / eta_at(r["T"]) for r in picked(rows, law, method)]
+                mine = picked(rows, law, method, THERMOSTAT[method])
+                ratios = [r["eta"] / eta_at(r["T"]) for r in mine]
                 if ratios:
-                    mine = picked(rows, law, method)
                     s[method] = {"ratio": confidence_interval(ratios),
                                  "worst": max(abs(x - 1) for x in ratios),
                                  "T": (min(r["T"] for r in mine), max(r["T"] for r in mine))}
@@ -222,7 +240,7 @@ def summary(rows):
                       for rate in sorted({r["rate"] for r in at_T})}
         s["T_at_target"] = confidence_interval([r["T"] for r in at_T])
         s["dashpots"] = confidence_interval([r["eta_dashpots"] for r in at_T])
-        eos = sorted((r["rho"], r["P"], r["T"]) for r in picked(rows, law, "eos"))
+        eos = sorted((r["rho"], r["P"], r["T"]) for r in picked(rows, law, "eos", target_T=T))
         s["eos"] = eos
         s["c"], s["slope"] = isothermal_sound_speed([e[0] for e in eos], [e[1] for e in eos])
         out[law] = s
@@ -258,7 +276,7 @@ def draw(rows):
     for k, law in enumerate(LAWS):
         colour = f"C{k}"
         for method, mark in marks.items():
-            mine = picked(rows, law, method)
+            mine = picked(rows, law, method, THERMOSTAT[method])
             if mine:
                 axes[0].plot([r["T"] for r in mine], [r["eta"] for r in mine], mark,
                              color=colour, mfc="none" if method != "shear" else colour, ms=5,
@@ -323,13 +341,15 @@ def gallery_lines(rows, elapsed=None):
         f"{len(SEEDS)} seeds, LAMMPS 29Aug2024 (`examples/fluid-properties`).  Viscosity three "
         "ways: homogeneous shear between Lees-Edwards images (`fix deform ... remap v`, eta = "
         f"-<Pxy>/rate, a Langevin thermostat about the profile, damp 10) at "
-        f"{len(SHEAR_TEMPERATURES)} temperatures; "
+        f"{len(SHEAR_TEMPERATURES)} temperatures (IP1 at "
+        f"{len(SHEAR_TEMPERATURES) + len(HOT_TEMPERATURES)}, up to {max(HOT_TEMPERATURES)}); "
         "Green-Kubo (`fix ave/correlate` of Pxy and (Pxx-Pyy)/2 at constant energy: only for "
         "IP1, whose forces are conservative); reverse non-equilibrium (`fix viscosity`, "
         f"Langevin damp {MP_DAMP}).  The viscosity depends steeply on temperature (Arrhenius-like: "
-        "ln eta is straight in 1/T), and each method heats differently, so each Green-Kubo and "
-        "Muller-Plathe value is compared with the shear viscosity at its own temperature, from "
-        "a fit of ln eta against 1/T (Arrhenius) through the shear runs.", "",
+        "ln eta is nearly straight in 1/T, flattening where IP1 is hot), and each method heats "
+        "differently, so each Green-Kubo and Muller-Plathe value is compared with the shear "
+        "viscosity at its own temperature, from a fit of ln eta quadratic in 1/T through the "
+        "shear runs.", "",
         "![fluid properties](../examples/fluid-properties/fluid-properties.png)", "",
         f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py` ({took}).",
         "", *table, "",
@@ -358,9 +378,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
-    parser.add_argument("--missing", action="store_true",
-                        help="run only the jobs the CSV does not have yet, and add them")
+    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md", missing=True)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

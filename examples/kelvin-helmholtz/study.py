@@ -3,15 +3,17 @@
 """Kelvin-Helmholtz measured against linear theory, and the IP2 question (issue 18, part 3).
 
 1. Growth against theory (in.kelvin-helmholtz-linear): tanh shear layers U tanh(y / delta) of
-   the warm fluid laws IP1 and IP4 (T 0.1, U 0.45 so that U / c_T is 0.3), the base flow
+   the warm fluid laws IP1 (T 0.2) and IP4 (T 0.1; U 0.45 so that U / c_T is 0.3), the base flow
    held against viscous spreading by a body force built from the viscosity that
    examples/fluid-properties measured.  Each run is kicked at the wavenumber that
    meso_luciani.stability finds fastest at the law's Reynolds number U delta / nu, in
    antithetic pairs (the same seed kicked at +-KICK U: half their difference cancels the
    thermal long waves, which the instability amplifies too).  The growth rate: the slope of
    ln |Y|, Y the mode of the particles' vertical displacement since the kick, from where k |Y|
-   passes EARLY (past the kick's transient) to where it passes LINEAR; both layers of SEEDS
-   seeds, 95% intervals.  Theory: the viscous
+   passes EARLY (past the kick's transient) to where it passes LINEAR; both layers of
+   GROWTH_SEEDS seeds, 95% intervals; and the rate of the seeds' mean complex mode (the
+   thermal waves' random phases average out), with a bootstrap interval over seeds.  Theory:
+   the viscous
    Orr-Sommerfeld rate at the run's Re and k, and the inviscid 0.19 U / delta of Michalke
    (1964).
 2. The IP2 question (in.kelvin-helmholtz, the periodic layer of the gallery, U 1): IP2 swept in
@@ -22,6 +24,7 @@
    over its mean: 1 for an ideal gas).
 
   PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py            # ~45 min
+  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py --growth-only  # ~20 min
   PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py --from-csv # redraw
 
 Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and the
@@ -29,8 +32,6 @@ kelvin-helmholtz-theory section of doc/gallery.md.
 """
 
 import concurrent.futures
-import csv
-import importlib.util
 import math
 import pathlib
 import shutil
@@ -46,15 +47,22 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import (confidence_interval, interface_height,  # noqa: E402
+from meso_luciani.analysis import (blocks, confidence_interval, interface_height,  # noqa: E402
                                    marker_mixing, mode_amplitude, read_chunk_profile,
                                    read_dump, thermal_temperature)
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
+                               study_arguments, study_module, write_rows)
 from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402
 
 SEEDS = (2024, 2025)
 GROWTH_LAWS = ("ip1", "ip4")
+GROWTH_SEEDS = tuple(range(2024, 2029))
 U, DELTA, T, RHO = 0.45, 10, 0.1, 1.0
+# IP1 runs hot, where its viscosity is lowest (Re ~20 instead of ~11) and depends less on T;
+# IP4's dashpots cool it, and a Langevin thermostat holds it only near 0.1
+GROWTH_T = {"ip1": 0.2, "ip4": 0.1}
+GROWTH_DT = 0.04   # von-karman-strouhal: St at dt 0.02 and 0.04 agree within the resolution
+BOOTSTRAP = 400
 GROWTH_TIME = 700
 LINEAR = 0.3                 # k |displacement| up to which a mode counts as linear
 EARLY = 0.03                 # and from which it has left the kick's transient
@@ -70,11 +78,7 @@ MODES = HERE / "kh-growth-modes"          # each growth run's mode series, for t
 
 def fluid_properties():
     """examples/fluid-properties/study.py: the viscosities measured there."""
-    spec = importlib.util.spec_from_file_location(
-        "fluid_properties_study", ROOT / "examples" / "fluid-properties" / "study.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return study_module("fluid-properties")
 
 
 def kinematic_viscosity(law, temperature=T):
@@ -85,7 +89,7 @@ def kinematic_viscosity(law, temperature=T):
 
 def plan(law):
     """(nu, Re, k delta) of a growth run: the fastest wavenumber at the law's Re."""
-    nu = kinematic_viscosity(law)
+    nu = kinematic_viscosity(law, GROWTH_T[law])
     reynolds = U * DELTA / nu
     k, _ = fastest_mode(reynolds)
     return nu, reynolds, k
@@ -118,7 +122,7 @@ def measured_growth(modes_path, k):
     length): the slope of ln |Y| from where k |Y| first exceeds EARLY, past the kick's
     transient (the displacement starts at 0 and a kick is not the eigenmode), to where it first
     exceeds LINEAR."""
-    rows = np.loadtxt(modes_path, ndmin=2)
+    rows = modes_path if isinstance(modes_path, np.ndarray) else np.loadtxt(modes_path, ndmin=2)
     t = rows[:, 0]
     out = []
     for column in (1, 3):
@@ -141,7 +145,7 @@ def refit(growth_rows):
         path = MODES / f"{row['law']}-{int(row['seed'])}.modes"
         rate, err, t0, t1 = measured_growth(path, row["k_delta"] / DELTA)[int(row["layer"])]
         row.update(rate=rate, stderr=err, t_from=t0, t_to=t1)
-    return growth_rows
+    return [with_fit_thickness(row) for row in growth_rows]
 
 
 def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
@@ -152,15 +156,15 @@ def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
     are common to both and cancel (to linear order, until the two runs' molecular chaos
     decorrelates their new fluctuations)."""
     nu, reynolds, k = plan(law)
-    variables = {"law": law, "U": U, "delta": DELTA, "T": T, "k": k, "nu": nu, "seed": seed,
-                 "time": time_, **extra}
+    variables = {"law": law, "U": U, "delta": DELTA, "T": GROWTH_T[law], "k": k, "nu": nu,
+                 "seed": seed, "time": time_, "dt": GROWTH_DT, **extra}
     start = time.time()
 
     def keep(folder, out):
         temperature = float(out.split("kh-linear T ")[1].split()[0])
         k_run = float(out.split("k_delta ")[1].split()[0])
-        profile = read_profile(folder / "kelvin-helmholtz-linear.profile")
-        return np.loadtxt(folder / "kelvin-helmholtz-linear.modes"), temperature, k_run, profile
+        history = thickness_history(folder / "kelvin-helmholtz-linear.profile", GROWTH_DT)
+        return np.loadtxt(folder / "kelvin-helmholtz-linear.modes"), temperature, k_run, history
 
     plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * KICK),
                              command, env, keep) for sign in (1, -1))
@@ -170,24 +174,60 @@ def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
     np.savetxt(path, series, header="time, (kicked + minus kicked - ) / 2 of: sin_lower "
                "cos_lower sin_upper cos_upper of the displacement mode")
     temperature = (plus[1] + minus[1]) / 2
-    k_run, thickness = plus[2], (plus[3] + minus[3]) / 2
+    k_run, history = plus[2], (plus[3] + minus[3]) / 2
+    np.savetxt(MODES / f"{law}-{seed}.thickness", history,
+               header="time at the end of each tenth of the run, lower layer thickness / delta")
     layers = measured_growth(path, k_run / DELTA)
     # the run's own Re: nu at the temperature it ran at
     reynolds_run = U * DELTA / kinematic_viscosity(law, temperature)
     theory = growth_rate(k_run, reynolds_run, points=160) * U / DELTA
-    return [{"law": law, "seed": seed, "layer": n, "nu": nu, "Re": reynolds_run, "k_delta": k_run,
-             "T": temperature, "rate": rate, "stderr": err, "t_from": t0, "t_to": t1,
-             "theory": theory, "michalke": MICHALKE * U / DELTA, "delta_end": thickness,
-             "wall_s": time.time() - start}
+    rows = [{"law": law, "seed": seed, "layer": n, "nu": nu, "Re": reynolds_run,
+             "k_delta": k_run, "T": temperature, "rate": rate, "stderr": err, "t_from": t0,
+             "t_to": t1, "theory": theory, "michalke": MICHALKE * U / DELTA,
+             "delta_end": float(history[-1, 1]), "wall_s": time.time() - start}
             for n, (rate, err, t0, t1) in enumerate(layers)]
+    return [with_fit_thickness(row) for row in rows]
+
+
+def with_fit_thickness(row):
+    """The row with the layer's thickness during its fit and the theory at that thickness."""
+    path = MODES / f"{row['law']}-{int(row['seed'])}.thickness"
+    scale = fit_thickness(np.loadtxt(path, ndmin=2), row["t_from"], row["t_to"]) \
+        if path.exists() and math.isfinite(row["t_from"]) else math.nan
+    theory = theory_at(row["k_delta"], row["Re"], scale) if math.isfinite(scale) else math.nan
+    return dict(row, delta_fit=scale, theory_fit=theory)
+
+
+def thickness(y, u, delta=DELTA):
+    """The thickness of the lower layer of a mean-vx profile, in units of delta:
+    int (1 - (u/U)^2) dy / 2 over the lower half, which is delta for U tanh(y/delta)."""
+    lower = y < y.max() / 2
+    return float(np.trapz(1 - np.clip(u[lower] / U, -1, 1) ** 2, y[lower]) / 2 / delta)
 
 
 def read_profile(path, delta=DELTA):
-    """The thickness of the lower layer from the last mean-vx profile, in units of delta:
-    int (1 - (u/U)^2) dy / 2 over the lower half, which is delta for U tanh(y/delta)."""
+    """The lower layer's thickness / delta in the last block of the mean-vx profile."""
     y, _, u = read_chunk_profile(path)
-    lower = y < y.max() / 2
-    return float(np.trapz(1 - np.clip(u[lower] / U, -1, 1) ** 2, y[lower]) / 2 / delta)
+    return thickness(y, u, delta)
+
+
+def thickness_history(path, dt, delta=DELTA):
+    """(time at each block's end, thickness / delta over the block) of the whole profile."""
+    out = [(step * dt, thickness(rows[:, 1], rows[:, 3], delta))
+           for step, rows in blocks(path, 3)]
+    return np.array(out)
+
+
+def theory_at(k_delta, reynolds, scale):
+    """The Orr-Sommerfeld rate of the tanh layer when it has thickened to `scale` delta: k and
+    Re grow with it, and the rate is in U over the layer's thickness."""
+    return growth_rate(k_delta * scale, reynolds * scale, points=160) * U / (DELTA * scale)
+
+
+def fit_thickness(history, t_from, t_to):
+    """The layer's mean thickness / delta over the blocks that end within the fit's window."""
+    inside = (history[:, 0] >= t_from) & (history[:, 0] <= t_to + 0.1 * GROWTH_TIME)
+    return float(history[inside, 1].mean()) if inside.any() else math.nan
 
 
 def clumping(x, y, Lx, Ly, cell=2.0):
@@ -230,36 +270,54 @@ def layer_run(law, rho, t0, Z, Dv, command, env, seed=SEEDS[0]):
 
 
 GROWTH_COLUMNS = ["law", "seed", "layer", "nu", "Re", "k_delta", "T", "rate", "stderr", "t_from",
-                  "t_to", "theory", "michalke", "delta_end", "wall_s"]
+                  "t_to", "theory", "michalke", "delta_end", "delta_fit", "theory_fit", "wall_s"]
 IP2_COLUMNS = ["law", "rho", "T0", "Z", "Dv", "seed", "mixing", "wave", "wave_rate", "T_end",
                "Ma", "clumping", "wall_s"]
 
 
 def write(path, columns, rows):
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, columns)
-        writer.writeheader()
-        writer.writerows({k: r[k] for k in columns} for r in rows)
+    write_rows(path, columns, rows)
 
 
 def read(path):
-    with open(path) as f:
-        return [{k: (v if k == "law" else float(v)) for k, v in r.items()}
-                for r in csv.DictReader(f)]
+    return read_rows(path, text=("law",))
 
 
-def run_all(workers):
+def run_all(workers, growth_only=False):
+    """Every run of the study; with growth_only, the IP2 sweep is the committed one."""
     command, env = lammps()
     start = time.time()
     with concurrent.futures.ThreadPoolExecutor(workers) as pool:
         growth = [pool.submit(growth_run, law, seed, command, env) for law in GROWTH_LAWS
-                  for seed in SEEDS]
-        layers = [pool.submit(layer_run, "ip2", *point, command, env) for point in IP2_SWEEP]
-        layers += [pool.submit(layer_run, "ip1", rho, 0.01, 0, 0, command, env)
-                   for rho in (1.0, 2.0)]
+                  for seed in GROWTH_SEEDS]
+        layers = [] if growth_only else [pool.submit(layer_run, "ip2", *point, command, env)
+                                         for point in IP2_SWEEP]
+        layers += [] if growth_only else [pool.submit(layer_run, "ip1", rho, 0.01, 0, 0,
+                                                      command, env) for rho in (1.0, 2.0)]
         growth_rows = [row for future in growth for row in future.result()]
-        layer_rows = [future.result() for future in layers]
+        layer_rows = read(IP2_CSV) if growth_only else [future.result() for future in layers]
     return growth_rows, layer_rows, time.time() - start
+
+
+def coherent_growth(law, k_delta, seeds=GROWTH_SEEDS, rng=None, folder=MODES):
+    """Per layer, the growth rate of the seeds' mean complex mode (sin + i cos parts of the
+    antithetic half-differences): the kick has one phase in every run and so has its response,
+    while the thermal waves that the instability amplifies have random phases and average out
+    as 1 / sqrt(seeds).  With `rng`, the seeds are resampled with replacement (a bootstrap)."""
+    series = [np.loadtxt(folder / f"{law}-{seed}.modes") for seed in seeds]
+    length = min(len(s) for s in series)
+    pick = rng.integers(len(series), size=len(series)) if rng is not None else range(len(series))
+    mean = np.mean([series[i][:length] for i in pick], axis=0)
+    return [rate for rate, _, _, _ in measured_growth(mean, k_delta / DELTA)]
+
+
+def coherent_summary(law, k_delta, seeds=GROWTH_SEEDS):
+    """The coherent rate (mean of both layers) and its bootstrap 95% interval over seeds."""
+    rate = float(np.nanmean(coherent_growth(law, k_delta, seeds)))
+    rng = np.random.default_rng(1)
+    samples = [np.nanmean(coherent_growth(law, k_delta, seeds, rng)) for _ in range(BOOTSTRAP)]
+    lo, hi = np.nanpercentile(samples, [2.5, 97.5])
+    return rate, (float(lo), float(hi))
 
 
 def growth_summary(rows):
@@ -270,8 +328,14 @@ def growth_summary(rows):
                     "theory": float(np.mean([r["theory"] for r in mine])),
                     "michalke": mine[0]["michalke"], "Re": float(np.mean([r["Re"] for r in mine])),
                     "k": mine[0]["k_delta"], "T": float(np.mean([r["T"] for r in mine])),
-                    "delta_end": float(np.mean([r["delta_end"] for r in mine]))}
+                    "delta_end": float(np.mean([r["delta_end"] for r in mine])),
+                    "delta_fit": float(np.nanmean([r["delta_fit"] for r in mine])),
+                    "theory_fit": float(np.nanmean([r["theory_fit"] for r in mine]))}
         out[law]["ratio"] = out[law]["rate"][0] / out[law]["theory"]
+        seeds = sorted({int(r["seed"]) for r in mine})
+        coherent, interval = coherent_summary(law, mine[0]["k_delta"], seeds)
+        out[law].update(coherent=coherent, coherent_interval=interval, seeds=len(seeds),
+                        coherent_ratio=coherent / out[law]["theory"])
     return out
 
 
@@ -297,7 +361,8 @@ def draw(growth_rows, layer_rows):
         mine = [r for r in growth_rows if r["law"] == law and math.isfinite(r["rate"])]
         axes[0].errorbar([r["Re"] for r in mine], [r["rate"] * DELTA / U for r in mine],
                          yerr=[2 * r["stderr"] * DELTA / U for r in mine], fmt="o", ms=4,
-                         color=colour, label=f"{law}, measured (both layers, {len(SEEDS)} seeds)")
+                         color=colour,
+                         label=f"{law}, measured (both layers, {len(GROWTH_SEEDS)} seeds)")
         theory = np.mean([r["theory"] for r in mine])
         k = mine[0]["k_delta"] / DELTA
         for n, path in enumerate(sorted(MODES.glob(f"{law}-*.modes"))):
@@ -335,13 +400,18 @@ def draw(growth_rows, layer_rows):
 
 def gallery_lines(growth_rows, layer_rows, elapsed=None):
     g = growth_summary(growth_rows)
-    table = ["| law | T during the run | Re = U delta / nu | k delta | measured growth rate | "
-             "Orr-Sommerfeld at its Re | measured / theory | inviscid 0.19 U / delta | "
-             "layer thickness at the end / delta |", "|---|---|---|---|---|---|---|---|---|"]
+    table = ["| law | T during the run | Re = U delta / nu | k delta | runs' growth rates | "
+             "coherent rate (bootstrap 95%) | Orr-Sommerfeld at its Re | coherent / theory | "
+             "layer during the fit / delta | Orr-Sommerfeld at that thickness | "
+             "inviscid 0.19 U / delta | layer at the end / delta |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for law, s in g.items():
+        lo, hi = s["coherent_interval"]
         table.append(f"| {law} | {s['T']:.3f} | {s['Re']:.1f} | {s['k']:.3f} | "
-                     f"{s['rate'][0]:.4f} +- {s['rate'][1]:.4f} | {s['theory']:.4f} | "
-                     f"{s['ratio']:.2f} | {s['michalke']:.4f} | {s['delta_end']:.2f} |")
+                     f"{s['rate'][0]:.4f} +- {s['rate'][1]:.4f} | {s['coherent']:.4f} "
+                     f"({lo:.4f}-{hi:.4f}) | {s['theory']:.4f} | {s['coherent_ratio']:.2f} | "
+                     f"{s['delta_fit']:.2f} | {s['theory_fit']:.4f} | "
+                     f"{s['michalke']:.4f} | {s['delta_end']:.2f} |")
     verdicts, control = ip2_verdict(layer_rows)
     sweep = ["| law | density | starting T | Z | Dv | mixing | interface wave | its growth rate | "
              "T at the end | Ma = U / sqrt(T) | clumping | rolls up |",
@@ -360,8 +430,9 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
                     sum(r["wall_s"] for r in layer_rows))
     return section("kelvin-helmholtz-theory", "examples/kelvin-helmholtz/study.py", [
         "## kelvin-helmholtz-theory: growth against linear theory, and the IP2 question", "",
-        f"Shear layers U tanh(y / delta) of the warm fluid laws (T {T}, U {U}, delta {DELTA}, "
-        "density 1) in `examples/kelvin-helmholtz/in.kelvin-helmholtz-linear`, the base flow "
+        f"Shear layers U tanh(y / delta) of the warm fluid laws (IP1 at T {GROWTH_T['ip1']}, "
+        f"IP4 at {GROWTH_T['ip4']}; U {U}, delta {DELTA}, density 1, dt {GROWTH_DT}) in "
+        "`examples/kelvin-helmholtz/in.kelvin-helmholtz-linear`, the base flow "
         "held against viscous spreading by a body force -m nu u'' with nu from the "
         "fluid-properties section (that it holds an unkicked layer is tested), "
         "each run kicked at the fastest wavenumber at its Reynolds number, in antithetic pairs "
@@ -370,7 +441,8 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
         "the mode Y of the particles' vertical displacement since the kick: the slope of "
         f"ln |Y| from where k |Y| passes {EARLY} (past the kick's transient) to where it "
         f"passes {LINEAR} "
-        f"({len(SEEDS)} seeds, both layers, 95% intervals).  Theory: "
+        f"({len(GROWTH_SEEDS)} seeds, both layers, 95% intervals; and the rate of the seeds' "
+        "mean complex mode, with a bootstrap interval over seeds).  Theory: "
         "the viscous Orr-Sommerfeld problem of the tanh layer (`meso_luciani.stability`, "
         "Chebyshev collocation, which gives Michalke's inviscid 0.1897 at k delta 0.4446 as "
         "its test), at the Re of the temperature each run had.  Mach number U / c_T: "
@@ -390,25 +462,33 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
 
 def growth_paragraph(g):
     """What the growth table says, from its numbers."""
-    out = []
+    out, agree = [], []
     for law, s in g.items():
-        lo, hi = s["rate"][0] - s["rate"][1], s["rate"][0] + s["rate"][1]
-        verdict = ("is within" if lo <= s["theory"] <= hi else
-                   "lies above" if hi < s["theory"] else "lies below")
-        out.append(f"{law}: the Orr-Sommerfeld rate at its Re {verdict} the measured rate's 95% "
-                   f"interval (the measured rate is "
-                   f"{s['ratio']:.2f} +- {s['rate'][1] / s['theory']:.2f} of it)")
-    return ("; ".join(out) + ".  The layers end "
+        lo, hi = s["coherent_interval"]
+        inside = lo <= s["theory"] <= hi
+        agree.append(inside)
+        verdict = "is within" if inside else "lies above" if hi < s["theory"] else "lies below"
+        out.append(f"{law}: the Orr-Sommerfeld rate at its Re {verdict} the coherent rate's "
+                   f"bootstrap 95% interval ({s['seeds']} seeds; the coherent rate is "
+                   f"{s['coherent_ratio']:.2f} of it, the runs' own rates "
+                   f"{s['ratio']:.2f} +- {s['rate'][1] / s['theory']:.2f})")
+    closing = ("Linear theory, with the viscosity measured in the fluid-properties section, "
+               "predicts the growth of the kicked mode." if all(agree) else
+               "So linear theory is not confirmed here for every law; a cleaner test needs a "
+               "larger box (the thermal mode falls as 1 / delta) or more seeds.")
+    thick = "; ".join(f"{law} {s['delta_fit']:.2f} delta, where the theory gives "
+                      f"{s['theory_fit']:.4f} ({s['coherent'] / s['theory_fit']:.2f} of it "
+                      "measured)" for law, s in g.items())
+    return ("; ".join(out) + f".  During the fit the layers are already thicker ({thick}): "
+            "the held base flow is the parallel flow of the theory only at the start.  "
+            "The runs' own rates scatter because the thermal long waves, "
+            "which the antithetic pairs cancel only until the two runs' molecular chaos parts "
+            "them, grow with the kick; in the seeds' mean complex mode their random phases "
+            "average out (right panel: single runs grow in bursts).  The layers end "
             f"{min(s['delta_end'] for s in g.values()):.2f} to "
             f"{max(s['delta_end'] for s in g.values()):.2f} delta thick: the body force holds an "
             "unkicked layer (test_kelvin_helmholtz_theory.py), but once the mode grows, its "
-            "Reynolds stress thickens the mean flow, and the run's heat lowers nu below the "
-            "force's (T above 0.1 for IP1).  The displacement mode also grows in bursts rather "
-            "than as one exponential (right panel), because the thermal long waves, which the "
-            "antithetic pairs cancel only until the two runs' molecular chaos parts them, are "
-            "as strong as a kick that stays linear.  So this is not yet a test of linear "
-            "theory: a cleaner one needs a larger box (the thermal mode falls as 1 / delta) or "
-            "many more seeds.")
+            "Reynolds stress thickens the mean flow.  " + closing)
 
 
 def ip2_paragraph(verdicts, control):
@@ -444,12 +524,16 @@ def ip2_paragraph(verdicts, control):
 
 def main():
     parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser.add_argument("--growth-only", action="store_true",
+                        help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:
         growth_rows, layer_rows = refit(read(GROWTH_CSV)), read(IP2_CSV)
     else:
-        growth_rows, layer_rows, elapsed = run_all(args.jobs)
+        growth_rows, layer_rows, elapsed = run_all(args.jobs, args.growth_only)
+        if args.growth_only:
+            elapsed = None   # the run time is the CSVs' (the sweep's was not rerun)
         write(GROWTH_CSV, GROWTH_COLUMNS, growth_rows)
         write(IP2_CSV, IP2_COLUMNS, layer_rows)
     draw(growth_rows, layer_rows)

@@ -519,13 +519,20 @@ def interface_height(types, x, y, Lx, Ly, columns=32, marker=2, lower=True):
     return heights
 
 
-def last_block(path, header_words):
-    """The rows of the last block of a LAMMPS output of blocks: fix ave/chunk (a header line
-    of 3 words: timestep, chunks, count), fix ave/time in vector mode or fix ave/correlate (2:
-    timestep, rows), each header followed by its rows, which have more words."""
+def blocks(path, header_words):
+    """[(timestep, rows)] of every block of a LAMMPS output of blocks: fix ave/chunk (a header
+    line of 3 words: timestep, chunks, count), fix ave/time in vector mode or fix ave/correlate
+    (2: timestep, rows), each header followed by its rows, which have more words."""
     lines = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
-    start = max(k for k, words in enumerate(lines) if len(words) == header_words)
-    return np.array([[float(w) for w in words] for words in lines[start + 1:]])
+    starts = [k for k, words in enumerate(lines) if len(words) == header_words]
+    return [(int(lines[k][0]), np.array([[float(w) for w in words]
+                                         for words in lines[k + 1:end]]))
+            for k, end in zip(starts, starts[1:] + [len(lines)])]
+
+
+def last_block(path, header_words):
+    """The rows of the last block of a LAMMPS output of blocks (see `blocks`)."""
+    return blocks(path, header_words)[-1][1]
 
 
 def read_chunk_profile(path):

@@ -31,10 +31,11 @@ def replace_section(page, name, lines, closing=CLOSING):
     page.write_text(text)
 
 
-def study_arguments(doc, gallery):
+def study_arguments(doc, gallery, missing=False):
     """The command line every study shares (its own options are added to what this returns):
     --from-csv redraws from the committed CSVs, --jobs runs so many LAMMPS at once, --gallery
-    names the page the study's section goes in ('' for none)."""
+    names the page the study's section goes in ('' for none); with `missing`, --missing runs
+    only the jobs its CSV does not have yet."""
     import argparse
     parser = argparse.ArgumentParser(description=" ".join(doc.split("\n\n")[0].split()))
     parser.add_argument("--from-csv", action="store_true",
@@ -42,6 +43,9 @@ def study_arguments(doc, gallery):
     parser.add_argument("--jobs", type=int, default=2, help="LAMMPS runs at a time")
     parser.add_argument("--gallery", default=str(gallery),
                         help="the page that gets the study's section ('' for none)")
+    if missing:
+        parser.add_argument("--missing", action="store_true",
+                            help="run only the jobs the CSV does not have yet, and add them")
     return parser
 
 
@@ -59,3 +63,36 @@ def publish(lines, gallery, name):
     print("\n".join(lines))
     if gallery:
         replace_section(pathlib.Path(gallery), name, lines)
+
+
+def study_module(folder, script="study.py"):
+    """examples/<folder>/<script> imported under a name of its own (every study is a study.py,
+    and one process may import several: a study that uses another's measurements, pytest)."""
+    import importlib.util
+    import pathlib
+    import sys
+    name = f"{folder.replace('-', '_')}_{script[:-3]}"
+    if name not in sys.modules:
+        path = pathlib.Path(__file__).resolve().parents[2] / "examples" / folder / script
+        spec = importlib.util.spec_from_file_location(name, path)
+        sys.modules[name] = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(sys.modules[name])
+    return sys.modules[name]
+
+
+def write_rows(path, columns, rows):
+    """A study's CSV: `columns` of each row (a dict), in that order."""
+    import csv
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, columns)
+        writer.writeheader()
+        writer.writerows({k: r[k] for k in columns} for r in rows)
+
+
+def read_rows(path, text=(), flags=()):
+    """A study's CSV back as dicts: the `text` columns as strings, the `flags` as booleans
+    (written True / False), every other column as a float."""
+    import csv
+    with open(path) as f:
+        return [{k: (v if k in text else v == "True" if k in flags else float(v))
+                 for k, v in r.items()} for r in csv.DictReader(f)]

@@ -76,14 +76,9 @@ create_box {ntypes} box{box_extra}
 
 
 def study_module(folder, script="study.py"):
-    """examples/<folder>/<script> under a name of its own (every study is a study.py, and one
-    pytest process imports several)."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location(f"{folder.replace('-', '_')}_{script[:-3]}",
-                                                  ROOT / "examples" / folder / script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """examples/<folder>/<script> under a name of its own (meso_luciani.docs.study_module)."""
+    from meso_luciani.docs import study_module as load
+    return load(folder, script)
 
 
 def restart_round_trip(script, path, steps=100):

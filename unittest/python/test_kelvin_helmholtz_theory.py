@@ -45,6 +45,35 @@ def held_thickness(tmp_path, nu):
                                folder / "kelvin-helmholtz-linear.profile", delta=8))
 
 
+def test_the_seeds_mean_mode_recovers_a_rate_that_single_runs_scatter_about(tmp_path):
+    """coherent_growth on synthetic mode series: a kicked mode of one phase growing at sigma,
+    plus thermal waves that are excited all the time (complex noise of random phase) and
+    amplified at the same rate.  Single runs' fits scatter by more than 15%; the fit of the 16
+    seeds' mean complex mode is within 10% of sigma, and a bootstrap over seeds brackets it."""
+    sigma, k, seeds, step = 0.01, 0.031, range(16), 5.0
+    t = np.arange(0, 500, step)
+    rng = np.random.default_rng(11)
+    singles = []
+    for seed in seeds:
+        columns = [t]
+        for _ in range(2):   # the two layers
+            mode = (0.01 / k) * np.exp(sigma * t) * (1 + 0.5j)
+            waves = np.zeros(len(t), complex)
+            for j in range(1, len(t)):
+                waves[j] = waves[j - 1] * np.exp(sigma * step) + 0.004 / k * np.sqrt(step) * (
+                    rng.standard_normal() + 1j * rng.standard_normal())
+            columns += [(mode + waves).real, (mode + waves).imag]
+        np.savetxt(tmp_path / f"ip1-{seed}.modes", np.column_stack(columns))
+        singles += [r for r, *_ in STUDY.measured_growth(tmp_path / f"ip1-{seed}.modes", k)]
+    assert np.nanstd(singles) > 0.15 * sigma
+    coherent = STUDY.coherent_growth("ip1", k * STUDY.DELTA, seeds, folder=tmp_path)
+    assert all(abs(r / sigma - 1) < 0.1 for r in coherent), coherent
+    boot = [np.nanmean(STUDY.coherent_growth("ip1", k * STUDY.DELTA, seeds,
+                                             np.random.default_rng(n), tmp_path))
+            for n in range(50)]
+    assert np.percentile(boot, 2.5) <= sigma <= np.percentile(boot, 97.5)
+
+
 def test_the_measured_viscosity_holds_the_base_flow(tmp_path):
     """The body force -m nu u'' cancels the layer's viscous spreading when nu is the fluid's:
     with the viscosity fluid-properties measured, the tanh layer keeps its thickness over
