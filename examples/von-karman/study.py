@@ -442,10 +442,10 @@ def gallery_lines(rows, elapsed=None):
             "past the disk, U / (1 - d / W) (a first blockage correction), St over Williamson's "
             f"is {versus_williamson(sweep)} in the {WIDTH} d channel and "
             f"{versus_williamson(wide_series)} in the {WIDE} d one (where his curve is "
-            "defined, Re 49-178).  A channel this narrow at Ma 0.5 holds its wake at the "
+            "defined, Re 49-178).  A channel this narrow at Ma 0.5 may hold its wake at the "
             "acoustic mode's frequency (a lock-in, like Parker's resonance of a plate in a "
-            "duct); that the wider channel's St moves off that frequency supports it, but two "
-            "widths do not prove it.")
+            "duct): the wider channel's St leaves that frequency, which fits, but two widths "
+            "do not show it.")
     return section("von-karman-strouhal", "examples/von-karman/study.py", [
         "## von-karman-strouhal: the Strouhal number against the Reynolds number", "",
         "The paper's von Karman paths measured as a cylinder wake.  The disk of frozen particles "

@@ -628,7 +628,16 @@ def test_the_worker_waits_without_cpu_while_no_page_is_connected(idle_server):
     a page that connects wakes it, and its steps advance."""
     url, _, _ = idle_server
     pid = state(url)["worker_pid"]
-    time.sleep(1.0)                       # the worker has started and been told
+    # the worker has started and been told: its start-up CPU (imports, the scene) has stopped
+    # rising.  A fixed wait is too short on a loaded machine; a busy worker never settles and
+    # fails below
+    cpu, deadline = cpu_seconds(pid), time.time() + 20
+    while time.time() < deadline:
+        time.sleep(0.5)
+        now = cpu_seconds(pid)
+        if now - cpu < 0.01:
+            break
+        cpu = now
     steps, cpu = state(url)["status"].get("steps"), cpu_seconds(pid)
     time.sleep(2.0)
     assert cpu_seconds(pid) - cpu < 0.1, "the worker used CPU with no page connected"
