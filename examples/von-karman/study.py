@@ -26,10 +26,11 @@ Ma 0.5 the flow past the disk's shoulders is near sonic; the comparison is with 
 data, and compressibility is one reason the two may differ (with the blockage).
 
 Also: a control without the disk (no line), the same point at half the time step (what the
-step costs in accuracy), and the paper's "Z high" (IP4, Z 0.3, Dv 0.8) at the hottest inflow,
-whose dashpots cool the stream.
+step costs in accuracy), the paper's "Z high" (IP4, Z 0.3, Dv 0.8) at the hottest inflow,
+whose dashpots cool the stream, and a wider channel (8 d, blockage 0.125) at Re 22-72, whose
+first transverse acoustic mode lies far below the shedding frequency.
 
-  PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py             # ~30 min
+  PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py             # ~50 min
   PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py --from-csv  # redraw
 
 Writes examples/von-karman/{strouhal.csv,strouhal.png} and the von-karman-strouhal section of
