@@ -35,12 +35,12 @@ import time
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-sys.path.insert(0, str(HERE))
 
 from meso_luciani.analysis import read_dump, thermal_temperature  # noqa: E402
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani.docs import (publish, run_time, section, study_arguments,  # noqa: E402
+                               study_module)
 
-import study  # noqa: E402  (examples/fluid-properties/study.py)
+study = study_module("fluid-properties")   # its measured nu(T) and c_T
 
 CSV = HERE / "flow-numbers.csv"
 # (scene folder, script, -var settings, family ("springs" or "ip2" with its Z, Dv), U, L,

@@ -169,7 +169,7 @@ def analyse(case, d, scale, T, law, dt, channel, folder):
         temps.append(thermal_temperature(frame["x"][near], frame["y"][near] + 0.5,
                                          frame["vx"][near], frame["vy"][near], Lx, Ly))
     f, width, resolution, share = spectral_line(t, vy)
-    welch_f, prominence, _, _ = shedding_spectrum(t, vy)
+    _, prominence, _, _ = shedding_spectrum(t, vy)
     return {**numbers(float(np.mean(temps)), law[2], f, D), "case": case, "d": d,
             "scale": scale, "inflow_T": T, "dt": dt, "channel": channel,
             "T_spread": float(np.std(temps)),
