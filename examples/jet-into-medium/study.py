@@ -71,15 +71,29 @@ def variables(seed, time_=TIME, Lx=LX, Ly=LY):
             "jet_width": W, "jet_y0": 0.5 * Ly - 0.5 * W, "jet_y1": 0.5 * Ly + 0.5 * W,
             "inlet": INLET, "temperature": T, "inlet_T": T, "settle": SETTLE, "time": time_,
             "dt": DT,
-            "skin": 0.6, "profile_every": 10, "cell": CELL, "dump_count": 4, "seed": seed,
+            "skin": 0.6, "profile_every": 10, "cell": CELL, "profile_stress": 1,
+            "dump_count": 4, "seed": seed,
             "image": "no"}
 
 
 def stations(profile, Lx, Ly):
-    """(x, U_c, b, M) per station from the last block of the ave/chunk grid: x after the
-    inlet, the centreline excess speed, the half-width and the kinematic momentum flux."""
+    """(x, U_c, b, M, then the momentum budget) per station from the last block of the
+    ave/chunk grid: x after the inlet, the centreline excess speed, the half-width, the
+    kinematic momentum flux of the mean flow's excess, and integrals over the channel's whole
+    width: the x-momentum flux int Pi_xx dy, its mean-flow part int n <vx>^2 dy, its kinetic
+    fluctuations' part int n (<vx^2> - <vx>^2) dy (thermal and unsteady motion), and their
+    anisotropic part int n (<vx'^2> - <vy'^2>) dy (the thermal part, isotropic, cancels: what
+    is left is the unsteady flow's Reynolds stress).  Pi = -n x the mean stress*volume of
+    compute stress/atom (kinetic part with the full velocity: mean flow, fluctuations, and
+    the virial: pressure and viscous stress).  Free-slip walls and no force between the
+    inlet's fringe and the channel's end: in a steady state int Pi_xx dy is the same at every
+    station."""
     nx, ny = int(round(Lx / CELL)), int(round(Ly / CELL))
     vx = profile[:, 4].reshape(nx, ny)          # bin/2d x then y: y varies fastest
+    n = profile[:, 6].reshape(nx, ny)
+    pxx, pyy = (-n * profile[:, k].reshape(nx, ny) for k in (7, 8))
+    vxx, vyy = (profile[:, k].reshape(nx, ny) for k in (9, 10))
+    vy = profile[:, 5].reshape(nx, ny)
     y = (np.arange(ny) + 0.5) * CELL - 0.5
     yc = 0.5 * Ly - 0.5
     far = np.abs(y - yc) > FAR * Ly
@@ -99,7 +113,14 @@ def stations(profile, Lx, Ly):
         edge = (lambda a, b: y[a] + (half - excess[a]) / (excess[b] - excess[a]) * (y[b] - y[a]))
         b = 0.5 * (edge(up - 1, up) - edge(down + 1, down))
         x = (i0 + 0.5 * STATION / CELL) * CELL - INLET
-        out.append((x, peak, b, float(np.sum(excess[~far] ** 2) * CELL)))
+        piece = slice(i0, i0 + STATION // CELL)
+
+        def across(field):   # the station's integral over the channel's width
+            return float(field[piece].mean(axis=0).sum() * CELL)
+
+        out.append((x, peak, b, float(np.sum(excess[~far] ** 2) * CELL), across(pxx),
+                    across(n * vx ** 2), across(n * (vxx - vx ** 2)),
+                    across(n * ((vxx - vx ** 2) - (vyy - vy ** 2)))))
     return np.array(out)
 
 
@@ -149,8 +170,29 @@ def analyse(seed, folder, time_=TIME, Lx=LX, Ly=LY):
            "b_over_laminar": float(np.mean(st[use, 2] / laminar_b)),
            "uc_over_laminar": float(np.mean(st[use, 1] / laminar_u)),
            "spreading": float(np.polyfit(st[use, 0], st[use, 2], 1)[0]),
-           "M_drift": float(st[use, 3][-1] / st[use, 3][0] - 1)}
+           "M_drift": float(st[use, 3][-1] / st[use, 3][0] - 1),
+           **budget(st[use])}
     return row, st
+
+
+def budget(st):
+    """Where the mean flow's momentum goes, from the first fitted station to the last, each
+    change over the mean flow's flux int n <vx>^2 dy at the first: of the whole width's flux
+    int Pi_xx dy (zero in a steady state), of its mean-flow part, of the fluctuations'
+    anisotropic part (the unsteady flow's Reynolds stress: the thermal motion, isotropic,
+    cancels in it), and of the rest: the isotropic part of the fluctuations (the thermal
+    pressure), the virial (pressure and viscous stress).  The rest is not split further: the
+    jet heats the fluid, and the heat moves flux between the thermal and the virial pressure
+    by several times the jet's own flux."""
+    total, mean_flow, reynolds = st[:, 4], st[:, 5], st[:, 7]
+
+    def change(column):
+        return float((column[-1] - column[0]) / mean_flow[0])
+
+    return {"flux_change": change(total), "mean_flow_change": change(mean_flow),
+            "reynolds_change": change(reynolds), "flux_first": float(total[0]),
+            "mean_flow_first": float(mean_flow[0]),
+            "pressure_change": change(total - mean_flow - reynolds)}
 
 
 def settle_temperature(lines):
@@ -186,7 +228,8 @@ def run(seed, command, env, time_=TIME, Lx=LX, Ly=LY):
 
 
 COLUMNS = ["seed", "T", "inside_fit", "nu", "Re", "settle_T", "x0", "n", "m", "b_over_laminar",
-           "uc_over_laminar", "spreading", "M_drift", "wall_s"]
+           "uc_over_laminar", "spreading", "M_drift", "flux_first", "mean_flow_first",
+           "flux_change", "mean_flow_change", "reynolds_change", "pressure_change", "wall_s"]
 
 
 def run_all(workers):
@@ -198,7 +241,8 @@ def run_all(workers):
     write_rows(CSV, COLUMNS, rows)
     with open(PROFILES, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["seed", "x", "U_c", "b", "M"])
+        writer.writerow(["seed", "x", "U_c", "b", "M", "flux", "mean_flow_flux",
+                         "fluctuation_flux", "reynolds_stress"])
         for (r, st) in results:
             writer.writerows([r["seed"], *map(float, s)] for s in st)
     return rows, time.time() - start
@@ -288,18 +332,52 @@ def gallery_lines(rows, elapsed=None):
         f"laminar jet gives the half-width to a factor {fmt(mean['b_over_laminar'])} and the "
         f"centreline speed to a factor {fmt(mean['uc_over_laminar'])}.  The linear spreading "
         f"rate db/dx is {fmt(mean['spreading'], 3)} (a turbulent plane jet's: about "
-        f"{SPREADING}).  Where the mean flow's momentum goes (the jet's unsteady motion, the far "
-        "field's mean flow, sound, the inlet's pull on the entrained matter) is not measured "
-        "here: the variance of vx beside the jet mixes its flapping with its higher "
-        "temperature.", ""])
+        f"{SPREADING}).", "", budget_paragraph(rows), ""])
+
+
+def budget_paragraph(rows):
+    """Where the mean flow's momentum goes, from the stress and velocity-square columns of the
+    grid."""
+    mean = {k: confidence_interval([r[k] for r in rows]) for k in
+            ("flux_change", "mean_flow_change", "reynolds_change", "pressure_change")}
+    fmt = (lambda pair: f"{pair[0]:+.2f} +- {pair[1]:.2f}")
+    whole = mean["flux_change"]
+    share = abs(whole[0]) * np.mean([r["mean_flow_first"] for r in rows]) / np.mean(
+        [r["flux_first"] for r in rows])
+    return (
+        "Where the momentum goes: the grid also averages each particle's stress "
+        "(`compute stress/atom`, its kinetic part with the full velocity) and vx^2, vy^2, so "
+        "the x-momentum flux through a station, int Pi_xx dy over the channel's width, is "
+        "measured whole and in parts: the mean flow, int n <vx>^2 dy; the unsteady flow's "
+        "Reynolds stress, int n (<vx'^2> - <vy'^2>) dy, in which the isotropic thermal motion "
+        "cancels; and the rest, pressure (thermal and virial) and viscous stress.  Between the "
+        "inlet's fringe and the channel's end nothing pushes along x (free-slip walls), so in "
+        "a steady state the whole flux is the same at every station.  From the first fitted "
+        "station to the last, in units of the mean flow's flux at the first (95% intervals "
+        f"over seeds): the mean flow's part changes by {fmt(mean['mean_flow_change'])}, the "
+        f"Reynolds stress by {fmt(mean['reynolds_change'])}, the rest by "
+        f"{fmt(mean['pressure_change'])}, and the whole by {fmt(whole)}.  So little of the "
+        "momentum the mean flow loses goes into the jet's unsteady motion (flapping or "
+        "turbulence would carry it as Reynolds stress): most of it reappears as pressure, in "
+        "a jet that heats the matter around it (T above), and the rest is missing from the "
+        "whole flux "
+        + ("(within its interval, none)." if abs(whole[0]) <= 2 * whole[1] else
+           f"(the whole flux is nearly all pressure, so this is a change of {share:.1%} of "
+           "it: "
+           "the averaged second half is not a steady state to that precision; why was not "
+           "measured)."))
 
 
 def main():
     parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
     args = parser.parse_args()
     elapsed = None
-    if args.from_csv:
+    if args.from_csv:   # the budget again from the committed stations
         rows, profiles = read_csv()
+        for r in rows:
+            st = profiles[r["seed"]]
+            r.update(budget(st[fitted(st)]))
+        write_rows(CSV, COLUMNS, rows)
     else:
         rows, elapsed = run_all(args.jobs)
         rows, profiles = read_csv()

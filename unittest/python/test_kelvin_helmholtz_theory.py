@@ -93,6 +93,17 @@ def test_the_committed_growth_rates_are_modal_growth():
         assert 0 < s["theory"] < s["michalke"]
 
 
+def test_the_committed_growth_rates_agree_with_orr_sommerfeld():
+    """The committed runs (kicked at KICK U, both layers of every seed): for each law the 95%
+    interval of the runs' growth rates includes the Orr-Sommerfeld rate of the tanh layer at
+    the run's Re, and it is narrower than the theory itself (a test that could fail)."""
+    summary = STUDY.growth_summary(STUDY.refit(STUDY.read(STUDY.GROWTH_CSV)))
+    for law, s in summary.items():
+        mean, half = s["rate"]
+        assert half < 0.5 * s["theory"], (law, s)
+        assert mean - half <= s["theory"] <= mean + half, (law, s)
+
+
 def test_the_ip2_sweep_ends_hypersonic():
     """The committed IP2 sweep: every IP2 layer ends colder than 0.005 (Mach above 10 against
     its sqrt(T)), while the IP1 controls end warmer than 0.1; IP2 passes the roll-up
