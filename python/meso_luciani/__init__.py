@@ -36,7 +36,7 @@ except ImportError:
     _installed = None
 
 __all__ = ["bond_solid", "compiled_for", "examples_dir", "load", "plugin_path", "run_scene",
-           "solid_commands", "styles", "SCENES"]
+           "solid_commands", "styles", "SCENES", "scene_variables"]
 
 _library = None
 _SOURCE_ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -136,12 +136,56 @@ def _add_the_load_hint(lmp):
     lmp._meso_hint = True
 
 
+_INDEX_VARIABLE = re.compile(r"^\s*variable\s+(\S+)\s+index\b")
+_INCLUDE = re.compile(r"^\s*include\s+(\S+)")
+
+
+def scene_variables(path):
+    """The index variables a scene file declares, with those of the scenes it includes: the
+    names `lmp -var NAME VALUE` and run_scene() can set.  An include of ${scenes}/... is looked
+    for among the shipped examples, as the scenes' own default for `scenes` says."""
+    names, seen, todo = [], set(), [os.path.normpath(path)]
+    while todo:
+        current = todo.pop()
+        if current in seen or not os.path.isfile(current):
+            continue
+        seen.add(current)
+        with open(current, encoding="utf-8") as text:
+            for line in text:
+                declared = _INDEX_VARIABLE.match(line)
+                if declared and declared.group(1) not in names:
+                    names.append(declared.group(1))
+                included = _INCLUDE.match(line)
+                if included:
+                    target = included.group(1).replace("${scenes}", examples_dir())
+                    if not os.path.isabs(target):
+                        target = os.path.join(os.path.dirname(current), target)
+                    todo.append(os.path.normpath(target))
+    return names
+
+
 def run_scene(lmp, scene, **variables):
     """Run a scene file (a path, or a name in SCENES) in `lmp`, with its index variables set
     first, as `lmp -var NAME VALUE` would: scenes are data shared by examples, tests and
-    benchmarks.  Registers the package's styles first (load() is idempotent)."""
-    load(lmp)
+    benchmarks.  Registers the package's styles first (load() is idempotent).
+
+    Raises ValueError for a scene that is neither a name in SCENES nor a file, and TypeError for
+    a keyword that names no index variable of the scene (a misspelt `step=20` would otherwise be
+    ignored and the scene run in full), before LAMMPS sees either."""
     path = SCENES.get(scene, scene)
+    if not os.path.isfile(path):
+        raise ValueError(f"run_scene: unknown scene {scene!r}: give one of "
+                         f"{', '.join(sorted(SCENES))} or the path of an input file")
+    known = scene_variables(path)
+    unknown = [name for name in variables if name not in known]
+    if unknown:
+        import difflib
+        hints = [f"{name!r}" + (f" (did you mean {close[0]!r}?)"
+                                if (close := difflib.get_close_matches(name, known, 1)) else "")
+                 for name in unknown]
+        raise TypeError(f"run_scene: scene {scene!r} has no index variable {', '.join(hints)}; "
+                        f"it takes {', '.join(known)}")
+    load(lmp)
     for name, value in variables.items():
         lmp.command(f"variable {name} index {value}")
     lmp.file(os.path.normpath(path))

@@ -307,6 +307,29 @@ void FixMesoGround::prepare_step()
   const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
   const double period[2] = {spacing, hex ? 2.0 * row : row};
   const char *const name[2] = {"A", "B"};
+  // The reach an atom scans: the cutoff, and under "crossing resolved" the sweep of its speed
+  // against the ground (visit_contacts).  The guard below bounds that reach, not the cutoff:
+  // one blown-up atom would otherwise scan millions of points a step without a word.
+  double scanned = cut;
+  if (crossing_resolved) {
+    double vmax_sq = 0.0;
+    const double *const *v = atom->v;
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!(atom->mask[i] & groupbit)) continue;
+      const double va = v[i][dir_a] - ground_velocity[0];
+      const double vb = dir_b >= 0 ? v[i][dir_b] - ground_velocity[1] : 0.0;
+      vmax_sq = std::max(vmax_sq, va * va + vb * vb + v[i][axis] * v[i][axis]);
+    }
+    double global_sq = 0.0;
+    MPI_Allreduce(&vmax_sq, &global_sq, 1, MPI_DOUBLE, MPI_MAX, world);
+    scanned += 0.5 * update->dt * std::sqrt(global_sq);
+    if (!std::isfinite(scanned))
+      error->all(FLERR,
+                 "{}: crossing resolved: an atom of the group has a speed that is not a finite "
+                 "number (the scene has blown up; lower the time step)",
+                 label);
+  }
+  step.reach = scanned;
   double work = 1.0; // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
     step.anchor[d] = 0.0;
@@ -321,25 +344,34 @@ void FixMesoGround::prepare_step()
                  "below 2^52 = 4.5e15 periods)",
                  label, name[d], anchor, std::fabs(anchor) / period[d]);
     step.anchor[d] = std::fmod(anchor, period[d]);
-    double across = 2.0 * cut / spacing + 1.0;
+    double across = 2.0 * scanned / spacing + 1.0;
     const double far = std::max(std::fabs(domain->boxlo[dir[d]]), std::fabs(domain->boxhi[dir[d]]));
     if (domain->periodicity[dir[d]]) {
       step.length[d] = domain->prd[dir[d]];
-      const double images = std::ceil(cut / step.length[d]);
+      const double images = std::ceil(scanned / step.length[d]);
       across += 2.0 * images + 1.0;
       if (images < max_points_per_atom) step.images[d] = int(images);
-      if (!((far + images * step.length[d] + cut) / spacing < EXACT_INTEGERS)) across = HUGE_VAL;
-    } else if (!((far + cut) / spacing < EXACT_INTEGERS)) {
+      if (!((far + images * step.length[d] + scanned) / spacing < EXACT_INTEGERS))
+        across = HUGE_VAL;
+    } else if (!((far + scanned) / spacing < EXACT_INTEGERS)) {
       across = HUGE_VAL;
     }
     work *= across;
   }
-  if (!(work <= max_points_per_atom))
+  if (!(work <= max_points_per_atom)) {
+    if (scanned > cut)
+      error->all(FLERR,
+                 "{}: crossing resolved: the fastest atom of the group sweeps {:.3g} in a step "
+                 "beyond the cutoff {} and would visit about {:.3g} ground points (at most "
+                 "{:.0f}) with SPACING {}: the scene has blown up or the time step is too long "
+                 "for its speeds",
+                 label, scanned - cut, cut, work, max_points_per_atom, spacing);
     error->all(FLERR,
                "{}: an atom would visit about {:.3g} ground points and periodic images (at most "
                "{:.0f}): the cutoff {} is too large for SPACING {} or for the periodic box, or "
                "the box reaches too far for lattice indices",
                label, work, max_points_per_atom, cut, spacing);
+  }
   step.tally = update->setupflag == 0;
 }
 

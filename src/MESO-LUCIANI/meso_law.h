@@ -174,6 +174,29 @@ inline std::string exact_text(double value)
   return buf;
 }
 
+// A piece whose force or energy, within its own range, is beyond a double (1.8e308) would put
+// inf and then NaN into the forces: refused, whatever the time step.  `what` names the piece
+// as the user wrote it.
+inline bool check_piece_magnitudes(PieceKind kind, double k, double d0, double lo, double hi,
+                                   const std::string &what, const ErrorSink &error)
+{
+  if (!std::isfinite(hi * hi)) {
+    error(what + ": the threshold " + exact_text(hi) +
+          " squared is beyond double precision (the neighbour lists compare squared distances); "
+          "use smaller length units");
+    return false;
+  }
+  if (kind != PieceKind::Elastic) return true;
+  const double span = std::max(std::fabs(d0 - lo), std::fabs(d0 - hi));
+  if (!std::isfinite(k * span) || !std::isfinite(0.5 * k * span * span)) {
+    error(what + ": its force K |D - D0| (up to " + exact_text(std::fabs(k) * span) +
+          ") or energy K (D - D0)^2 / 2 within its range is beyond double precision "
+          "(1.8e308); use smaller units or coefficients");
+    return false;
+  }
+  return true;
+}
+
 // The one check of four-parameter values, for pair_coeff and fix adapt alike.
 inline bool check_four_parameter(double K, double De, double Z, double Dv, const ErrorSink &error)
 {
@@ -190,7 +213,10 @@ inline bool check_four_parameter(double K, double De, double Z, double Dv, const
     return fail("Z must be >= 0 (a negative viscosity pumps energy in), got " + exact_text(Z));
   if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + exact_text(Dv));
   if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
-  return true;
+  const std::string values = "K De Z Dv = " + exact_text(K) + " " + exact_text(De) + " " +
+      exact_text(Z) + " " + exact_text(Dv);
+  return check_piece_magnitudes(PieceKind::Elastic, K, De, 0.0, De, values, error) &&
+      check_piece_magnitudes(PieceKind::Viscous, Z, 0.0, 0.0, Dv, values, error);
 }
 
 // A word that can only have been meant as a number: 'nan', 'inf', '0x10', '1.5.2'.
@@ -246,6 +272,8 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
   while (i < args.size()) {
     const std::string &word = args[i];
     Piece p{PieceKind::Elastic, 0.0, 0.0, 0.0, 0.0};
+    const size_t first = i;
+    size_t lo_at = i + 3; // where Dlo stands: messages quote the numbers as they were given
     if (word == "elastic") {
       if (!number(i + 1, "elastic K", p.k) || !number(i + 2, "elastic D0", p.d0) ||
           !number(i + 3, "elastic Dlo", p.lo) || !number(i + 4, "elastic Dhi", p.hi))
@@ -259,14 +287,18 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
       if (p.k < 0.0)
         return fail("viscous Z must be >= 0 (a negative viscosity pumps energy in), got " +
                     args[i + 1]);
+      lo_at = i + 2;
       i += 4;
     } else {
       return fail("unknown keyword '" + word + "', expected 'elastic' or 'viscous'");
     }
-    if (p.lo < 0.0) return fail("threshold Dlo must be >= 0, got " + std::to_string(p.lo));
+    if (p.lo < 0.0) return fail("threshold Dlo must be >= 0, got " + args[lo_at]);
     if (p.lo >= p.hi)
-      return fail("a piece needs Dlo < Dhi, got Dlo=" + std::to_string(p.lo) +
-                  " Dhi=" + std::to_string(p.hi));
+      return fail("a piece needs Dlo < Dhi, got Dlo=" + args[lo_at] + " Dhi=" + args[lo_at + 1]);
+    std::string piece_words;
+    for (size_t w = first; w < i; w++) piece_words += (w > first ? " " : "") + args[w];
+    if (!check_piece_magnitudes(p.kind, p.k, p.d0, p.lo, p.hi, "'" + piece_words + "'", error))
+      return false;
     law.pieces.push_back(p);
   }
   return true;

@@ -26,6 +26,13 @@
 
 using namespace LAMMPS_NS;
 
+// dt_c is the limit of one two-body contact.  A gas collides again and again, sometimes three
+// atoms at once, and its energy runs away at shorter steps: measured by
+// bench/accuracy/gas_stability.py (doc/accuracy.md), asserted by test_stability.py.
+static const char *const REPEATED_COLLISIONS =
+    "one contact is stable up to 1 dt_c, but an undamped gas of repeated collisions was "
+    "measured to gain energy without bound from 0.6 dt_c";
+
 int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
                              bool allow_every)
 {
@@ -121,11 +128,14 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
     if (me0)
       lmp->error->warning(FLERR,
                           "{}{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
-                          "unstable; use dt <= {:.6g}",
-                          style, when, dt, fraction, error_fraction, warn_fraction * dt_critical);
+                          "unstable ({}); use dt <= {:.6g}",
+                          style, when, dt, fraction, error_fraction, REPEATED_COLLISIONS,
+                          warn_fraction * dt_critical);
   } else if (level == 1 && me0) {
-    lmp->error->warning(FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}",
-                        style, when, dt, fraction, warn_fraction);
+    lmp->error->warning(FLERR,
+                        "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}", style,
+                        when, dt, fraction, warn_fraction,
+                        fraction >= GAS_LIMIT ? fmt::format(" ({})", REPEATED_COLLISIONS) : "");
   }
 }
 

@@ -30,6 +30,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -42,8 +43,12 @@ struct PairMesoViscoElastic::Laws {
   MesoLuciani::PackedTable table;  // built from active_law
   std::vector<PairLaw> warned_law; // the laws warn_about_energy() last looked at
   // K De Z Dv last given to each mixed pair (NaN: none yet).  Values that differ from them were
-  // set by someone else (fix adapt), and are kept rather than mixed over.
+  // set by someone else (fix adapt): from then on the pair is held at the values it is given
+  // and no longer mixed, until a pair_coeff of either of its types.  A held pair cannot be told
+  // apart from a mixed one by its values alone (fix adapt may give the same value again), so
+  // the flag is kept, and restart and data files carry the pair.
   std::vector<double> mixed_given;
+  std::vector<char> held;
   // With per-atom masses: the lightest atom of each type now in the box (infinite for none),
   // remade when atoms come or go, not at every fix adapt change.
   std::vector<double> lightest;
@@ -95,6 +100,29 @@ void PairMesoViscoElastic::allocate()
   laws->coeff_law.assign(size_t(n + 1) * (n + 1), PairLaw());
   laws->active_law.assign(size_t(n + 1) * (n + 1), PairLaw());
   laws->mixed_given.assign(4 * size_t(n + 1) * (n + 1), std::numeric_limits<double>::quiet_NaN());
+  laws->held.assign(size_t(n + 1) * (n + 1), 0);
+  table_stale = true;
+}
+
+bool PairMesoViscoElastic::held_mixed(int i, int j) const
+{
+  if (i > j) std::swap(i, j);
+  return !setflag[i][j] && laws->held[index(i, j)];
+}
+
+// Mixed pair i j takes the four-parameter law `law` and holds it, as fix adapt had left it.
+void PairMesoViscoElastic::hold_mixed(int i, int j, const PairLaw &law)
+{
+  K[i][j] = law.K;
+  De[i][j] = law.De;
+  Z[i][j] = law.Z;
+  Dv[i][j] = law.Dv;
+  double *given = &laws->mixed_given[4 * index(i, j)];
+  given[0] = law.K;
+  given[1] = law.De;
+  given[2] = law.Z;
+  given[3] = law.Dv;
+  laws->held[index(i, j)] = 1;
   table_stale = true;
 }
 
@@ -204,6 +232,14 @@ void PairMesoViscoElastic::store_coeff(int i, int j, const PairLaw &law)
   Z[i][j] = law.four_parameter ? law.Z : nan;
   Dv[i][j] = law.four_parameter ? law.Dv : nan;
   setflag[i][j] = 1;
+  // A new law for a type mixes its pairs again, fix adapt's held values included.
+  for (int k = 1; k <= atom->ntypes; k++) {
+    if (i != j && k != j) continue;
+    const size_t at = index(std::min(i, k), std::max(i, k));
+    laws->held[at] = 0;
+    for (int v = 0; v < 4; v++)
+      laws->mixed_given[4 * at + v] = std::numeric_limits<double>::quiet_NaN();
+  }
   table_stale = true;
 }
 
@@ -233,14 +269,17 @@ PairLaw PairMesoViscoElastic::current_law(int i, int j)
     }
     return four_parameter_in_force("pair");
   }
-  // A mixed pair whose values fix adapt changed since they were mixed keeps them.
+  // A mixed pair whose values fix adapt changed since they were mixed holds what it is given.
   double *given = &laws->mixed_given[4 * index(i, j)];
   double *now[4] = {&K[i][j], &De[i][j], &Z[i][j], &Dv[i][j]};
   auto remember = [&]() {
     for (int v = 0; v < 4; v++) given[v] = *now[v];
   };
+  char &held = laws->held[index(i, j)];
   if (!std::isnan(given[0]) &&
-      (*now[0] != given[0] || *now[1] != given[1] || *now[2] != given[2] || *now[3] != given[3])) {
+      (*now[0] != given[0] || *now[1] != given[1] || *now[2] != given[2] || *now[3] != given[3]))
+    held = 1;
+  if (held) {
     const PairLaw adapted = four_parameter_in_force("mixed pair (changed by fix adapt)");
     remember();
     return adapted;
@@ -273,8 +312,10 @@ void PairMesoViscoElastic::init_style()
                STYLE);
   MesoCompat::request_half_list(neighbor, this, instance_me);
   if (size_by_radius) find_largest_radii();
+  zero_radius_warned = false;
   crossing_margin = 0.5 * neighbor->skin;
   crossing_warned = false;
+  neighbor_warned = false;
   table_stale = true;
   check_data_lines();
 }
@@ -363,7 +404,9 @@ void PairMesoViscoElastic::check_radii()
     double excess;
     int type;
   } local = {0.0, 1}, global;
+  double pointlike = 0.0; // atoms of radius 0: two of them never touch
   for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->radius[i] > 0.0)) pointlike += 1.0;
     const double excess = atom->radius[i] - largest_radius[atom->type[i]];
     if (excess > local.excess) {
       local.excess = excess;
@@ -371,6 +414,18 @@ void PairMesoViscoElastic::check_radii()
     }
   }
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  if (!zero_radius_warned) {
+    double pointlike_total = 0.0;
+    MPI_Allreduce(&pointlike, &pointlike_total, 1, MPI_DOUBLE, MPI_SUM, world);
+    if (pointlike_total > 0.0 && comm->me == 0)
+      error->warning(FLERR,
+                     "{}: size radius: {:.0f} atoms have radius 0, so their thresholds are "
+                     "ratios of a contact distance R_i + R_j that is 0 between two of them: such "
+                     "pairs exert no force at all.  Give every atom a radius (set ... diameter), "
+                     "or use 'size type'",
+                     STYLE, pointlike_total);
+    zero_radius_warned = true;
+  }
   const double known = largest_radius[global.type];
   if (global.excess > 1.0e-12 * std::max(1.0, known))
     error->all(FLERR,
@@ -619,15 +674,21 @@ void PairMesoViscoElastic::require_ghost_velocities()
 // the sweep from beyond the neighbour lists' reach.  Looked at when the lists are rebuilt (an
 // atom that fast makes them be rebuilt at every step), not at every step; said once per run,
 // by each rank that sees it.
-void PairMesoViscoElastic::check_crossing_margin()
+// The largest speed of this rank's atoms.
+static double fastest_local_speed(const Atom *atom)
 {
-  if (crossing_warned) return;
   const double *const v = atom->v[0];
   double vmax_sq = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
     vmax_sq = std::max(vmax_sq, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
                                     v[3 * i + 2] * v[3 * i + 2]);
-  const double step = std::sqrt(vmax_sq) * update->dt;
+  return std::sqrt(vmax_sq);
+}
+
+void PairMesoViscoElastic::check_crossing_margin()
+{
+  if (crossing_warned) return;
+  const double step = fastest_local_speed(atom) * update->dt;
   if (step > crossing_margin) {
     crossing_warned = true;
     error->warning(FLERR,
@@ -636,6 +697,33 @@ void PairMesoViscoElastic::check_crossing_margin()
                    "enter a threshold's sweep unseen; raise the skin (neighbor command)",
                    STYLE, step, crossing_margin);
   }
+}
+
+// LAMMPS rebuilds the lists only once an atom has moved half the skin, and with "delay D" or
+// "every E" not before D or E steps.  An atom that covers more than half the skin in that
+// time can enter a pair's cutoff unlisted: the contact is missed, the pair overlaps deeply
+// when it is found, and the elastic energy it then releases is energy gained (29Sep2021's
+// default "delay 10" made a head-on IP1 collision gain 74%).  LAMMPS counts such builds as
+// "Dangerous builds" at the end; this says why, and what to change, while it happens.
+void PairMesoViscoElastic::check_neighbor_settings()
+{
+  if (neighbor_warned || update->whichflag != 1) return;
+  const int unwatched = std::max(neighbor->delay, neighbor->every);
+  if (unwatched <= 1 && neighbor->dist_check) return; // rebuilt whenever needed
+  const double local = fastest_local_speed(atom);
+  double speed = 0.0;
+  MPI_Allreduce(&local, &speed, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double covered = speed * update->dt * std::max(unwatched, 1);
+  if (!(covered > 0.5 * neighbor->skin)) return;
+  neighbor_warned = true;
+  if (comm->me == 0)
+    error->warning(FLERR,
+                   "{}: the fastest atom covers {:.3g} in the {} steps that the neighbour "
+                   "settings (neigh_modify delay {} every {} check {}) may go without a list "
+                   "rebuild, more than half the skin ({:.3g}): contacts can be missed, and a "
+                   "missed contact gains energy.  Use 'neigh_modify delay 0 every 1 check yes'",
+                   STYLE, covered, std::max(unwatched, 1), neighbor->delay, neighbor->every,
+                   neighbor->dist_check ? "yes" : "no", 0.5 * neighbor->skin);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -648,6 +736,7 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
   if (crossing_resolved && neighbor->ago == 0) check_crossing_margin();
+  if (neighbor->ago == 0) check_neighbor_settings();
   if (size_by_radius && neighbor->ago == 0) check_radii();
   if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
       (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
@@ -864,8 +953,10 @@ void PairMesoViscoElastic::write_restart(FILE *fp)
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (!setflag[i][j]) continue;
+      // 1: set by pair_coeff; 2: mixed, then held by fix adapt (read back as held)
+      const int flag = setflag[i][j] ? 1 : held_mixed(i, j) ? 2 : 0;
+      fwrite(&flag, sizeof(int), 1, fp);
+      if (!flag) continue;
       // the law in force: fix adapt may have changed K, De, Z or Dv since pair_coeff
       const std::vector<double> record = MesoLuciani::serialize_law(current_law(i, j));
       const int size = int(record.size());
@@ -879,6 +970,8 @@ void PairMesoViscoElastic::read_restart(FILE *fp)
   read_restart_settings(fp);
   allocate();
   const int me = comm->me;
+  // held pairs after every pair_coeff law: a law stored for J J would release a held I J
+  std::vector<std::pair<std::pair<int, int>, PairLaw>> held_pairs;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       int flag = 0;
@@ -894,10 +987,15 @@ void PairMesoViscoElastic::read_restart(FILE *fp)
       if (me == 0) utils::sfread(FLERR, record.data(), sizeof(double), size, fp, nullptr, error);
       MPI_Bcast(record.data(), size, MPI_DOUBLE, 0, world);
       PairLaw law;
-      if (!MesoLuciani::deserialize_law(record, law))
+      if (!MesoLuciani::deserialize_law(record, law) || flag < 1 || flag > 2 ||
+          (flag == 2 && (i == j || !law.four_parameter)))
         error->all(FLERR, "{}: restart file has a corrupt record for pair {} {}", STYLE, i, j);
-      store_coeff(i, j, law);
+      if (flag == 1)
+        store_coeff(i, j, law);
+      else
+        held_pairs.push_back({{i, j}, law});
     }
+  for (const auto &pair : held_pairs) hold_mixed(pair.first.first, pair.first.second, pair.second);
 }
 
 // "Pair Coeffs" sections hold I,I only (the laws in force; the piecewise form fits there as
@@ -909,11 +1007,12 @@ void PairMesoViscoElastic::write_data(FILE *fp)
     fmt::print(fp, "{} {}\n", i, MesoLuciani::format_law(current_law(i, i)));
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i + 1; j <= atom->ntypes; j++)
-      if (setflag[i][j] || !laws->active_law[index(i, i)].four_parameter ||
+      if (setflag[i][j] || held_mixed(i, j) || !laws->active_law[index(i, i)].four_parameter ||
           !laws->active_law[index(j, j)].four_parameter) {
         error->warning(FLERR,
                        "{}: write_data's Pair Coeffs (pair ii) cannot hold pair {} {}, which "
-                       "was set on its own or is piecewise: after read_data give it with "
+                       "was set on its own, changed by fix adapt, or is piecewise: after "
+                       "read_data give it with "
                        "pair_coeff {} {}, or write the file with 'write_data FILE pair ij'",
                        STYLE, i, j, i, j);
         return;

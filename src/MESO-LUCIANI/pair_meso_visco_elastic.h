@@ -77,6 +77,8 @@ class PairMesoViscoElastic : public Pair {
   size_t index(int i, int j) const;
   MesoLuciani::PairLaw current_law(int i, int j);
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
+  bool held_mixed(int i, int j) const;
+  void hold_mixed(int i, int j, const MesoLuciani::PairLaw &law);
   void refresh_table();
   void check_data_lines();
   void advise_timestep(bool masses_changed);
@@ -106,12 +108,15 @@ class PairMesoViscoElastic : public Pair {
   double crossing_margin; // how much the cutoff is widened for it: half the neighbour skin
   bool crossing_warned;   // an atom moved more than the margin in one step (said once)
   void check_crossing_margin();
+  bool neighbor_warned = false; // the lists may miss contacts at these speeds (said once)
+  void check_neighbor_settings();
   bool size_by_radius; // "size radius": an atom's radius sets its apparent size
   // Under "size radius", the largest radius of each type the neighbour lists were built for:
   // of the atoms at init and of what fix pour and fix deposit will insert.
   std::vector<double> largest_radius;
   void find_largest_radii();
   void check_radii();
+  bool zero_radius_warned = false; // atoms of radius 0 under size radius (said once a run)
   template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void eval();
   template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG> void eval_dispatch();
 };

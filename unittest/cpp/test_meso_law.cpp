@@ -264,6 +264,36 @@ TEST(Parsing, BadInputNamesTheProblem)
   EXPECT_NO_THROW(parse_or_throw({"elastic", "-3", "2", "1", "2"}));
 }
 
+// std::to_string printed 1e-7 as 0.000000 and -1e-9 as -0.000000: the numbers are quoted as given.
+TEST(Parsing, MessagesQuoteTheNumbersAsGiven)
+{
+  EXPECT_NE(parse_error({"elastic", "10", "1", "1e-7", "1e-8"}).find("got Dlo=1e-7 Dhi=1e-8"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "10", "1", "-1e-9", "1"}).find("got -1e-9"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"viscous", "1", "2.5e-12", "1e-13"}).find("Dlo=2.5e-12 Dhi=1e-13"),
+            std::string::npos);
+}
+
+// K = 1e308 with De = 1e300 made the force K De = inf, then NaN positions.  The largest force
+// and energy a piece reaches must be a double; K = 1e308 with De = 1 still is (5e307).
+TEST(Parsing, ForcesAndEnergiesBeyondADoubleAreRefused)
+{
+  EXPECT_NE(parse_error({"1e308", "1e300", "0", "0"}).find("beyond double precision"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"1e300", "1e5", "0", "0"}).find("beyond double precision"),
+            std::string::npos); // force 1e305 fits, energy 5e309 does not
+  EXPECT_NE(parse_error({"elastic", "1e307", "-100", "0", "1"}).find("'elastic 1e307 -100 0 1'"),
+            std::string::npos);
+  EXPECT_NE(parse_error({"viscous", "1", "0", "1e200"}).find("squared"), std::string::npos);
+  EXPECT_NO_THROW(parse_or_throw({"1e308", "1", "0", "0"}));
+  EXPECT_NO_THROW(parse_or_throw({"1", "1e150", "1e300", "1e150"}));
+  std::string adapt;
+  EXPECT_FALSE(check_four_parameter(1e308, 1e300, 0, 0,
+                                    [&](const std::string &msg) { adapt = msg; }));
+  EXPECT_NE(adapt.find("beyond double precision"), std::string::npos);
+}
+
 TEST(RoundTrip, FormatAndSerializeRebuildTheLaw)
 {
   for (const PairLaw &law :

@@ -8,11 +8,12 @@ ERROR_CASES is the table: one line a case (its name, the lines after a small box
 text the ERROR line must hold).  The cases with a result to check follow it."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 
-from conftest import box, read_dump, run_lmp_meso
+from conftest import box, read_dump, run_lmp_meso, thermo_blocks
 
 TIME_BOUND = 120    # seconds; every case here takes a few when it behaves
 
@@ -188,6 +189,29 @@ ERROR_CASES = [
      SPHERES.replace("create_atoms 1 single 2.6 0 0 units box\n", "") +
      "pair_write 1 1 10 r 0.5 1.5 table.txt MESO",
      "single() or pair_write needs atoms 0 and 1 for their radii"),
+    # round 3.  The ground's guard bounds the reach it scans: under crossing resolved that grows
+    # with the speed (0.02 spacing, speed 1e5: ~6e8 points a step, which hung for minutes).
+    ("ground crossing resolved with one blown-up atom",
+     ground_case("velocity all set 1e5 0 0\nfix floor all meso/ground UP 0.0 0.02 2000 0.75 0 0 "
+                 "crossing resolved\nfix move all nve\nrun 3"),
+     "crossing resolved: the fastest atom of the group sweeps 50 in a step"),
+    # numbers quoted as given (std::to_string printed both as 0.000000, and -1e-9 as -0.000000)
+    ("tiny piecewise thresholds quoted as given",
+     ground_case("pair_coeff * * elastic 10 1 1e-7 1e-8\nrun 1"), "got Dlo=1e-7 Dhi=1e-8"),
+    ("a tiny negative Dlo quoted as given",
+     ground_case("pair_coeff * * elastic 10 1 -1e-9 1\nrun 1"), "Dlo must be >= 0, got -1e-9"),
+    ("tiny ground thresholds quoted as given",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 viscous 5 1e-7 1e-8\nrun 1"),
+     "got Dlo=1e-7 Dhi=1e-8"),
+    # a force or energy beyond a double, by pair_coeff, the ground or fix adapt
+    ("K and De whose force overflows a double",
+     ground_case("pair_coeff * * 1e308 1e300 0 0\nrun 1"), "is beyond double precision"),
+    ("a ground law whose force overflows a double",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 elastic 1e307 -100 0 1\nrun 1"),
+     "'elastic 1e307 -100 0 1': its force K |D - D0|"),
+    ("fix adapt makes a pair's energy overflow a double",
+     ground_case("variable d equal 1e300\nfix ad all adapt 1 pair meso/visco-elastic De * * v_d\n"
+                 "fix move all nve\nrun 2"), "is beyond double precision"),
 ]
 
 
@@ -210,6 +234,10 @@ WARNING_CASES = [
     ("a force that jumps at the cutoff",
      ground_case("pair_coeff * * elastic 200 -1 0 1.1\nfix move all nve\nrun 1"),
      "the force jumps by 420 at D = 1.1"),    # 200 (1.1 - (-1))
+    # round 3: radius 0 under size radius used to switch contacts off without a word
+    ("size radius with atoms of radius 0",
+     SPHERES + "set atom 1 diameter 0.0\nset atom 2 diameter 0.0\nfix move all nve\nrun 1",
+     "size radius: 2 atoms have radius 0"),
 ]
 
 
@@ -422,3 +450,195 @@ write_data two-ij.data pair ij
     data = TWO_ATOMS.split("region box")[0] + \
         f"pair_style meso/visco-elastic\nread_data {work / 'two-ij.data'}\n"
     assert force_after(data, tmp_path, "ij")[0] == pytest.approx(force)
+
+
+# ---------------------------------------------------------------------------
+# Round 3: fix adapt on a mixed pair, and contacts that the neighbour lists miss.
+
+ADAPT_MIXED = """
+units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 2 box
+create_atoms 1 single 0 0 0 units box
+create_atoms 2 single 0.8 0 0 units box
+create_atoms 1 single 0 0.9 0 units box
+create_atoms 2 single 0.7 0.8 0.1 units box
+mass * 1.0
+pair_style meso/visco-elastic
+pair_coeff 1 1 2000 1 0 0
+pair_coeff 2 2 500 1 0 0
+{pair12}
+fix move all nve
+timestep 0.001
+thermo_style custom step pe ke
+thermo_modify format float %.15g
+thermo 1
+run 4
+{unfix}
+run 2
+write_restart held.restart
+write_data held.data pair ij
+write_data held-ii.data
+"""
+
+
+def pe_by_step(log_text):
+    blocks = thermo_blocks(log_text)
+    return {int(step): pe for block in blocks for step, pe in zip(block["Step"], block["PotEng"])}
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_fix_adapt_on_a_mixed_pair_holds_over_steps_runs_and_files(tmp_path, nprocs):
+    """Pair 1 2 is mixed (K = 1000); fix adapt sets its K to a constant 50 with reset no.  The
+    run must be the one in which pair_coeff 1 2 says K = 50: at every step, after unfix in the
+    next run, after a restart, and after a data file.  Before, the value flipped between 50 and
+    the mixed 1000 every other step (pe 3.578, 5.283, 3.527, ... in the issue's scene), was lost
+    after unfix, was written mixed to 'pair ij' data files and left out of restart files."""
+    adapted = ADAPT_MIXED.format(
+        pair12="variable k equal 50\n"
+               "fix ad all adapt 1 pair meso/visco-elastic K 1 2 v_k reset no",
+        unfix="unfix ad")
+    explicit = ADAPT_MIXED.format(pair12="pair_coeff 1 2 50 1 0 0", unfix="")
+    logs = {}
+    for tag, script in (("adapted", adapted), ("explicit", explicit)):
+        result = run_lmp_meso(script, tmp_path / tag, nprocs=nprocs, timeout=TIME_BOUND)
+        logs[tag] = (tmp_path / tag / "log.lammps").read_text()
+        assert result.returncode == 0, logs[tag][-2000:]
+    held, reference = pe_by_step(logs["adapted"]), pe_by_step(logs["explicit"])
+    assert sorted(held) == list(range(7))
+    for step in range(7):
+        assert held[step] == pytest.approx(reference[step], rel=1e-12), step
+    # D = 0.8 between atoms 1 and 2: the pair 1 2 force on atom 2 is K (1 - 0.8) = 0.2 K
+    work = tmp_path / "adapted"
+    assert "1 2 50 1 0 0" in (work / "held.data").read_text()
+    assert "cannot hold pair 1 2, which was set on its own, changed by fix adapt" in logs["adapted"]
+    for tag, start in (("restart", f"read_restart {work / 'held.restart'}\ncomm_modify vel yes\n"),
+                       ("data", ADAPT_MIXED.split("region box")[0] + "pair_style meso/visco-elastic\n"
+                        f"read_data {work / 'held.data'}\n")):
+        probe = start + "run 0\nprint \"PE $(pe:%.15g)\"\n"
+        result = run_lmp_meso(probe, tmp_path / tag, nprocs=nprocs, timeout=TIME_BOUND)
+        text = (tmp_path / tag / "log.lammps").read_text()
+        assert result.returncode == 0, text[-2000:]
+        pe = float([l for l in text.splitlines() if l.startswith("PE ")][-1].split()[1])
+        assert pe == pytest.approx(reference[6], rel=1e-12), tag
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_a_pair_coeff_of_a_type_mixes_a_held_pair_again(tmp_path, nprocs):
+    """After fix adapt held pair 1 2 at K = 50, 'pair_coeff 1 1' restates type 1: its pairs mix
+    again (K 1 2 = sqrt(2000 * 500) = 1000, F = 0.2 K on atom 2).  Fails if the hold outlives
+    the new law (F = 10) or if the hold is lost without one (the first force, 10)."""
+    script = TWO_ATOMS + """
+pair_coeff 1 1 2000 1.0 0 0
+pair_coeff 2 2 500 1.0 0 0
+variable k equal 50
+fix ad all adapt 1 pair meso/visco-elastic K 1 2 v_k reset no
+run 1
+unfix ad
+"""
+    assert force_after(script, tmp_path, "held", nprocs)[0] == pytest.approx(50 * 0.2)
+    assert force_after(script + "pair_coeff 1 1 2000 1.0 0 0\n", tmp_path, "mixed", nprocs)[0] == \
+        pytest.approx(1000 * 0.2)
+
+
+HEAD_ON = """
+units lj
+atom_style atomic
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -10 10 -10 10 -10 10
+create_box 1 box
+create_atoms 1 single -0.8 0 0 units box
+create_atoms 1 single 0.8 0 0 units box
+mass 1 1.0
+pair_style meso/visco-elastic
+pair_coeff * * 2000 1.0 0 0
+{neighbor}
+group left id 1
+group right id 2
+velocity left set 5 0 0
+velocity right set -5 0 0
+fix move all nve
+timestep {dt!r}
+thermo_style custom step ke pe
+thermo_modify format float %.15g
+thermo 60
+run 60
+"""
+
+
+def head_on_kinetic_energy(dt, steps, K=2000.0, De=1.0, x=0.8, v=5.0):
+    """Velocity Verlet of the head-on pair, independently of LAMMPS: the kinetic energy after
+    `steps` over the one before, with every contact seen."""
+    x1, x2, v1, v2 = -x, x, v, -v
+
+    def force_on_2():
+        D = x2 - x1
+        return K * (De - D) if D < De else 0.0
+    f = force_on_2()
+    for _ in range(steps):
+        v1, v2 = v1 - 0.5 * dt * f, v2 + 0.5 * dt * f
+        x1, x2 = x1 + dt * v1, x2 + dt * v2
+        f = force_on_2()
+        v1, v2 = v1 - 0.5 * dt * f, v2 + 0.5 * dt * f
+    return (v1 * v1 + v2 * v2) / (2.0 * v * v)
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+def test_neighbour_settings_that_miss_a_contact_are_said_and_the_advice_cures_it(tmp_path, nprocs):
+    """A head-on IP1 collision at 0.24 dt_c, the atoms 1.6 apart (beyond cutoff + skin) and
+    closing at 10: with 'delay 10' (29Sep2021's default) the list is not rebuilt until they
+    overlap by 0.16, and the collision gains energy.  The style must say so and name the cure;
+    with the cure it must be silent and give the energy of an independent velocity-Verlet
+    integration.  Fails if the warning is missing, or if it fires for settings that rebuild
+    whenever needed."""
+    dt = 0.24 * 2.0 * math.sqrt(0.5 / 2000.0)
+    kinetic = {}
+    for tag, neighbor in (("delay10", "neigh_modify delay 10 every 1 check yes"),
+                          ("cured", "neigh_modify delay 0 every 1 check yes")):
+        result = run_lmp_meso(HEAD_ON.format(neighbor=neighbor, dt=dt), tmp_path / tag,
+                              nprocs=nprocs, timeout=TIME_BOUND)
+        log = (tmp_path / tag / "log.lammps").read_text()
+        assert result.returncode == 0, log[-2000:]
+        table = thermo_blocks(log)[-1]
+        assert table["PotEng"][-1] == 0.0, "the atoms must have separated again"
+        kinetic[tag] = table["KinEng"][-1] / table["KinEng"][0]
+        warned = "Use 'neigh_modify delay 0 every 1 check yes'" in log
+        assert warned == (tag == "delay10"), log[-3000:]
+    expected = head_on_kinetic_energy(dt, 60)
+    assert kinetic["cured"] == pytest.approx(expected, rel=1e-9)
+    assert kinetic["delay10"] > expected + 0.2, "the missed contact must gain energy"
+
+
+# run_scene: what a Python caller gets wrong is said in Python, before LAMMPS runs anything.
+RUN_SCENE_CASES = [
+    ("a misspelt keyword", "column-collapse", dict(step=20),
+     TypeError, "has no index variable 'step' (did you mean 'steps'?)"),
+    ("a keyword of another scene", "ground-rest", dict(columns=4),
+     TypeError, "it takes spacing, De, steps"),
+    ("an unknown scene name", "column-colapse", dict(steps=10),
+     ValueError, "unknown scene 'column-colapse'"),
+]
+
+
+@pytest.mark.parametrize("name,scene,variables,exception,expected", RUN_SCENE_CASES,
+                         ids=[c[0] for c in RUN_SCENE_CASES])
+def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, exception,
+                                                        expected):
+    """Before, a misspelt `step=20` ran the full 12,000 steps, and an unknown scene ended the
+    Python process through LAMMPS with no message under -screen none.  Fails if run_scene
+    hands either to LAMMPS: the scene would run (or the process would end) instead of raising."""
+    import meso_luciani
+    from conftest import open_lammps
+    lmp = open_lammps()
+    try:
+        with pytest.raises(exception, match=re.escape(expected)):
+            meso_luciani.run_scene(lmp, scene, **variables)
+        assert lmp.extract_global("ntimestep") == 0 and lmp.get_natoms() == 0
+    finally:
+        lmp.close()

@@ -130,6 +130,42 @@ def test_stiff_spring_at_0_9_dt_c_stays_bounded_for_1e5_steps(tmp_path, nprocs):
     assert "0.9 dt_c" in log and "above the warn threshold 0.5" in log
 
 
+def gas_stability_bench():
+    """bench/accuracy/gas_stability.py, the many-collision measurement, as a module."""
+    import importlib.util
+    import pathlib
+    path = pathlib.Path(__file__).resolve().parents[2] / "bench" / "accuracy" / "gas_stability.py"
+    spec = importlib.util.spec_from_file_location("gas_stability", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_gas_runs_away_at_the_many_collision_limit_the_advice_quotes(tmp_path):
+    """The advice says an undamped gas gains energy without bound from 0.6 dt_c, though one
+    contact is stable to 1 dt_c.  Measured here as the bench measures it, small and short
+    (100 atoms, 30 time units, 3 seeds): the energy drift per collision must lie above the
+    criterion (doubling within 100 collisions) at 0.6 dt_c and not at 0.3 or 0.5, so the
+    limit is 0.6; and the pair style's warning at 0.6 dt_c must say so.  Fails if the gas at
+    0.6 keeps its energy (the quoted limit would be wrong), or if the advice is silent there."""
+    from conftest import LMP_MESO, TARGET
+    if TARGET != "debian":
+        pytest.skip("measured with build/lmp-meso (the Debian lane); the physics is the same")
+    bench = gas_stability_bench()
+    rows = bench.measure(LMP_MESO, [0.3, 0.5, 0.6], [11, 23, 37], 30.0, 100, tmp_path)
+    table, limit = bench.summary(rows)
+    assert limit == 0.6, table
+    (tmp_path / "advice").mkdir()
+    (tmp_path / "advice" / "in.gas").write_text(
+        bench.gas_script(100, 0.6 * bench.DT_C, 0.1, 11).replace("dtcheck no", "dtcheck warn"))
+    result = run_lmp_meso((tmp_path / "advice" / "in.gas").read_text(), tmp_path / "advice")
+    log = (tmp_path / "advice" / "log.lammps").read_text()
+    assert result.returncode == 0, log[-2000:]
+    assert "above the warn threshold 0.5 (one contact is stable up to 1 dt_c, but an undamped " \
+           "gas of repeated collisions was measured to gain energy without bound from 0.6 dt_c)" \
+           in log, log[-3000:]
+
+
 @pytest.mark.parametrize("nprocs", RANKS)
 def test_stiff_spring_at_1_2_dt_c_blows_up_and_the_advice_said_so(tmp_path, nprocs):
     K = 1.0e5

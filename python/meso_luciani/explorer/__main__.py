@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """python3 -m meso_luciani.explorer [--port N] [--scene NAME] [--particles N] [--workdir DIR]
-[--time-scale T] [--run-unwatched]"""
+[--time-scale T] [--run-unwatched] [--heartbeat S] [--header-timeout S]"""
 
 import argparse
 import asyncio
 import sys
 
 from .scenes import SCENES
-from .server import serve
+from .server import HEADER_TIMEOUT, HEARTBEAT, serve
 
 
 def main(argv=None):
@@ -26,7 +26,15 @@ def main(argv=None):
     parser.add_argument("--run-unwatched", action="store_true",
                         help="keep simulating while no page is connected (by default the "
                              "worker waits, using no CPU, until a page connects)")
+    parser.add_argument("--heartbeat", type=float, default=HEARTBEAT,
+                        help="seconds: a page that answers no ping or takes no frame for this "
+                             f"long is dropped (default {HEARTBEAT:g})")
+    parser.add_argument("--header-timeout", type=float, default=HEADER_TIMEOUT,
+                        help="seconds a connection has to send its first request (default "
+                             f"{HEADER_TIMEOUT:g})")
     args = parser.parse_args(argv)
+    if not (args.heartbeat > 0 and args.header_timeout > 0):
+        parser.error("--heartbeat and --header-timeout must be > 0")
     if not 0 <= args.port <= 65535:
         parser.error("--port must be 0-65535")
 
@@ -35,7 +43,8 @@ def main(argv=None):
 
     try:
         asyncio.run(serve(args.port, args.scene, args.particles, args.workdir, ready,
-                          max(0.0, args.time_scale), args.run_unwatched))
+                          max(0.0, args.time_scale), args.run_unwatched, args.heartbeat,
+                          args.header_timeout))
     except KeyboardInterrupt:
         pass
     return 0

@@ -103,6 +103,7 @@ class RateLimit:
         self.rate, self.burst = rate, burst
         self.clock = clock or time.monotonic
         self.tokens, self.last = float(burst), self.clock()
+        self.told = False    # the client was told it is over the rate (once per burst)
 
     def allow(self):
         now = self.clock()

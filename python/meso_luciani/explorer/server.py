@@ -8,19 +8,33 @@ other web page can drive it), and every route but the page's scripts needs the r
 of the URL it prints.  The simulation runs in a worker process (worker.py); when the worker
 blows up or dies, the server tells the page why, in words, and starts the scene again, at most
 once a second whoever asks, without ever waiting on the event loop.
+
+It keeps serving others while one client misbehaves (doc/explorer.md lists the limits):
+- every connection must finish its first request within HEADER_TIMEOUT and may then idle for
+  KEEPALIVE_TIMEOUT; at most a bounded number of connections are open per address and in all,
+  sized from the descriptors the process may open, and a new connection evicts the oldest one
+  that holds no request rather than being refused;
+- a page that takes no frame, or answers no ping, for a heartbeat is dropped;
+- every websocket message, ping and rejected one included, is paid from a per-connection
+  budget, and a connection that overdraws it is closed (1008);
+- recordings are bounded in bytes and in folders, and counted off the event loop.
 """
 
 import asyncio
 import csv
+import errno
 import json
 import multiprocessing
 import os
 import pathlib
 import pickle
 import re
+import resource
 import secrets
+import sys
 import time
 
+import aiohttp
 from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
@@ -38,7 +52,127 @@ GLOBAL_RATE = (120.0, 240)          # messages per second and burst, all clients
 RESTART_INTERVAL = 1.0              # seconds between two worker restarts, at least
 KEPT_LOGS = 5                       # worker logs kept (older ones are removed)
 RECORDING_QUOTA = 200 * 1024 * 1024 # bytes under workdir/recordings, all recordings together
+MAX_RECORDINGS = 100                # folders under workdir/recordings
 PUBLIC = re.compile(r"/static/[a-z]+\.(js|css)")   # the page's own scripts need no token
+HEADER_TIMEOUT = 10.0               # seconds a new connection has to finish its first request
+KEEPALIVE_TIMEOUT = 15.0            # seconds an HTTP connection may idle between requests
+HEARTBEAT = 20.0                    # seconds: a page that answers no ping, or takes no frame,
+                                    # for this long is dropped
+RESTART_RETRY = 2.0                 # seconds before a failed worker start is tried again
+# What one websocket may send, everything counted (pings and rejected messages too): twice
+# what protocol.RateLimit accepts.  Past it the connection is closed, so a flood costs the
+# server a bounded amount of work whatever it sends.
+HARD_RATE = (80.0, 160)
+# aiohttp's internals MaskedOnlyWebSocket relies on, as in the series it was tested with.
+TESTED_AIOHTTP = ("3.8.",)
+
+
+def check_aiohttp(version=None, handler_slots=None, websocket=web.WebSocketResponse):
+    """None if this aiohttp has what MaskedOnlyWebSocket overrides, in a tested series; else
+    why not.  The explorer refuses to start on any other: a change in how bytes reach the
+    parser would let unmasked frames through without a word."""
+    version = aiohttp.__version__ if version is None else version
+    if handler_slots is None:
+        handler_slots = getattr(web.RequestHandler, "__slots__", ())
+    if not version.startswith(TESTED_AIOHTTP):
+        return (f"aiohttp {version} is not a tested version (the explorer's websocket guard "
+                f"was tested with aiohttp {', '.join(v + 'x' for v in TESTED_AIOHTTP)})")
+    missing = [name for name in ("_message_tail", "_payload_parser") if name not in handler_slots]
+    if not callable(getattr(websocket, "_post_start", None)):
+        missing.append("WebSocketResponse._post_start")
+    if missing:
+        return f"aiohttp {version} lacks {', '.join(missing)}, which the explorer overrides"
+    return None
+
+
+def descriptor_budget():
+    """(connections per address, connections in all): half the descriptors this process may
+    open, less a reserve for the worker's pipe, logs, recordings and files served."""
+    soft, _ = resource.getrlimit(resource.RLIMIT_NOFILE)
+    soft = soft if soft != resource.RLIM_INFINITY else 4096
+    total = max(16, min(512, (soft - 96) // 2))
+    return total, total
+
+
+class GuardedConnection(asyncio.Protocol):
+    """Stands in front of aiohttp's RequestHandler for one connection, so that the
+    ConnectionGuard sees it come and go; everything else passes through."""
+
+    def __init__(self, guard, handler):
+        self.guard, self.handler = guard, handler
+        self.transport, self.peer = None, None
+        self.opened = time.monotonic()
+        self.requests = 0          # requests seen by the middleware
+        self.in_request = False
+        self.websocket = False
+
+    def connection_made(self, transport):
+        self.transport = transport
+        peer = transport.get_extra_info("peername")
+        self.peer = peer[0] if peer else None
+        self.handler.connection_made(transport)
+        self.guard.admit(self)
+
+    def data_received(self, data):
+        self.handler.data_received(data)
+
+    def eof_received(self):
+        return self.handler.eof_received()
+
+    def connection_lost(self, exc):
+        self.guard.forget(self)
+        self.handler.connection_lost(exc)
+
+    def pause_writing(self):
+        self.handler.pause_writing()
+
+    def resume_writing(self):
+        self.handler.resume_writing()
+
+    def evictable(self):
+        return not self.websocket and not self.in_request
+
+
+class ConnectionGuard:
+    """Every open connection: a first request within HEADER_TIMEOUT, and bounds per address and
+    in all.  At a bound the oldest connection that holds no request makes room, so a client
+    that hoards half-open connections cannot lock out a real page."""
+
+    def __init__(self, per_address, total, header_timeout=HEADER_TIMEOUT):
+        self.per_address, self.total = per_address, total
+        self.header_timeout = header_timeout
+        self.connections = {}     # transport -> GuardedConnection
+        self.evicted = 0
+        self.timed_out = 0
+
+    def admit(self, connection):
+        self.connections[connection.transport] = connection
+        for limit, same in ((self.per_address, lambda c: c.peer == connection.peer),
+                            (self.total, lambda c: True)):
+            others = [c for c in self.connections.values() if c is not connection and same(c)]
+            if len(others) < limit:
+                continue
+            candidates = [c for c in others if c.evictable()]
+            if candidates:
+                victim = min(candidates, key=lambda c: (c.requests > 0, c.opened))
+                self.evicted += 1
+                victim.transport.abort()
+            else:                   # every slot holds a page or a request: refuse the new one
+                connection.transport.abort()
+                return
+
+    def forget(self, connection):
+        self.connections.pop(connection.transport, None)
+
+    def find(self, transport):
+        return self.connections.get(transport)
+
+    def sweep(self, now):
+        """Close the connections that have not finished a first request in time."""
+        for connection in list(self.connections.values()):
+            if connection.requests == 0 and now - connection.opened > self.header_timeout:
+                self.timed_out += 1
+                connection.transport.abort()
 
 
 class MaskedFramesOnly:
@@ -81,8 +215,13 @@ class MaskedOnlyWebSocket(web.WebSocketResponse):
 
 class Explorer:
     def __init__(self, scene="granular-column", particles=None, workdir=None, frame_rate=30.0,
-                 time_scale=10.0, run_unwatched=False):
+                 time_scale=10.0, run_unwatched=False, heartbeat=HEARTBEAT,
+                 header_timeout=HEADER_TIMEOUT):
         self.run_unwatched = run_unwatched   # keep simulating with no page (benchmarks)
+        self.heartbeat = heartbeat
+        self.connections = ConnectionGuard(*descriptor_budget(), header_timeout)
+        self.recording_check = None          # the recording quota being counted, if any
+        self.dropped_pages = 0
         self.scene = scene
         self.time_scale = time_scale
         self.particles = particles
@@ -126,7 +265,20 @@ class Explorer:
         old = self.detach_worker()
         if old is not None:   # waited for in a thread: the event loop never blocks on it
             await self.loop.run_in_executor(None, end_process, old)
-        self.start_worker(scene)
+        try:
+            self.start_worker(scene)
+        except OSError as error:
+            # out of descriptors or processes, say: the pages are told, and it is tried again
+            self.detach_worker()
+            self.tell(f"The simulation could not be started ({error.strerror or error}); "
+                      f"trying again in {RESTART_RETRY:g} s.")
+            self.pending_scene = self.pending_scene or scene
+            self.restart_task = asyncio.ensure_future(self._retry_restart())
+
+    async def _retry_restart(self):
+        await asyncio.sleep(RESTART_RETRY)
+        self.restart_task = None
+        self.request_restart()
 
     def start_worker(self, scene=None, params=None):
         end_process(self.detach_worker())
@@ -136,12 +288,18 @@ class Explorer:
         remove_stale_log(self.workdir, self.worker_count)
         context = multiprocessing.get_context("spawn")
         parent, child = context.Pipe()
-        self.process = context.Process(target=worker.main, daemon=True,
-                                       args=(child, self.scene, params, str(self.log_path),
-                                             self.particles, self.frame_rate,
-                                             self.time_scale))
-        self.process.start()
-        child.close()
+        try:
+            self.process = context.Process(target=worker.main, daemon=True,
+                                           args=(child, self.scene, params, str(self.log_path),
+                                                 self.particles, self.frame_rate,
+                                                 self.time_scale))
+            self.process.start()
+        except OSError:
+            parent.close()
+            self.process = None
+            raise
+        finally:
+            child.close()
         self.conn = parent
         self.tell_worker_if_watched()
         self.expected_exit = False
@@ -228,7 +386,30 @@ class Explorer:
             if state["busy"]:
                 continue                   # a slow page skips frames instead of piling them up
             state["busy"] = True
+            state["busy_since"] = time.monotonic()
             asyncio.ensure_future(self.send_frame(ws, state, data))
+
+    def drop_page(self, ws):
+        """Cut a page off at once: aborted, not closed, since a close waits for the bytes it
+        never reads to drain."""
+        state = self.clients.pop(ws, None)
+        if state is not None:
+            self.dropped_pages += 1
+            state["transport"].abort()
+            self.tell_worker_if_watched()
+
+    async def janitor(self):
+        """Once a second: connections that never finished a request, and pages that closed
+        without their connection ending (aiohttp's heartbeat closes politely, which waits on
+        a page that does not read) or that have not taken a frame for a heartbeat."""
+        while True:
+            await asyncio.sleep(min(1.0, self.heartbeat / 4))
+            now = time.monotonic()
+            self.connections.sweep(now)
+            for ws, state in list(self.clients.items()):
+                stuck = state["busy"] and now - state["busy_since"] > self.heartbeat
+                if ws.closed or stuck:
+                    self.drop_page(ws)
 
     async def send_frame(self, ws, state, data):
         try:
@@ -242,18 +423,38 @@ class Explorer:
     async def handle_ws(self, request):
         if len(self.clients) >= MAX_CLIENTS:
             raise web.HTTPServiceUnavailable(text=f"at most {MAX_CLIENTS} pages at once")
-        ws = MaskedOnlyWebSocket(max_msg_size=protocol.MAX_MESSAGE_BYTES, heartbeat=20)
+        ws = MaskedOnlyWebSocket(max_msg_size=protocol.MAX_MESSAGE_BYTES,
+                                 heartbeat=self.heartbeat, autoping=False)
         await ws.prepare(request)
-        self.clients[ws] = {"busy": False}
+        connection = self.connections.find(request.transport)
+        if connection is not None:
+            connection.websocket = True
+        self.clients[ws] = {"busy": False, "busy_since": 0.0, "transport": request.transport}
         self.tell_worker_if_watched()
         limit = protocol.RateLimit()
+        hard = protocol.RateLimit(*HARD_RATE)
         await ws.send_str(json.dumps({"type": "hello", "scenes": scene_list(),
                                       "parameters": protocol.PARAMETERS,
                                       "scene": self.scene, "message": self.message}))
         try:
             async for msg in ws:
-                if msg.type == WSMsgType.TEXT:
+                if msg.type in (WSMsgType.TEXT, WSMsgType.BINARY, WSMsgType.PING) and \
+                        not hard.allow():
+                    await ws.close(code=WSCloseCode.POLICY_VIOLATION,
+                                   message=b"too many messages")
+                    break
+                if msg.type == WSMsgType.PING:
+                    await ws.pong(msg.data)
+                elif msg.type == WSMsgType.TEXT:
+                    if len(msg.data.encode("utf-8", "surrogatepass")) > protocol.MAX_MESSAGE_BYTES:
+                        # fragments that add up past the limit, however they arrived
+                        await ws.close(code=WSCloseCode.MESSAGE_TOO_BIG,
+                                       message=b"a message is at most 4096 bytes")
+                        break
                     reply = self.handle_text(msg.data, limit)
+                    if isinstance(reply, dict) and reply.get("cmd") == "record" and \
+                            reply.get("type") == "check":
+                        reply = await self.start_recording(reply["command"])
                     if reply:
                         await ws.send_str(json.dumps(reply))
                 elif msg.type == WSMsgType.BINARY:
@@ -271,9 +472,14 @@ class Explorer:
         self.send({"cmd": "watched", "value": self.run_unwatched or bool(self.clients)})
 
     def handle_text(self, text, limit):
-        """The reply to one text message: every malformed one gets "rejected" and why."""
+        """The reply to one text message: every malformed one gets "rejected" and why, but a
+        page over its rate is told once per burst, not once per message."""
         if not limit.allow():
+            if limit.told:
+                return None
+            limit.told = True
             return {"type": "rejected", "message": "too many messages: slow down"}
+        limit.told = False
         if not self.budget.allow():
             return {"type": "rejected", "message": "the server is busy: too many messages from "
                                                    "all pages together"}
@@ -301,29 +507,48 @@ class Explorer:
             self.client_fps = command["fps"]
             return None
         if kind == "record":
-            return self.start_recording(command)
+            return {"type": "check", "cmd": "record", "command": command}
         self.send(command)
         return {"type": "ok", "cmd": kind}
 
-    def start_recording(self, command):
+    async def start_recording(self, command):
         """A new folder under workdir/recordings, never an existing one or a link, and a quota
-        on what all recordings there may take."""
+        on the bytes and the folders all recordings there may take, counted in a thread (a
+        walk of many folders would stall every page on the event loop); one count at a time."""
         recordings = self.workdir / "recordings"
         name = command["folder"]
         if recordings.is_symlink():
             return {"type": "rejected", "message": "recordings/ is a symbolic link: refused"}
-        recordings.mkdir(exist_ok=True)
-        used = folder_bytes(recordings)
+        if recordings.exists() and not recordings.is_dir():
+            return {"type": "rejected", "message": "recordings in the working folder is a file, "
+                                                   "not a folder: move it away to record"}
+        if self.recording_check is not None:
+            return {"type": "rejected", "message": "another recording is being set up: try "
+                                                   "again in a moment"}
+        self.recording_check = self.loop.run_in_executor(None, recordings_usage, recordings)
+        try:
+            used, folders = await self.recording_check
+        finally:
+            self.recording_check = None
         if used >= RECORDING_QUOTA:
-            return {"type": "rejected", "message": f"the recordings take {used / 1e6:.0f} MB, "
-                                                   f"their quota: remove some first"}
+            return {"type": "rejected", "message": f"the recordings take {used / 2**20:.0f} MiB "
+                                                   f"of their {RECORDING_QUOTA / 2**20:.0f} MiB "
+                                                   f"quota: remove some first"}
+        if folders >= MAX_RECORDINGS:
+            return {"type": "rejected", "message": f"there are {folders} recordings, the most "
+                                                   f"the explorer keeps: remove some first"}
         folder = recordings / name
         try:
+            recordings.mkdir(exist_ok=True)
             folder.mkdir()           # fails on anything already there, a link included
         except FileExistsError:
             return {"type": "rejected", "message": f"recordings/{name} exists: choose another "
                                                    f"name"}
-        self.send(dict(command, folder=str(folder), quota=RECORDING_QUOTA - used))
+        except OSError as error:
+            return {"type": "rejected", "message": f"recordings/{name} cannot be made: "
+                                                   f"{error.strerror}"}
+        # a name relative to the working folder, where the worker runs (worker.lammps_file_name)
+        self.send(dict(command, folder=f"recordings/{name}", quota=RECORDING_QUOTA - used))
         return {"type": "ok", "cmd": "record",
                 "message": f"recording {command['frames']} frames as PNG files in "
                            f"recordings/{name}"}
@@ -339,11 +564,21 @@ class Explorer:
         origin = request.headers.get("Origin")
         if origin is not None and origin not in {f"http://{h}" for h in allowed}:
             raise web.HTTPForbidden(text=f"Origin {origin!r} is not this explorer's page")
+        # compared as bytes: compare_digest refuses a str with characters outside ASCII
+        given = request.query.get("token", "").encode("utf-8", "surrogateescape")
         if not PUBLIC.fullmatch(request.path) and \
-                not secrets.compare_digest(request.query.get("token", ""), self.token):
+                not secrets.compare_digest(given, self.token.encode("ascii")):
             raise web.HTTPForbidden(text="open the URL the explorer printed: it holds the "
                                          "access token")
-        return await handler(request)
+        connection = self.connections.find(request.transport)
+        if connection is None:
+            return await handler(request)
+        connection.requests += 1
+        connection.in_request = True
+        try:
+            return await handler(request)
+        finally:
+            connection.in_request = False
 
     async def index(self, request):
         return web.FileResponse(STATIC / "index.html")
@@ -408,12 +643,40 @@ def remove_stale_log(workdir, count):
         stale.unlink()
 
 
-def folder_bytes(folder):
-    total = 0
+def recordings_usage(folder):
+    """(bytes of the regular files under `folder`, folders directly in it); blocking: run it in
+    a thread."""
+    total, folders = 0, 0
+    if not pathlib.Path(folder).is_dir():
+        return 0, 0
     for path in pathlib.Path(folder).rglob("*"):
-        if path.is_file() and not path.is_symlink():
+        if path.is_symlink():
+            continue
+        if path.is_file():
             total += path.stat().st_size
-    return total
+        elif path.is_dir() and path.parent == pathlib.Path(folder):
+            folders += 1
+    return total, folders
+
+
+class QuietAboutDescriptors:
+    """The event loop's exception handler: 'socket.accept() out of system resource' (no
+    descriptor left) is said once, with what to do, and counted after that; asyncio would log
+    it with a traceback at every try."""
+
+    def __init__(self):
+        self.count = 0
+
+    def __call__(self, loop, context):
+        exception = context.get("exception")
+        if isinstance(exception, OSError) and exception.errno in (errno.EMFILE, errno.ENFILE):
+            self.count += 1
+            if self.count == 1:
+                print("meso_luciani explorer: out of file descriptors; new connections wait "
+                      "until some close (raise the limit with ulimit -n).  Said once.",
+                      file=sys.stderr, flush=True)
+            return
+        loop.default_exception_handler(context)
 
 
 def scene_list():
@@ -442,23 +705,34 @@ def last_error(log_path):
 
 
 async def serve(port=0, scene="granular-column", particles=None, workdir=None, ready=None,
-                time_scale=10.0, run_unwatched=False):
+                time_scale=10.0, run_unwatched=False, heartbeat=HEARTBEAT,
+                header_timeout=HEADER_TIMEOUT):
     """Run the explorer until cancelled; `ready(url)` is called once it listens."""
+    unusable = check_aiohttp()
+    if unusable:
+        raise SystemExit(f"meso_luciani explorer: {unusable}; refusing to start")
     explorer = Explorer(scene, particles, workdir, time_scale=time_scale,
-                        run_unwatched=run_unwatched)
+                        run_unwatched=run_unwatched, heartbeat=heartbeat,
+                        header_timeout=header_timeout)
     explorer.loop = asyncio.get_running_loop()
-    runner = web.AppRunner(explorer.app())
+    explorer.loop.set_exception_handler(QuietAboutDescriptors())
+    runner = web.AppRunner(explorer.app(), keepalive_timeout=KEEPALIVE_TIMEOUT)
     await runner.setup()
-    site = web.TCPSite(runner, HOST, port)
-    await site.start()
-    bound = runner.addresses[0]
+    # aiohttp's TCPSite would hand aiohttp's handler the connections directly; each goes through
+    # the guard first (ConnectionGuard).
+    listener = await explorer.loop.create_server(
+        lambda: GuardedConnection(explorer.connections, runner.server()), HOST, port)
+    bound = listener.sockets[0].getsockname()
     explorer.port = bound[1]
     url = f"http://{bound[0]}:{bound[1]}/?token={explorer.token}"
     explorer.start_worker(scene)
+    janitor = asyncio.ensure_future(explorer.janitor())
     if ready:
         ready(url)
     try:
         while True:
             await asyncio.sleep(3600)
     finally:
+        janitor.cancel()
+        listener.close()
         await runner.cleanup()

@@ -13,6 +13,7 @@ worker's log file.
 
 import math
 import os
+import re
 import struct
 import time
 
@@ -147,11 +148,28 @@ def blowup_message(problem, params, advice):
     return f"The simulation blew up: {problem}.  {cause}  The scene restarts with its own parameters."
 
 
+# The only file names the worker puts into LAMMPS commands: relative to the working folder, in
+# letters, digits, '.', '-' and '_'.  LAMMPS splits its commands at white space and substitutes
+# '$' variables, so an absolute path with a space or a '$' in it ("Illegal log command", a
+# recording that aborts the worker) is never written into one.
+SAFE_RELATIVE = re.compile(r"[A-Za-z0-9_.-]+(/[A-Za-z0-9_.-]+)*")
+
+
+def lammps_file_name(path):
+    """`path` if it is safe to write into a LAMMPS command, else ValueError."""
+    if not SAFE_RELATIVE.fullmatch(path) or ".." in path.split("/"):
+        raise ValueError(f"explorer worker: {path!r} is not a plain relative file name")
+    return path
+
+
 def main(conn, scene_name, params, log_path, particles=None, frame_rate=30.0, time_scale=10.0):
     """The worker loop: apply commands, step, send frames at `frame_rate`, and run at most
     `time_scale` units of simulated time per second (0: as fast as it can), so that a small
     scene does not settle before the eye can follow it.  It ends when told to stop or when the
-    server goes away."""
+    server goes away.  It works in the folder of its log, so that every file it names to LAMMPS
+    is a plain relative name, whatever characters the folder's own path holds."""
+    os.chdir(os.path.dirname(os.path.abspath(log_path)))
+    log_path = lammps_file_name(os.path.basename(log_path))
     try:
         loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale)
     except (BrokenPipeError, EOFError, ConnectionResetError):
@@ -195,7 +213,7 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
                 sim.set("dt", min(high, max(low, sim.advice()["suggested"])))
             elif kind == "record":
                 # the server made the folder (new, not a link); frames stop at the quota
-                record = [message["folder"], int(message["frames"]), 0]
+                record = [lammps_file_name(message["folder"]), int(message["frames"]), 0]
                 recorded_bytes, quota = 0, int(message.get("quota", 0))
         if not watched and not record:
             # nobody looks: no steps, no frames, and no CPU (woken by the next command)
