@@ -96,6 +96,21 @@ def test_rate_limit_allows_bursts_then_a_steady_rate():
     assert [limit.allow() for _ in range(4)] == [True] * 3 + [False]
 
 
+def test_the_shared_budget_leaves_a_fair_share_to_the_quiet_pages():
+    """One page that takes all it can (a flood, or a page reconnecting for fresh bursts) gets
+    at most the first half of the shared pool and its own share of the rest; a quiet page is
+    still served.  Before, a flood emptied the pool and every other page was 'busy'."""
+    now = [0.0]
+    budget = protocol.SharedBudget(rate=100.0, burst=200, clock=lambda: now[0])
+    flood = sum(budget.allow("flood", pages=2) for _ in range(1000))
+    assert 100 <= flood <= 101           # down to half the pool
+    assert all(budget.allow("quiet", pages=2) for _ in range(10))
+    for _ in range(20):                  # a second later and on: the flood shares the refill
+        now[0] += 0.05
+        budget.allow("flood", pages=2)
+        assert budget.allow("quiet", pages=2)
+
+
 def test_frames_round_trip():
     rng = np.random.default_rng(1)
     x, y, c = rng.random(77), rng.random(77), rng.integers(0, 6, 77)
@@ -122,13 +137,21 @@ def test_every_scene_builds_and_runs_in_lammps():
 
 # -- a real server ----------------------------------------------------------------------
 
-def start_server(tmp_path, *options):
+def start_server(tmp_path, *options, descriptors=None):
     """A real explorer server; yields (its URL, port, process) once its worker runs (or, when
-    it waits for a page, has started), and stops it afterwards whatever happened."""
+    it waits for a page, has started), and stops it afterwards whatever happened.  With
+    `descriptors`, it runs under that soft limit of open files."""
+    import resource
+
+    def limit():
+        if descriptors:
+            resource.setrlimit(resource.RLIMIT_NOFILE,
+                               (descriptors, resource.getrlimit(resource.RLIMIT_NOFILE)[1]))
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), MESO_LUCIANI_BUILD=str(BUILD))
     process = subprocess.Popen(["/usr/bin/python3", "-m", "meso_luciani.explorer", "--port", "0",
                                 "--workdir", str(tmp_path), *options],
-                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
+                               preexec_fn=limit)
     try:    # the server goes whatever happens, a failed start included
         line = process.stdout.readline()
         match = re.search(r"(http://127\.0\.0\.1:(\d+)/)\?token=([\w-]+)", line)
@@ -650,3 +673,355 @@ def test_the_worker_waits_without_cpu_while_no_page_is_connected(idle_server):
                 await ws.close()
     asyncio.run(watch())
     assert state(url)["status"]["steps"] > (steps or 0)
+
+
+# -- round 3: availability under attack --------------------------------------------------
+# Each attack is bounded in count and time and stops by itself; it targets only this
+# machine's loopback server.  While it runs, a second client measures its worst latency over
+# HTTP (GET /api/state) and over its websocket (a command and its "ok"), which must stay
+# under LATENCY_BOUND.
+
+LATENCY_BOUND = 0.5      # seconds
+ATTACK_SECONDS = 4.0
+
+
+def start_guarded_server(tmp_path, *options):
+    """A server under the usual soft limit of 1024 descriptors, with short timeouts (2 s
+    heartbeat and header timeout) so that the attacks' effects show within seconds."""
+    yield from start_server(tmp_path, "--heartbeat", "2", "--header-timeout", "2", *options,
+                            descriptors=1024)
+
+
+@pytest.fixture
+def guarded_server(tmp_path):
+    yield from start_guarded_server(tmp_path, "--run-unwatched")
+
+
+async def second_client(url, attack_done):
+    """(worst HTTP latency, worst websocket latency) of a well-behaved client, every 0.1 s
+    until `attack_done` is set; a request that fails or times out counts as 10 s."""
+    worst_http, worst_ws = 0.0, 0.0
+    timeout = aiohttp.ClientTimeout(total=10)
+    async with aiohttp.ClientSession(timeout=timeout) as session:
+        async with session.ws_connect(endpoint(url, "ws"), timeout=10) as ws:
+            while not attack_done.is_set():
+                started = time.monotonic()
+                try:
+                    async with session.get(endpoint(url, "api/state")) as response:
+                        await response.read()
+                        took = time.monotonic() - started if response.status == 200 else 10.0
+                except (aiohttp.ClientError, asyncio.TimeoutError):
+                    took = 10.0
+                worst_http = max(worst_http, took)
+                started = time.monotonic()
+                await ws.send_str(json.dumps({"cmd": "colour", "value": "type"}))
+                took = 10.0
+                try:
+                    while time.monotonic() - started < 10.0:
+                        msg = await ws.receive(timeout=10.0)
+                        if msg.type == aiohttp.WSMsgType.TEXT and \
+                                json.loads(msg.data).get("cmd") == "colour":
+                            took = time.monotonic() - started
+                            break
+                        if msg.type in (aiohttp.WSMsgType.CLOSED, aiohttp.WSMsgType.ERROR):
+                            break
+                except asyncio.TimeoutError:
+                    pass
+                worst_ws = max(worst_ws, took)
+                await asyncio.sleep(0.1)
+    return worst_http, worst_ws
+
+
+def upgrade_request(url, port):
+    return (f"GET /ws?token={TOKENS[url]} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+            "Upgrade: websocket\r\nConnection: Upgrade\r\n"
+            "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+            "Sec-WebSocket-Version: 13\r\n\r\n").encode()
+
+
+async def half_open_connections(url, port, report):
+    """1050 connections that never finish their headers, held for the attack's time; reports
+    how many the server has closed by then."""
+    partial = f"GET /api/state?token={TOKENS[url]} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+    writers = []
+    for _ in range(1050):
+        try:
+            reader, writer = await asyncio.wait_for(asyncio.open_connection("127.0.0.1", port), 2)
+        except (OSError, asyncio.TimeoutError):
+            continue
+        writer.write(partial.encode())
+        writers.append((reader, writer))
+    await asyncio.sleep(ATTACK_SECONDS)
+    closed = 0
+    for reader, writer in writers:
+        try:
+            closed += await asyncio.wait_for(reader.read(1), 0.01) == b""
+        except asyncio.TimeoutError:
+            pass
+        except OSError:
+            closed += 1
+        writer.transport.abort()
+    report["opened"], report["closed_seen"] = len(writers), closed
+
+
+async def flood(url, port, report, make_message, ping=False):
+    """One websocket sending as fast as it can for the attack's time, reconnecting when
+    closed (at most 20 times); reports the close codes the server gave."""
+    codes, sent, end = [], 0, time.monotonic() + ATTACK_SECONDS
+    async with aiohttp.ClientSession() as session:
+        for _ in range(20):
+            if time.monotonic() >= end:
+                break
+            try:
+                async with session.ws_connect(endpoint(url, "ws"), autoping=False) as ws:
+                    async def read_until_closed():
+                        async for _ in ws:      # frames and replies; ends at the server's close
+                            pass
+                    reader = asyncio.ensure_future(read_until_closed())
+                    try:
+                        while time.monotonic() < end and not reader.done():
+                            if ping:
+                                await ws.ping()
+                            else:
+                                await ws.send_str(make_message(sent))
+                            sent += 1
+                            if sent % 20 == 0:
+                                await asyncio.sleep(0)
+                    except (ConnectionResetError, RuntimeError):
+                        pass                    # closed under us: the close frame tells why
+                    try:
+                        await asyncio.wait_for(reader, 3.0)
+                    except asyncio.TimeoutError:
+                        reader.cancel()
+                    codes.append(ws.close_code)
+            except (aiohttp.ClientError, ConnectionResetError):
+                codes.append(None)
+    report["codes"], report["sent"] = codes, sent
+
+
+async def pages_that_never_read(url, port, report):
+    """Eight pages that finish the handshake, never read, and send a message every 1 s; after
+    a heartbeat and more, a ninth page must get in."""
+    sockets = []
+    for _ in range(8):
+        sock = socket.socket()
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)    # fills within a second
+        sock.connect(("127.0.0.1", port))
+        sock.sendall(upgrade_request(url, port))
+        sockets.append(sock)
+    hello = client_frame(1, json.dumps({"cmd": "colour", "value": "type"}).encode())
+    for _ in range(int(ATTACK_SECONDS) + 4):
+        await asyncio.sleep(1.0)
+        for sock in sockets:
+            try:
+                sock.send(hello, socket.MSG_DONTWAIT)
+            except OSError:
+                pass
+    async with aiohttp.ClientSession() as session:
+        try:
+            async with session.ws_connect(endpoint(url, "ws")) as ws:
+                report["ninth_admitted"] = (await ws.receive(timeout=5)).type == \
+                    aiohttp.WSMsgType.TEXT
+        except aiohttp.WSServerHandshakeError as error:
+            report["ninth_admitted"] = error.status
+    for sock in sockets:
+        sock.close()
+
+
+def recording_names(count):
+    return lambda n: json.dumps({"cmd": "record", "frames": 1, "folder": f"flood-{n}"})
+
+
+def closed_by_the_server(report, work, after):
+    return after["closed_abusers"] >= 1
+
+
+ATTACKS = [
+    # (name, attack, check of what the server did about it: its /api/state afterwards)
+    ("half-open connections under 1024 descriptors", half_open_connections,
+     lambda r, work, after: r["opened"] > 1000 and after["connections"]["open"] < 20 and
+     after["connections"]["evicted"] + after["connections"]["timed_out"] >= r["opened"] - 10),
+    ("a flood of rejected messages", lambda u, p, r: flood(u, p, r, lambda n: "not json"),
+     closed_by_the_server),
+    ("a flood of pings", lambda u, p, r: flood(u, p, r, None, ping=True), closed_by_the_server),
+    ("a flood of record requests", lambda u, p, r: flood(u, p, r, recording_names(0)),
+     lambda r, work, after: closed_by_the_server(r, work, after) and
+     len(list((work / "recordings").iterdir())) <= server_module.MAX_RECORDINGS),
+    ("eight pages that never read", pages_that_never_read,
+     lambda r, work, after: r["ninth_admitted"] is True and after["dropped_pages"] >= 7),
+]
+
+
+@debian_only
+@pytest.mark.parametrize("name,attack,check", ATTACKS, ids=[a[0] for a in ATTACKS])
+def test_a_second_client_is_served_during_an_attack(guarded_server, tmp_path, name, attack,
+                                                    check):
+    """Round 3's availability findings: during each attack a second client's worst HTTP and
+    websocket latencies stay under 0.5 s, and the attack is ended by the server's limits.
+    Before: half-open connections stayed open for 100 s and more and ran the server out of
+    descriptors (a page timed out); record, rejected-message and ping floods stalled every
+    page for 1.3-9 s; eight pages that never read held every slot (503 for a ninth).  Fails if
+    any limit is missing: the latency bound or the check on what the attack achieved."""
+    url, port, _ = guarded_server
+    report = {}
+
+    async def scene():
+        done = asyncio.Event()
+        probe = asyncio.ensure_future(second_client(url, done))
+        await asyncio.sleep(0.3)
+        try:
+            await asyncio.wait_for(attack(url, port, report), ATTACK_SECONDS + 30)
+        finally:
+            await asyncio.sleep(0.3)
+            done.set()
+        return await probe
+    worst_http, worst_ws = asyncio.run(scene())
+    assert worst_http < LATENCY_BOUND and worst_ws < LATENCY_BOUND, (worst_http, worst_ws, report)
+    after = state(url)
+    assert check(report, tmp_path, after), (report, after)
+    assert after["worker_pid"] is not None
+
+
+@debian_only
+def test_a_page_dropped_by_the_heartbeat_stops_the_worker(tmp_path):
+    """A page that completes the handshake and then neither reads nor answers pings: after
+    the heartbeat (2 s here) it is dropped, and with no page left the worker waits without
+    CPU.  Before, the polite close waited for the page to read, and the worker went on (244
+    CPU ticks in 5 s)."""
+    for url, port, _ in start_guarded_server(tmp_path):
+        sock = socket.socket()
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        sock.connect(("127.0.0.1", port))
+        sock.sendall(upgrade_request(url, port))
+        wait_for(lambda: state(url)["clients"] == 1, timeout=10)
+        wait_for(lambda: state(url)["clients"] == 0, timeout=15)
+        pid = state(url)["worker_pid"]
+        time.sleep(1.0)
+        cpu = cpu_seconds(pid)
+        time.sleep(2.0)
+        assert cpu_seconds(pid) - cpu < 0.1, "the worker ran on with no page"
+        sock.close()
+
+
+@debian_only
+@pytest.mark.parametrize("size", [16 * 1024, 64 * 1024], ids=["16kB", "64kB"])
+def test_fragments_in_one_write_cannot_add_up_past_the_message_limit(server, size):
+    """The same fragments as above, 2 kB each, in a single write: closed with 1009 too.
+    Before, they were assembled and answered 'rejected'."""
+    chunk = b"x" * 2048
+    count = size // len(chunk)
+    frames = b"".join(client_frame(1 if k == 0 else 0, chunk, fin=k == count - 1)
+                      for k in range(count))
+    assert raw_websocket_close_code(server, [frames]) == 1009
+
+
+@debian_only
+def test_odd_requests_get_a_reason_not_a_traceback(server, tmp_path):
+    """A token that is not ASCII is refused (403), not a 500 with a traceback; a regular file
+    named 'recordings' and a full quota are said in words, the quota in MiB as it is set."""
+    url, _, _ = server
+    assert http_status(endpoint(url, "api/state", token="%C3%A9"))[0] == 403
+
+    async def record(name):
+        texts, _ = await talk(url, [json.dumps({"cmd": "record", "frames": 1, "folder": name})],
+                              read_for=1.5)
+        return [t for t in texts if t.get("type") in ("ok", "rejected") and
+                t.get("cmd", "record") == "record"]
+    (tmp_path / "recordings").write_text("not a folder")
+    replies = asyncio.run(record("one"))
+    assert any("is a file, not a folder" in r.get("message", "") for r in replies), replies
+    (tmp_path / "recordings").unlink()
+    (tmp_path / "recordings").mkdir()
+    with open(tmp_path / "recordings" / "big.bin", "wb") as big:     # sparse: no real disk used
+        big.truncate(201 * 2**20)
+    replies = asyncio.run(record("two"))
+    assert any("201 MiB of their 200 MiB quota" in r.get("message", "") for r in replies), replies
+    (tmp_path / "recordings" / "big.bin").unlink()
+    for n in range(server_module.MAX_RECORDINGS):
+        (tmp_path / "recordings" / f"old-{n}").mkdir()
+    replies = asyncio.run(record("three"))
+    assert any(f"there are {server_module.MAX_RECORDINGS} recordings" in r.get("message", "")
+               for r in replies), replies
+
+
+@debian_only
+def test_a_working_folder_with_a_space_and_a_dollar_works(tmp_path):
+    """The worker names only relative files to LAMMPS, so a working folder such as 'my runs $x'
+    neither breaks the log command nor aborts a recording.  Before: 'Illegal log command'
+    about every 500 runs, a recording aborted the worker (exit -6), and '$' was substituted."""
+    work = tmp_path / "my runs $x"
+    for url, _, _ in start_server(work, "--run-unwatched"):
+        texts, _ = asyncio.run(talk(url, [json.dumps({"cmd": "record", "frames": 3,
+                                                      "folder": "spaced"})], read_for=1.0))
+        assert any(t.get("cmd") == "record" and t.get("type") == "ok" for t in texts), texts
+        wait_for(lambda: len(list((work / "recordings" / "spaced").glob("frame.*.png"))) == 3)
+        before = state(url)
+        assert before["restarts"] == 0 and (work / "worker-1.log").stat().st_size > 0
+    from meso_luciani.explorer.worker import lammps_file_name
+    for unsafe in ("a b.log", "/abs/x.log", "../x.log", "x$y.log", "x'y"):
+        with pytest.raises(ValueError):
+            lammps_file_name(unsafe)
+
+
+def test_the_explorer_refuses_an_aiohttp_it_was_not_tested_with():
+    """MaskedOnlyWebSocket overrides aiohttp 3.8's internals: on another series, or where they
+    are missing, the explorer says why and does not start (an untested aiohttp could let
+    unmasked frames through without a word)."""
+    assert server_module.check_aiohttp() is None          # the one installed here
+    assert "not a tested version" in server_module.check_aiohttp(version="3.9.5")
+    assert "_message_tail" in server_module.check_aiohttp(version="3.8.6", handler_slots=())
+
+    class NoPostStart:
+        pass
+    assert "_post_start" in server_module.check_aiohttp(
+        version="3.8.6", handler_slots=("_message_tail", "_payload_parser"), websocket=NoPostStart)
+
+
+def test_a_failed_worker_start_is_told_and_tried_again(tmp_path, monkeypatch):
+    """A restart that fails (context.Pipe() out of descriptors, errno 24) is told to the pages
+    and tried again after RESTART_RETRY; before, it was lost inside the restart task and no
+    worker ran until the next Reset."""
+    monkeypatch.setattr(server_module, "RESTART_RETRY", 0.1)
+    monkeypatch.setattr(server_module, "RESTART_INTERVAL", 0.0)
+    explorer = server_module.Explorer(workdir=tmp_path)
+    started = []
+
+    def start_worker(scene=None, params=None):
+        if not started:
+            started.append("failed")
+            raise OSError(24, "Too many open files")
+        started.append(scene)
+    explorer.start_worker = start_worker
+
+    async def scene():
+        explorer.loop = asyncio.get_running_loop()
+        explorer.request_restart("granular-column")
+        await asyncio.sleep(0.05)
+        told = explorer.message["text"]
+        for _ in range(50):
+            if len(started) == 2:
+                break
+            await asyncio.sleep(0.05)
+        return told
+    told = asyncio.run(scene())
+    assert "could not be started (Too many open files); trying again" in told
+    assert started == ["failed", "granular-column"]
+
+
+def test_running_out_of_descriptors_is_said_once(capsys):
+    """asyncio logs 'socket.accept() out of system resource' with a traceback at every try
+    (about 316,000 lines, 113 MB, in two minutes of an attack); the explorer says it once."""
+    import errno
+
+    class Loop:
+        others = []
+
+        def default_exception_handler(self, context):
+            self.others.append(context)
+    handler, loop = server_module.QuietAboutDescriptors(), Loop()
+    for _ in range(1000):
+        handler(loop, {"message": "socket.accept() out of system resource",
+                       "exception": OSError(errno.EMFILE, "Too many open files")})
+    handler(loop, {"message": "something else", "exception": ValueError("x")})
+    assert capsys.readouterr().err.count("out of file descriptors") == 1
+    assert handler.count == 1000 and len(loop.others) == 1

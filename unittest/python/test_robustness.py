@@ -455,21 +455,10 @@ write_data two-ij.data pair ij
 # ---------------------------------------------------------------------------
 # Round 3: fix adapt on a mixed pair, and contacts that the neighbour lists miss.
 
-ADAPT_MIXED = """
-units lj
-atom_style atomic
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -5 5 -5 5 -5 5
-create_box 2 box
-create_atoms 1 single 0 0 0 units box
-create_atoms 2 single 0.8 0 0 units box
-create_atoms 1 single 0 0.9 0 units box
+# TWO_ATOMS and two more, so that three pairs of each kind overlap
+ADAPT_MIXED = TWO_ATOMS.replace("mass * 1.0", """create_atoms 1 single 0 0.9 0 units box
 create_atoms 2 single 0.7 0.8 0.1 units box
-mass * 1.0
-pair_style meso/visco-elastic
-pair_coeff 1 1 2000 1 0 0
+mass * 1.0""") + """pair_coeff 1 1 2000 1 0 0
 pair_coeff 2 2 500 1 0 0
 {pair12}
 fix move all nve

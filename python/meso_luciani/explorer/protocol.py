@@ -105,14 +105,42 @@ class RateLimit:
         self.tokens, self.last = float(burst), self.clock()
         self.told = False    # the client was told it is over the rate (once per burst)
 
-    def allow(self):
+    def available(self):
         now = self.clock()
         self.tokens = min(self.burst, self.tokens + (now - self.last) * self.rate)
         self.last = now
-        if self.tokens >= 1.0:
+        return self.tokens
+
+    def allow(self):
+        if self.available() >= 1.0:
             self.tokens -= 1.0
             return True
         return False
+
+
+class SharedBudget:
+    """What all pages together may have accepted: `rate` per second in bursts of `burst`,
+    shared fairly.  The second half of the pool is kept for the pages that have taken less than
+    an equal share this second, so one page that takes all it can leaves the others theirs
+    (a page reconnecting to start each time with a fresh burst of its own limit included)."""
+
+    def __init__(self, rate=120.0, burst=240, clock=None):
+        import time
+        self.pool = RateLimit(rate, burst, clock)
+        self.clock = clock or time.monotonic
+        self.window, self.taken = self.clock(), {}
+
+    def allow(self, who, pages):
+        now = self.clock()
+        if now - self.window >= 1.0:
+            self.window, self.taken = now, {}
+        share = self.pool.rate / max(1, pages)
+        if self.taken.get(who, 0) >= share and self.pool.available() < 0.5 * self.pool.burst:
+            return False
+        if not self.pool.allow():
+            return False
+        self.taken[who] = self.taken.get(who, 0) + 1
+        return True
 
 
 class ClientFrameScanner:

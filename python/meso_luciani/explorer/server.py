@@ -31,6 +31,7 @@ import pickle
 import re
 import resource
 import secrets
+import socket
 import sys
 import time
 
@@ -59,6 +60,10 @@ KEEPALIVE_TIMEOUT = 15.0            # seconds an HTTP connection may idle betwee
 HEARTBEAT = 20.0                    # seconds: a page that answers no ping, or takes no frame,
                                     # for this long is dropped
 RESTART_RETRY = 2.0                 # seconds before a failed worker start is tried again
+# A page's socket send buffer.  Linux grows it to 4 MiB by itself, 20 s of a small scene's
+# frames: a page that stopped reading would look busy only that much later.  On loopback a
+# quarter of a MiB still carries far more than any scene sends.
+PAGE_SEND_BUFFER = 256 * 1024
 # What one websocket may send, everything counted (pings and rejected messages too): twice
 # what protocol.RateLimit accepts.  Past it the connection is closed, so a flood costs the
 # server a bounded amount of work whatever it sends.
@@ -221,7 +226,8 @@ class Explorer:
         self.heartbeat = heartbeat
         self.connections = ConnectionGuard(*descriptor_budget(), header_timeout)
         self.recording_check = None          # the recording quota being counted, if any
-        self.dropped_pages = 0
+        self.dropped_pages = 0               # pages cut off for taking no frame or no ping
+        self.closed_abusers = 0              # websockets closed for overdrawing their budget
         self.scene = scene
         self.time_scale = time_scale
         self.particles = particles
@@ -243,7 +249,7 @@ class Explorer:
         self.loop = None
         self.token = secrets.token_urlsafe(18)
         self.port = None
-        self.budget = protocol.RateLimit(*GLOBAL_RATE)
+        self.budget = protocol.SharedBudget(*GLOBAL_RATE)
         self.pending_scene = None          # a restart asked for and not made yet
         self.restart_task = None
         self.last_restart = -1e9
@@ -426,6 +432,9 @@ class Explorer:
         ws = MaskedOnlyWebSocket(max_msg_size=protocol.MAX_MESSAGE_BYTES,
                                  heartbeat=self.heartbeat, autoping=False)
         await ws.prepare(request)
+        sock = request.transport.get_extra_info("socket")
+        if sock is not None:
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, PAGE_SEND_BUFFER)
         connection = self.connections.find(request.transport)
         if connection is not None:
             connection.websocket = True
@@ -440,6 +449,7 @@ class Explorer:
             async for msg in ws:
                 if msg.type in (WSMsgType.TEXT, WSMsgType.BINARY, WSMsgType.PING) and \
                         not hard.allow():
+                    self.closed_abusers += 1
                     await ws.close(code=WSCloseCode.POLICY_VIOLATION,
                                    message=b"too many messages")
                     break
@@ -451,7 +461,7 @@ class Explorer:
                         await ws.close(code=WSCloseCode.MESSAGE_TOO_BIG,
                                        message=b"a message is at most 4096 bytes")
                         break
-                    reply = self.handle_text(msg.data, limit)
+                    reply = self.handle_text(msg.data, limit, who=id(ws))
                     if isinstance(reply, dict) and reply.get("cmd") == "record" and \
                             reply.get("type") == "check":
                         reply = await self.start_recording(reply["command"])
@@ -471,18 +481,16 @@ class Explorer:
         """The worker runs only while a page is connected (or always, with run_unwatched)."""
         self.send({"cmd": "watched", "value": self.run_unwatched or bool(self.clients)})
 
-    def handle_text(self, text, limit):
+    def handle_text(self, text, limit, who=None):
         """The reply to one text message: every malformed one gets "rejected" and why, but a
-        page over its rate is told once per burst, not once per message."""
+        page over its rate is told once per burst, not once per message.  Only a valid
+        command is paid from the budget all pages share."""
         if not limit.allow():
             if limit.told:
                 return None
             limit.told = True
             return {"type": "rejected", "message": "too many messages: slow down"}
         limit.told = False
-        if not self.budget.allow():
-            return {"type": "rejected", "message": "the server is busy: too many messages from "
-                                                   "all pages together"}
         if len(text) > protocol.MAX_MESSAGE_BYTES:    # fragments add up past the frame limit
             return {"type": "rejected", "message": f"a message is at most "
                                                    f"{protocol.MAX_MESSAGE_BYTES} bytes"}
@@ -494,6 +502,9 @@ class Explorer:
             return {"type": "rejected", "message": "a message must not be nested so deeply"}
         except protocol.Rejected as error:
             return {"type": "rejected", "message": str(error)}
+        if not self.budget.allow(who, len(self.clients)):
+            return {"type": "rejected", "message": "the server is busy: too many messages from "
+                                                   "all pages together"}
         kind = command["cmd"]
         if kind == "scene":
             self.message = None
@@ -595,6 +606,11 @@ class Explorer:
             "restarts": self.restarts, "worker_pid": self.process.pid if self.process else None,
             "frames_from_worker": self.frames_from_worker, "frames_sent": self.frames_sent,
             "client_fps": self.client_fps, "clients": len(self.clients),
+            "connections": {"open": len(self.connections.connections),
+                            "evicted": self.connections.evicted,
+                            "timed_out": self.connections.timed_out,
+                            "limit": self.connections.total},
+            "dropped_pages": self.dropped_pages, "closed_abusers": self.closed_abusers,
             "host": HOST}, dumps=lambda o: json.dumps(o, default=float))
 
     async def scenes(self, request):
