@@ -214,9 +214,9 @@ inline bool check_four_parameter(double K, double De, double Z, double Dv, const
   if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + exact_text(Dv));
   if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
   const std::string values = "K De Z Dv = " + exact_text(K) + " " + exact_text(De) + " " +
-      exact_text(Z) + " " + exact_text(Dv);
+                             exact_text(Z) + " " + exact_text(Dv);
   return check_piece_magnitudes(PieceKind::Elastic, K, De, 0.0, De, values, error) &&
-      check_piece_magnitudes(PieceKind::Viscous, Z, 0.0, 0.0, Dv, values, error);
+         check_piece_magnitudes(PieceKind::Viscous, Z, 0.0, 0.0, Dv, values, error);
 }
 
 // A word that can only have been meant as a number: 'nan', 'inf', '0x10', '1.5.2'.

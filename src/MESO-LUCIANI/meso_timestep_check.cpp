@@ -132,9 +132,8 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
                           style, when, dt, fraction, error_fraction, REPEATED_COLLISIONS,
                           warn_fraction * dt_critical);
   } else if (level == 1 && me0) {
-    lmp->error->warning(FLERR,
-                        "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}", style,
-                        when, dt, fraction, warn_fraction,
+    lmp->error->warning(FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}",
+                        style, when, dt, fraction, warn_fraction,
                         fraction >= GAS_LIMIT ? fmt::format(" ({})", REPEATED_COLLISIONS) : "");
   }
 }

@@ -702,9 +702,10 @@ void PairMesoViscoElastic::check_crossing_margin()
 // LAMMPS rebuilds the lists only once an atom has moved half the skin, and with "delay D" or
 // "every E" not before D or E steps.  An atom that covers more than half the skin in that
 // time can enter a pair's cutoff unlisted: the contact is missed, the pair overlaps deeply
-// when it is found, and the elastic energy it then releases is energy gained (29Sep2021's
-// default "delay 10" made a head-on IP1 collision gain 74%).  LAMMPS counts such builds as
-// "Dangerous builds" at the end; this says why, and what to change, while it happens.
+// when it is found, and the elastic energy it then releases is energy gained (under
+// 29Sep2021's default "delay 10", a head-on IP1 collision at 0.24 dt_c in test_robustness.py
+// gains 62%).  LAMMPS counts such builds as "Dangerous builds" at the end; this says why, and
+// what to change, while it happens.
 void PairMesoViscoElastic::check_neighbor_settings()
 {
   if (neighbor_warned || update->whichflag != 1) return;

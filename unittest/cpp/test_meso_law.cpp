@@ -269,8 +269,7 @@ TEST(Parsing, MessagesQuoteTheNumbersAsGiven)
 {
   EXPECT_NE(parse_error({"elastic", "10", "1", "1e-7", "1e-8"}).find("got Dlo=1e-7 Dhi=1e-8"),
             std::string::npos);
-  EXPECT_NE(parse_error({"elastic", "10", "1", "-1e-9", "1"}).find("got -1e-9"),
-            std::string::npos);
+  EXPECT_NE(parse_error({"elastic", "10", "1", "-1e-9", "1"}).find("got -1e-9"), std::string::npos);
   EXPECT_NE(parse_error({"viscous", "1", "2.5e-12", "1e-13"}).find("Dlo=2.5e-12 Dhi=1e-13"),
             std::string::npos);
 }
@@ -289,8 +288,8 @@ TEST(Parsing, ForcesAndEnergiesBeyondADoubleAreRefused)
   EXPECT_NO_THROW(parse_or_throw({"1e308", "1", "0", "0"}));
   EXPECT_NO_THROW(parse_or_throw({"1", "1e150", "1e300", "1e150"}));
   std::string adapt;
-  EXPECT_FALSE(check_four_parameter(1e308, 1e300, 0, 0,
-                                    [&](const std::string &msg) { adapt = msg; }));
+  EXPECT_FALSE(
+      check_four_parameter(1e308, 1e300, 0, 0, [&](const std::string &msg) { adapt = msg; }));
   EXPECT_NE(adapt.find("beyond double precision"), std::string::npos);
 }
 

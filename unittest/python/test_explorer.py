@@ -645,22 +645,26 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def settle(pid):
+    """Wait until the worker's CPU has stopped rising (its start-up, or the chunk it was running
+    when told that no page watches).  A fixed wait is too short on a loaded machine; a worker
+    that stays busy never settles, and the caller's measurement then fails."""
+    cpu, deadline = cpu_seconds(pid), time.time() + 20
+    while time.time() < deadline:
+        time.sleep(0.5)
+        now = cpu_seconds(pid)
+        if now - cpu < 0.01:
+            return
+        cpu = now
+
+
 @debian_only
 def test_the_worker_waits_without_cpu_while_no_page_is_connected(idle_server):
     """With no page the worker takes no steps and next to no CPU (< 5% of a core over 2 s);
     a page that connects wakes it, and its steps advance."""
     url, _, _ = idle_server
     pid = state(url)["worker_pid"]
-    # the worker has started and been told: its start-up CPU (imports, the scene) has stopped
-    # rising.  A fixed wait is too short on a loaded machine; a busy worker never settles and
-    # fails below
-    cpu, deadline = cpu_seconds(pid), time.time() + 20
-    while time.time() < deadline:
-        time.sleep(0.5)
-        now = cpu_seconds(pid)
-        if now - cpu < 0.01:
-            break
-        cpu = now
+    settle(pid)
     steps, cpu = state(url)["status"].get("steps"), cpu_seconds(pid)
     time.sleep(2.0)
     assert cpu_seconds(pid) - cpu < 0.1, "the worker used CPU with no page connected"
@@ -896,7 +900,7 @@ def test_a_page_dropped_by_the_heartbeat_stops_the_worker(tmp_path):
         wait_for(lambda: state(url)["clients"] == 1, timeout=10)
         wait_for(lambda: state(url)["clients"] == 0, timeout=15)
         pid = state(url)["worker_pid"]
-        time.sleep(1.0)
+        settle(pid)
         cpu = cpu_seconds(pid)
         time.sleep(2.0)
         assert cpu_seconds(pid) - cpu < 0.1, "the worker ran on with no page"

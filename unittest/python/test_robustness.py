@@ -241,9 +241,10 @@ WARNING_CASES = [
 ]
 
 
+@pytest.mark.parametrize("nprocs", RANKS)
 @pytest.mark.parametrize("name,script,expected", WARNING_CASES, ids=[c[0] for c in WARNING_CASES])
-def test_questionable_input_is_said_and_runs_on(tmp_path, name, script, expected):
-    result = run_lmp_meso(script, tmp_path, timeout=TIME_BOUND)
+def test_questionable_input_is_said_and_runs_on(tmp_path, name, script, expected, nprocs):
+    result = run_lmp_meso(script, tmp_path, nprocs=nprocs, timeout=TIME_BOUND)
     log = (tmp_path / "log.lammps").read_text()
     assert result.returncode == 0, log[-2000:]
     assert expected in log, log[-3000:]
