@@ -329,7 +329,6 @@ void FixMesoGround::prepare_step()
                  "number (the scene has blown up; lower the time step)",
                  label);
   }
-  step.reach = scanned;
   double work = 1.0; // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
     step.anchor[d] = 0.0;

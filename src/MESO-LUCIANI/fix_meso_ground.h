@@ -78,7 +78,6 @@ class FixMesoGround : public Fix {
     double anchor[2]; // where the (possibly moving) lattice is anchored now
     double length[2]; // box lengths of the periodic in-plane directions, else 0
     int images[2];    // atom images to try in each in-plane direction
-    double reach;     // the largest distance an atom scans for points this step
     bool tally;       // false while setup() evaluates forces: no dissipation is counted
   } step;
   void prepare_step();

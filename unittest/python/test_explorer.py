@@ -556,6 +556,8 @@ def raw_websocket_close_code(server, frames, with_handshake=False):
                     if not data:
                         break
                     received += data
+                    if close_code(received) is not None:
+                        break       # what the caller asks for has come
             except (BlockingIOError, ConnectionResetError, socket.timeout):
                 pass
             finally:

@@ -92,7 +92,9 @@ def check_aiohttp(version=None, handler_slots=None, websocket=web.WebSocketRespo
 
 def descriptor_budget():
     """(connections per address, connections in all): half the descriptors this process may
-    open, less a reserve for the worker's pipe, logs, recordings and files served."""
+    open, less a reserve for the worker's pipe, logs, recordings and files served.  The two are
+    equal: the server listens on loopback, where every client has the same address, so the
+    per-address bound is the total one (eviction, not refusal, is what keeps a page served)."""
     soft, _ = resource.getrlimit(resource.RLIMIT_NOFILE)
     soft = soft if soft != resource.RLIM_INFINITY else 4096
     total = max(16, min(512, (soft - 96) // 2))
@@ -110,6 +112,7 @@ class GuardedConnection(asyncio.Protocol):
         self.requests = 0          # requests seen by the middleware
         self.in_request = False
         self.websocket = False
+        self.closing = False       # aborted; connection_lost has not come yet
 
     def connection_made(self, transport):
         self.transport = transport
@@ -135,7 +138,11 @@ class GuardedConnection(asyncio.Protocol):
         self.handler.resume_writing()
 
     def evictable(self):
-        return not self.websocket and not self.in_request
+        return not self.websocket and not self.in_request and not self.closing
+
+    def abort(self):
+        self.closing = True
+        self.transport.abort()
 
 
 class ConnectionGuard:
@@ -154,16 +161,17 @@ class ConnectionGuard:
         self.connections[connection.transport] = connection
         for limit, same in ((self.per_address, lambda c: c.peer == connection.peer),
                             (self.total, lambda c: True)):
-            others = [c for c in self.connections.values() if c is not connection and same(c)]
+            others = [c for c in self.connections.values()
+                      if c is not connection and not c.closing and same(c)]
             if len(others) < limit:
                 continue
             candidates = [c for c in others if c.evictable()]
             if candidates:
                 victim = min(candidates, key=lambda c: (c.requests > 0, c.opened))
                 self.evicted += 1
-                victim.transport.abort()
+                victim.abort()
             else:                   # every slot holds a page or a request: refuse the new one
-                connection.transport.abort()
+                connection.abort()
                 return
 
     def forget(self, connection):
@@ -175,9 +183,10 @@ class ConnectionGuard:
     def sweep(self, now):
         """Close the connections that have not finished a first request in time."""
         for connection in list(self.connections.values()):
-            if connection.requests == 0 and now - connection.opened > self.header_timeout:
+            if connection.requests == 0 and not connection.closing and \
+                    now - connection.opened > self.header_timeout:
                 self.timed_out += 1
-                connection.transport.abort()
+                connection.abort()
 
 
 class MaskedFramesOnly:
@@ -385,7 +394,7 @@ class Explorer:
         try:
             await ws.send_str(text)
         except (ConnectionResetError, RuntimeError):
-            self.clients.pop(ws, None)
+            self.drop_page(ws)
 
     def broadcast_frame(self, data):
         for ws, state in list(self.clients.items()):
@@ -397,7 +406,8 @@ class Explorer:
 
     def drop_page(self, ws):
         """Cut a page off at once: aborted, not closed, since a close waits for the bytes it
-        never reads to drain."""
+        never reads to drain; and the worker is told, so that with no page left it waits.
+        Every way a page goes ends here or in handle_ws's own exit."""
         state = self.clients.pop(ws, None)
         if state is not None:
             self.dropped_pages += 1
@@ -422,7 +432,8 @@ class Explorer:
             await ws.send_bytes(data)
             self.frames_sent += 1
         except (ConnectionResetError, RuntimeError):
-            self.clients.pop(ws, None)
+            # closed under us (by the heartbeat, say) while the handler still waits on it
+            self.drop_page(ws)
         finally:
             state["busy"] = False
 
