@@ -14,6 +14,7 @@ no exception to catch.
 """
 
 import ctypes
+import difflib
 import functools
 import os
 import re
@@ -179,7 +180,6 @@ def run_scene(lmp, scene, **variables):
     known = scene_variables(path)
     unknown = [name for name in variables if name not in known]
     if unknown:
-        import difflib
         hints = [f"{name!r}" + (f" (did you mean {close[0]!r}?)"
                                 if (close := difflib.get_close_matches(name, known, 1)) else "")
                  for name in unknown]

@@ -307,27 +307,22 @@ void FixMesoGround::prepare_step()
   const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
   const double period[2] = {spacing, hex ? 2.0 * row : row};
   const char *const name[2] = {"A", "B"};
-  // The reach an atom scans: the cutoff, and under "crossing resolved" the sweep of its speed
-  // against the ground (visit_contacts).  The guard below bounds that reach, not the cutoff:
-  // one blown-up atom would otherwise scan millions of points a step without a word.
+  // The reach this rank's atoms scan: the cutoff, and under "crossing resolved" the sweep of
+  // the fastest one against the ground (visit_contacts).  The guard below bounds that reach,
+  // not the cutoff: one blown-up atom would otherwise scan millions of points a step without a
+  // word.  Each rank scans only its own atoms, so no collective is needed.
   double scanned = cut;
   if (crossing_resolved) {
-    double vmax_sq = 0.0;
-    const double *const *v = atom->v;
-    for (int i = 0; i < atom->nlocal; i++) {
-      if (!(atom->mask[i] & groupbit)) continue;
-      const double va = v[i][dir_a] - ground_velocity[0];
-      const double vb = dir_b >= 0 ? v[i][dir_b] - ground_velocity[1] : 0.0;
-      vmax_sq = std::max(vmax_sq, va * va + vb * vb + v[i][axis] * v[i][axis]);
-    }
-    double global_sq = 0.0;
-    MPI_Allreduce(&vmax_sq, &global_sq, 1, MPI_DOUBLE, MPI_MAX, world);
-    scanned += 0.5 * update->dt * std::sqrt(global_sq);
+    double fastest = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) fastest = std::max(fastest, speed_against_ground(atom->v[i]));
+    scanned += 0.5 * update->dt * fastest;
     if (!std::isfinite(scanned))
-      error->all(FLERR,
-                 "{}: crossing resolved: an atom of the group has a speed that is not a finite "
-                 "number (the scene has blown up; lower the time step)",
-                 label);
+      MesoCompat::error_one(lmp, FLERR,
+                            fmt::format("{}: crossing resolved: an atom of the group has a speed "
+                                        "that is not a finite number (the scene has blown up; "
+                                        "lower the time step)",
+                                        label));
   }
   double work = 1.0; // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
@@ -358,13 +353,14 @@ void FixMesoGround::prepare_step()
     work *= across;
   }
   if (!(work <= max_points_per_atom)) {
-    if (scanned > cut)
-      error->all(FLERR,
-                 "{}: crossing resolved: the fastest atom of the group sweeps {:.3g} in a step "
-                 "beyond the cutoff {} and would visit about {:.3g} ground points (at most "
-                 "{:.0f}) with SPACING {}: the scene has blown up or the time step is too long "
-                 "for its speeds",
-                 label, scanned - cut, cut, work, max_points_per_atom, spacing);
+    if (scanned > cut) // this rank's atoms alone: the other ranks may not have one so fast
+      MesoCompat::error_one(
+          lmp, FLERR,
+          fmt::format("{}: crossing resolved: the fastest atom of the group sweeps {:.3g} in a "
+                      "step beyond the cutoff {} and would visit about {:.3g} ground points (at "
+                      "most {:.0f}) with SPACING {}: the scene has blown up or the time step is "
+                      "too long for its speeds",
+                      label, scanned - cut, cut, work, max_points_per_atom, spacing));
     error->all(FLERR,
                "{}: an atom would visit about {:.3g} ground points and periodic images (at most "
                "{:.0f}): the cutoff {} is too large for SPACING {} or for the periodic box, or "
@@ -372,6 +368,13 @@ void FixMesoGround::prepare_step()
                label, work, max_points_per_atom, cut, spacing);
   }
   step.tally = update->setupflag == 0;
+}
+
+double FixMesoGround::speed_against_ground(const double *v) const
+{
+  const double va = v[dir_a] - ground_velocity[0];
+  const double vb = dir_b >= 0 ? v[dir_b] - ground_velocity[1] : 0.0;
+  return std::sqrt(va * va + vb * vb + v[axis] * v[axis]);
 }
 
 void FixMesoGround::visit_contacts(int i, double *fi)
@@ -383,11 +386,7 @@ void FixMesoGround::visit_contacts(int i, double *fi)
   // crossing resolved: a contact is swept over [D - s, D + s], s = |dD/dt| dt / 2, and
   // |dD/dt| is at most the atom's speed against the ground: so look that much further
   double atom_cut = cut;
-  if (crossing_resolved) {
-    const double va = vi[dir_a] - ground_velocity[0];
-    const double vb = dir_b >= 0 ? vi[dir_b] - ground_velocity[1] : 0.0;
-    atom_cut += 0.5 * dt * std::sqrt(va * va + vb * vb + vi[axis] * vi[axis]);
-  }
+  if (crossing_resolved) atom_cut += 0.5 * dt * speed_against_ground(vi);
   const double atom_cutsq = crossing_resolved ? atom_cut * atom_cut : p.cutsq;
   const double h = xi[axis] - plane;
   if (std::fabs(h) >= atom_cut) return;

@@ -81,6 +81,8 @@ class FixMesoGround : public Fix {
     bool tally;       // false while setup() evaluates forces: no dissipation is counted
   } step;
   void prepare_step();
+  // |v - ground velocity|: how fast an atom moving at v sweeps past the ground points
+  double speed_against_ground(const double *v) const;
   void visit_contacts(int i, double *fi);
   void gather_sums();
 };

@@ -27,11 +27,17 @@
 using namespace LAMMPS_NS;
 
 // dt_c is the limit of one two-body contact.  A gas collides again and again, sometimes three
-// atoms at once, and its energy runs away at shorter steps: measured by
-// bench/accuracy/gas_stability.py (doc/accuracy.md), asserted by test_stability.py.
-static const char *const REPEATED_COLLISIONS =
-    "one contact is stable up to 1 dt_c, but an undamped gas of repeated collisions was "
-    "measured to gain energy without bound from 0.6 dt_c";
+// atoms at once, and its energy runs away at shorter steps: from this fraction of dt_c, as
+// measured by bench/accuracy/gas_stability.py (doc/accuracy.md) and asserted by
+// test_stability.py.  The advice says so above it.
+static const double GAS_LIMIT = 0.6;
+
+static std::string repeated_collisions()
+{
+  return fmt::format("one contact is stable up to 1 dt_c, but an undamped gas of repeated "
+                     "collisions was measured to gain energy without bound from {:g} dt_c",
+                     GAS_LIMIT);
+}
 
 int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
                              bool allow_every)
@@ -129,12 +135,12 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
       lmp->error->warning(FLERR,
                           "{}{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
                           "unstable ({}); use dt <= {:.6g}",
-                          style, when, dt, fraction, error_fraction, REPEATED_COLLISIONS,
+                          style, when, dt, fraction, error_fraction, repeated_collisions(),
                           warn_fraction * dt_critical);
   } else if (level == 1 && me0) {
     lmp->error->warning(FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}",
                         style, when, dt, fraction, warn_fraction,
-                        fraction >= GAS_LIMIT ? fmt::format(" ({})", REPEATED_COLLISIONS) : "");
+                        fraction >= GAS_LIMIT ? " (" + repeated_collisions() + ")" : "");
   }
 }
 

@@ -28,9 +28,6 @@ class MesoTimestepCheck {
   int policy = WARN;
   double warn_fraction = 0.5;  // warn above this fraction of dt_c
   double error_fraction = 1.0; // the run is unstable above this fraction of dt_c
-  // The fraction of dt_c from which repeated undamped collisions run away (measured:
-  // bench/accuracy/gas_stability.py); the advice says so above it.
-  static constexpr double GAS_LIMIT = 0.6;
 
   int every = 0; // "every N": the pair style checks its contact network every N steps too
 

@@ -110,18 +110,14 @@ bool PairMesoViscoElastic::held_mixed(int i, int j) const
   return !setflag[i][j] && laws->held[index(i, j)];
 }
 
-// Mixed pair i j takes the four-parameter law `law` and holds it, as fix adapt had left it.
+// Mixed pair i j takes the four-parameter law `law` and holds it, as fix adapt had left it
+// (current_law() then reads it from K, De, Z, Dv).
 void PairMesoViscoElastic::hold_mixed(int i, int j, const PairLaw &law)
 {
   K[i][j] = law.K;
   De[i][j] = law.De;
   Z[i][j] = law.Z;
   Dv[i][j] = law.Dv;
-  double *given = &laws->mixed_given[4 * index(i, j)];
-  given[0] = law.K;
-  given[1] = law.De;
-  given[2] = law.Z;
-  given[3] = law.Dv;
   laws->held[index(i, j)] = 1;
   table_stale = true;
 }
@@ -669,11 +665,6 @@ void PairMesoViscoElastic::require_ghost_velocities()
                STYLE);
 }
 
-// The cutoff was widened by crossing_margin; a pair is swept over [D - h, D + h] with
-// h = |dD/dt| dt / 2 <= v_max dt, so an atom faster than margin / dt could bring a pair into
-// the sweep from beyond the neighbour lists' reach.  Looked at when the lists are rebuilt (an
-// atom that fast makes them be rebuilt at every step), not at every step; said once per run,
-// by each rank that sees it.
 // The largest speed of this rank's atoms.
 static double fastest_local_speed(const Atom *atom)
 {
@@ -685,6 +676,11 @@ static double fastest_local_speed(const Atom *atom)
   return std::sqrt(vmax_sq);
 }
 
+// The cutoff was widened by crossing_margin; a pair is swept over [D - h, D + h] with
+// h = |dD/dt| dt / 2 <= v_max dt, so an atom faster than margin / dt could bring a pair into
+// the sweep from beyond the neighbour lists' reach.  Looked at when the lists are rebuilt (an
+// atom that fast makes them be rebuilt at every step), not at every step; said once per run,
+// by each rank that sees it.
 void PairMesoViscoElastic::check_crossing_margin()
 {
   if (crossing_warned) return;

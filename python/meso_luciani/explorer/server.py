@@ -472,10 +472,7 @@ class Explorer:
                         await ws.close(code=WSCloseCode.MESSAGE_TOO_BIG,
                                        message=b"a message is at most 4096 bytes")
                         break
-                    reply = self.handle_text(msg.data, limit, who=id(ws))
-                    if isinstance(reply, dict) and reply.get("cmd") == "record" and \
-                            reply.get("type") == "check":
-                        reply = await self.start_recording(reply["command"])
+                    reply = await self.handle_text(msg.data, limit, who=id(ws))
                     if reply:
                         await ws.send_str(json.dumps(reply))
                 elif msg.type == WSMsgType.BINARY:
@@ -492,7 +489,7 @@ class Explorer:
         """The worker runs only while a page is connected (or always, with run_unwatched)."""
         self.send({"cmd": "watched", "value": self.run_unwatched or bool(self.clients)})
 
-    def handle_text(self, text, limit, who=None):
+    async def handle_text(self, text, limit, who=None):
         """The reply to one text message: every malformed one gets "rejected" and why, but a
         page over its rate is told once per burst, not once per message.  Only a valid
         command is paid from the budget all pages share."""
@@ -529,7 +526,7 @@ class Explorer:
             self.client_fps = command["fps"]
             return None
         if kind == "record":
-            return {"type": "check", "cmd": "record", "command": command}
+            return await self.start_recording(command)
         self.send(command)
         return {"type": "ok", "cmd": kind}
 
