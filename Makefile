@@ -14,6 +14,7 @@ SETUP := cmake/setup-debian.sh
 LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 
 .PHONY: all setup configure build install check-install demo test figures gallery clean format plugin-lammps intree-lammps \
+        kokkos-lammps \
         lammps-2024 \
         browser-deps explorer-bench
 
@@ -84,12 +85,17 @@ plugin-lammps: setup lammps-2024
 	@echo "plugin-lammps: $$(cat $(PLUGIN_LAMMPS_FILE))/lmp takes 'plugin load $(abspath $(BUILD))/plugin-lammps/mesolucianiplugin.so'"
 
 # LAMMPS with this package compiled in, from copies of Debian's 29Sep2021 tree and of
-# 29Aug2024 (cached the same way), each with LAMMPS's style testers.
+# 29Aug2024 (cached the same way), each with LAMMPS's style testers.  The 29Aug2024 one also
+# has KOKKOS (OpenMP and Serial backends) and OPENMP, with this package's /kk and /omp
+# variants: `make kokkos-lammps` builds it alone and prints the folder of its lmp last.
 INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dirs
+KOKKOS_LAMMPS = MESO_INTREE_ACCELERATORS=yes LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_2024_FILE)) \
+  bash cmake/build-lammps-intree.sh | tail -n 1
 intree-lammps: setup lammps-2024
 	@{ LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1; \
-	   LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_2024_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1; } \
-	  > $(INTREE_LAMMPS_FILE)
+	   $(KOKKOS_LAMMPS); } > $(INTREE_LAMMPS_FILE)
+kokkos-lammps: setup lammps-2024
+	@$(KOKKOS_LAMMPS)
 
 # playwright-core (npm registry, the version in unittest/browser/package-lock.json) for the
 # explorer's browser test; it drives Debian's chromium, which the set-up step installs.

@@ -6,6 +6,8 @@
 # folder is LAMMPS_SOURCE_DIR.  LAMMPS's CMake compiles every style source it finds in src/ and
 # registers every PairStyle()/FixStyle() header there.  Minimal packages (GRANULAR, MOLECULE),
 # MPI, exceptions, a shared library for LAMMPS's style testers (cmake/build-style-tester.sh).
+# With MESO_INTREE_ACCELERATORS=yes also KOKKOS (OpenMP and Serial backends) and OPENMP, with
+# this package's variants in src/KOKKOS and src/OPENMP, as LAMMPS installs its own packages'.
 # Cached outside the clone, keyed by the tree and options; a changed package file only
 # recompiles itself.  Prints the build folder (with its lmp and style-tester/) on its last line.
 set -euo pipefail
@@ -17,6 +19,11 @@ cache=${MESO_CACHE:-/var/cache/meso-luciani}
 options="-DPKG_GRANULAR=on -DPKG_MOLECULE=on -DBUILD_MPI=on -DLAMMPS_EXCEPTIONS=on
  -DBUILD_SHARED_LIBS=on -DCMAKE_BUILD_TYPE=Release -DWITH_JPEG=off -DWITH_PNG=off
  -DWITH_FFMPEG=off -DWITH_GZIP=off"
+accelerators=${MESO_INTREE_ACCELERATORS:-no}
+if [ "$accelerators" = yes ]; then
+  options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_OPENMP=on -DKokkos_ENABLE_SERIAL=on
+ -DPKG_OPENMP=on -DBUILD_OMP=on"
+fi
 key=$(printf '%s\n%s\n' "$tree" "$options" | md5sum | cut -c1-12)
 copy="$cache/lammps-intree-$key/tree"
 build="$cache/lammps-intree-$key/build"
@@ -24,12 +31,30 @@ if [ ! -d "$copy/src" ]; then
   mkdir -p "$copy"
   cp -a "$tree/cmake" "$tree/src" "$tree/unittest" "$copy/"
 fi
+if [ "$accelerators" = yes ] && [ ! -d "$copy/lib/kokkos" ]; then
+  mkdir -p "$copy/lib"
+  cp -a "$tree/lib/kokkos" "$copy/lib/"
+fi
 # The package, as `make yes-meso-luciani` would place it.  Only files whose content differs are
 # copied, so the others keep their timestamps and the incremental build recompiles just those.
-for f in "$here"/src/MESO-LUCIANI/*.cpp "$here"/src/MESO-LUCIANI/*.h; do
-  cmp -s "$f" "$copy/src/$(basename "$f")" || cp "$f" "$copy/src/"
-done
-if [ ! -f "$build/CMakeCache.txt" ]; then
+# LAMMPS's CMake finds a package's variants when it is configured (a _kokkos.h beside each
+# style header it knows): a new variant file configures again.
+new_file=no
+install_files() { # <destination> <files...>
+  local to=$1 f
+  shift
+  for f in "$@"; do
+    [ -f "$f" ] || continue
+    [ -f "$to/$(basename "$f")" ] || new_file=yes
+    cmp -s "$f" "$to/$(basename "$f")" || cp "$f" "$to/"
+  done
+}
+install_files "$copy/src" "$here"/src/MESO-LUCIANI/*.cpp "$here"/src/MESO-LUCIANI/*.h
+if [ "$accelerators" = yes ]; then
+  install_files "$copy/src/KOKKOS" "$here"/src/KOKKOS/*.cpp "$here"/src/KOKKOS/*.h
+  install_files "$copy/src/OPENMP" "$here"/src/OPENMP/*.cpp "$here"/src/OPENMP/*.h
+fi
+if [ ! -f "$build/CMakeCache.txt" ] || [ "$new_file" = yes ]; then
   echo "build-lammps-intree: configuring LAMMPS from $tree with MESO-LUCIANI in-tree in $build" >&2
   mkdir -p "$build"
   # shellcheck disable=SC2086

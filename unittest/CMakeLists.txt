@@ -85,6 +85,31 @@ function(add_style_tester_tests lane build)
   endforeach()
 endfunction()
 
+# The OPENMP and KOKKOS stages of the pair tester (omp, kokkos_omp) once more, alone, for a
+# build with both packages: a stage skips when its suffixed style is missing, and here that
+# fails the test.  The ground fix's omp stage runs its plain fix when the variant is missing, so
+# python/test_accelerators.py checks that the variant ran.
+function(add_accelerator_tester_tests lane build)
+  set(work ${CMAKE_BINARY_DIR}/force-styles/${lane}-accelerators)
+  file(MAKE_DIRECTORY ${work})
+  foreach(case ${PAIR_STYLE_CASES} ${CMAKE_CURRENT_SOURCE_DIR}/force-styles/fix-timestep-meso_ground.yaml)
+    get_filename_component(name ${case} NAME_WE)
+    if(name MATCHES "^fix-timestep-")
+      set(tester test_fix_timestep)
+      set(stages "FixTimestep.omp")
+    else()
+      set(tester test_pair_style)
+      set(stages "PairStyle.omp:PairStyle.kokkos_omp")
+    endif()
+    string(REGEX REPLACE "^(mol-pair-|atomic-pair-|fix-timestep-)" "" name ${name})
+    set(test force_style_${lane}_accelerators_${name})
+    add_test(NAME ${test} COMMAND ${build}/style-tester/${tester} ${case} --gtest_filter=${stages}
+             WORKING_DIRECTORY ${work})
+    set_tests_properties(${test} PROPERTIES TIMEOUT 300 ENVIRONMENT "${MPI_ROOT_ENV}"
+                         FAIL_REGULAR_EXPRESSION "SKIPPED")
+  endforeach()
+endfunction()
+
 # `plugin load` for real, in the PLUGIN-enabled LAMMPS of cmake/build-lammps.sh (29Aug2024 from
 # make test, which passes its build folder and source tree here): the plugin tests, then the
 # whole suite again with that LAMMPS's Python module, its lmp and `plugin load` (conftest.py,
@@ -126,6 +151,15 @@ foreach(intree ${MESO_INTREE_LAMMPS_DIRS})
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/intree.sh ${intree} $<TARGET_FILE:lmp-meso>)
   set_tests_properties(intree_build_${lane} PROPERTIES TIMEOUT 600 ENVIRONMENT "${MPI_ROOT_ENV}")
   add_style_tester_tests(intree${lane} ${intree})
+  file(STRINGS "${intree}/CMakeCache.txt" kokkos_on REGEX "^PKG_KOKKOS:BOOL=(ON|on|1|TRUE|YES)$")
+  if(kokkos_on)
+    add_accelerator_tester_tests(intree${lane} ${intree})
+    add_test(NAME accelerators_${lane}
+             COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs
+                     ${CMAKE_CURRENT_SOURCE_DIR}/accelerators)
+    set_tests_properties(accelerators_${lane} PROPERTIES TIMEOUT 2400
+                         ENVIRONMENT "MESO_KOKKOS_LMP=${intree}/lmp;${MPI_ROOT_ENV}")
+  endif()
 endforeach()
 
 # The explorer in a real browser: Debian's chromium driven by playwright-core (installed by

@@ -282,11 +282,15 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     const int i2 = bondlist[n][1];
     const BondCoeff &c = coeffs->types[type];
 
-    const double delx = x[i1][0] - x[i2][0];
-    const double dely = x[i1][1] - x[i2][1];
-    const double delz = x[i1][2] - x[i2][2];
-    const double rsq = delx * delx + dely * dely + delz * delz;
-    const double r = std::sqrt(rsq);
+    MesoLuciani::Contact contact;
+    for (int d = 0; d < 3; d++) contact.del[d] = x[i1][d] - x[i2][d];
+    contact.rsq = contact.del[0] * contact.del[0] + contact.del[1] * contact.del[1] +
+                  contact.del[2] * contact.del[2];
+    // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
+    const double coincident = MesoLuciani::coincident_fraction * d0[type];
+    MesoLuciani::contact_direction(contact, coincident * coincident,
+                                   MesoLuciani::AtomPairFallback{tag[i1], tag[i2], dimension});
+    const double r = contact.r;
     // crossing resolved: a bond that reaches Dbreak within the step acts for the part of the
     // step before (its mean force over the swept lengths below Dbreak), then breaks
     const bool sweep_break = crossing_resolved && c.breakable();
@@ -295,19 +299,8 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
       bondlist[n][2] = 0;
       continue;
     }
-
-    // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
-    double dir[3] = {delx, dely, delz};
-    double scale;
-    if (rsq > 1.0e-20 * d0[type] * d0[type] && rsq > 0.0) {
-      scale = 1.0 / r;
-    } else {
-      MesoLuciani::coincident_direction(tag[i1], tag[i2], dimension, dir);
-      scale = 1.0;
-    }
-    const double rdot = ((v[i1][0] - v[i2][0]) * dir[0] + (v[i1][1] - v[i2][1]) * dir[1] +
-                         (v[i1][2] - v[i2][2]) * dir[2]) *
-                        scale;
+    const double rdot = MesoLuciani::approach_rate(contact, v[i1][0] - v[i2][0],
+                                                   v[i1][1] - v[i2][1], v[i1][2] - v[i2][2]);
 
     double rest = d0[type];
     if (c.plastic()) {
@@ -337,9 +330,10 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
         if (fmag == 0.0) continue;
       }
     }
-    const double fx = -fmag * scale * dir[0];
-    const double fy = -fmag * scale * dir[1];
-    const double fz = -fmag * scale * dir[2];
+    const double fpair = -fmag * contact.scale;
+    const double fx = fpair * contact.dir[0];
+    const double fy = fpair * contact.dir[1];
+    const double fz = fpair * contact.dir[2];
     if (newton_bond || i1 < nlocal) {
       f[i1][0] += fx;
       f[i1][1] += fy;
@@ -354,7 +348,8 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
       const double ebond = eflag ? MesoLuciani::bond_energy(k[type], rest, r) : 0.0;
       // ev_tally wants f_i = del * fbond; for coincident atoms del is zero, and so is the virial
       const double fbond = r > 0.0 ? -fmag / r : 0.0;
-      ev_tally(i1, i2, nlocal, newton_bond, ebond, fbond, delx, dely, delz);
+      ev_tally(i1, i2, nlocal, newton_bond, ebond, fbond, contact.del[0], contact.del[1],
+               contact.del[2]);
     }
   }
 }

@@ -53,10 +53,10 @@ ComputeMesoContacts::~ComputeMesoContacts()
 
 void ComputeMesoContacts::init()
 {
-  pair = dynamic_cast<PairMesoViscoElastic *>(force->pair_match("meso/visco-elastic", 1, 0));
+  pair = dynamic_cast<PairMesoViscoElastic *>(force->pair_match("^meso/visco-elastic", 0, 0));
   if (!pair) {
     int instances = 0;
-    while (force->pair_match("meso/visco-elastic", 1, instances + 1)) instances++;
+    while (force->pair_match("^meso/visco-elastic", 0, instances + 1)) instances++;
     if (instances > 1)
       error->all(FLERR,
                  "{}: pair_style hybrid has {} instances of meso/visco-elastic; this compute "
@@ -81,19 +81,20 @@ void ComputeMesoContacts::compute_peratom()
   const int nall = nlocal + (newton_pair ? atom->nghost : 0);
   for (int i = 0; i < nall; i++) contacts[i][0] = contacts[i][1] = 0.0;
 
-  const NeighList *list = pair->list;
-  if (!list)
+  if (!pair->list)
     error->all(FLERR, "{}: the pair style has no neighbour list yet; use it after a run",
                fmt::format("{} {}", STYLE, id));
+  const PairMesoViscoElastic::HostList list = pair->host_list();
   double **x = atom->x;
   const int *type = atom->type;
   const int *mask = atom->mask;
   // Each pair once: with newton on, a ghost j's count is summed into its owner below; with
-  // newton off, the rank that owns j sees the pair too and counts it there.
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+  // newton off, the rank that owns j sees the pair too and counts it there.  A full list
+  // (KOKKOS) holds each pair under both atoms: each counts its own.
+  for (int ii = 0; ii < list.inum; ii++) {
+    const int i = list.ilist[ii];
+    const int *jlist = list.firstneigh[i];
+    for (int jj = 0; jj < list.numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = x[i][0] - x[j][0];
       const double dy = x[i][1] - x[j][1];
@@ -106,7 +107,7 @@ void ComputeMesoContacts::compute_peratom()
       const double viscous = law.acts(PieceKind::Viscous, r) ? 1.0 : 0.0;
       contacts[i][0] += elastic;
       contacts[i][1] += viscous;
-      if (newton_pair || j < nlocal) {
+      if (list.half && (newton_pair || j < nlocal)) {
         contacts[j][0] += elastic;
         contacts[j][1] += viscous;
       }

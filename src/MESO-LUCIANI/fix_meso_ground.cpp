@@ -266,23 +266,39 @@ void FixMesoGround::post_force_respa(int vflag, int ilevel, int)
 
 void FixMesoGround::post_force(int vflag)
 {
+  begin_step(vflag);
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  ContactSums sums;
+  for (int i = 0; i < nlocal; i++) {
+    ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
+    if (!(mask[i] & groupbit)) continue;
+    double virial[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    visit_contacts(i, ground_force[i], sums, virial);
+    f[i][0] += ground_force[i][0];
+    f[i][1] += ground_force[i][1];
+    f[i][2] += ground_force[i][2];
+    if (evflag) v_tally(i, virial);
+  }
+  add_sums(sums);
+}
+
+void FixMesoGround::begin_step(int vflag)
+{
   if (dtcheck.atoms_changed(lmp)) advise_timestep();
   v_init(vflag);
   energy_local = 0.0;
   force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
   sums_current = false;
   prepare_step();
-  double **f = atom->f;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) {
-    ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
-    if (!(mask[i] & groupbit)) continue;
-    visit_contacts(i, ground_force[i]);
-    f[i][0] += ground_force[i][0];
-    f[i][1] += ground_force[i][1];
-    f[i][2] += ground_force[i][2];
-  }
+}
+
+void FixMesoGround::add_sums(const ContactSums &sums)
+{
+  energy_local += sums.energy;
+  for (int d = 0; d < 4; d++) force_local[d] += sums.force[d];
+  dissipated_local += sums.dissipated;
 }
 
 /* ----------------------------------------------------------------------
@@ -377,12 +393,14 @@ double FixMesoGround::speed_against_ground(const double *v) const
   return std::sqrt(va * va + vb * vb + v[axis] * v[axis]);
 }
 
-void FixMesoGround::visit_contacts(int i, double *fi)
+void FixMesoGround::visit_contacts(int i, double *fi, ContactSums &sums, double *virial) const
 {
   const double *xi = atom->x[i];
   const double *vi = atom->v[i];
-  const MesoLuciani::PackedPair &p = ground->table.pair(1, 1);
+  const MesoLuciani::TableView t = ground->table.view();
+  const MesoLuciani::PackedPair &p = t.pair(1, 1);
   const double dt = update->dt;
+  const double half_dt = 0.5 * dt;
   // crossing resolved: a contact is swept over [D - s, D + s], s = |dD/dt| dt / 2, and
   // |dD/dt| is at most the atom's speed against the ground: so look that much further
   double atom_cut = cut;
@@ -390,6 +408,11 @@ void FixMesoGround::visit_contacts(int i, double *fi)
   const double atom_cutsq = crossing_resolved ? atom_cut * atom_cut : p.cutsq;
   const double h = xi[axis] - plane;
   if (std::fabs(h) >= atom_cut) return;
+  const MesoLuciani::PlaneFallback off_plane{axis, h < 0.0 ? -1.0 : 1.0};
+  // the velocity against the ground, the same for every point
+  double vrel[3] = {vi[0], vi[1], vi[2]};
+  vrel[dir_a] -= ground_velocity[0];
+  if (dir_b >= 0) vrel[dir_b] -= ground_velocity[1];
   const double reach = std::sqrt(atom_cut * atom_cut - h * h);
   const int dims = dir_b < 0 ? 1 : 2;
   const int dir[2] = {dir_a, dir_b};
@@ -435,52 +458,43 @@ void FixMesoGround::visit_contacts(int i, double *fi)
           if (outside) continue;
           if (region && !region->match(point[0], point[1], point[2])) continue;
 
-          double del[3];
-          del[axis] = h;
-          del[dir_a] = ua - point[dir_a];
+          MesoLuciani::Contact c;
+          c.del[axis] = h;
+          c.del[dir_a] = ua - point[dir_a];
           if (dims == 2)
-            del[dir_b] = ub - point[dir_b];
+            c.del[dir_b] = ub - point[dir_b];
           else
-            del[2] = 0.0;
-          const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-          if (rsq >= atom_cutsq) continue;
-          const double r = std::sqrt(rsq);
-          double n[3] = {0.0, 0.0, 0.0};
-          if (rsq > p.coincident_sq) {
-            n[0] = del[0] / r;
-            n[1] = del[1] / r;
-            n[2] = del[2] / r;
-          } else {
-            n[axis] = h < 0.0 ? -1.0 : 1.0; // straight off the plane
-          }
-          double vrel[3] = {vi[0], vi[1], vi[2]};
-          vrel[dir_a] -= ground_velocity[0];
-          if (dims == 2) vrel[dir_b] -= ground_velocity[1];
-          const double rdot = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-          double f_viscous, fmag;
-          if (crossing_resolved) {
-            fmag = MesoLuciani::swept_force(ground->table, p, r, rdot, 0.5 * std::fabs(rdot) * dt,
-                                            f_viscous);
-          } else {
-            f_viscous = MesoLuciani::viscous_force<true>(ground->table, p, r, rdot);
-            fmag = MesoLuciani::elastic_force<true>(ground->table, p, r) + f_viscous;
-          }
+            c.del[2] = 0.0;
+          c.rsq = c.del[0] * c.del[0] + c.del[1] * c.del[1] + c.del[2] * c.del[2];
+          if (c.rsq >= atom_cutsq) continue;
+          double f_viscous;
+          const double fmag =
+              crossing_resolved
+                  ? MesoLuciani::evaluate_contact<MesoLuciani::ALL_EFFECTS | MesoLuciani::CROSSING>(
+                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous)
+                  : MesoLuciani::evaluate_contact<MesoLuciani::ALL_EFFECTS>(
+                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous);
+          const double r = c.r, rdot = c.rdot;
           if (fmag == 0.0 && r >= cut) continue; // swept clear of every piece: no contact
-          const double fx = -fmag * n[0], fy = -fmag * n[1], fz = -fmag * n[2];
+          const double fpair = -fmag * c.scale;
+          const double fx = fpair * c.dir[0], fy = fpair * c.dir[1], fz = fpair * c.dir[2];
           fi[0] += fx;
           fi[1] += fy;
           fi[2] += fz;
-          force_local[0] -= fx;
-          force_local[1] -= fy;
-          force_local[2] -= fz;
-          force_local[3] += 1.0;
-          energy_local += MesoLuciani::elastic_energy<true>(ground->table, p, r);
+          sums.force[0] -= fx;
+          sums.force[1] -= fy;
+          sums.force[2] -= fz;
+          sums.force[3] += 1.0;
+          sums.energy += MesoLuciani::contact_energy<MesoLuciani::ALL_EFFECTS>(t, p, c, 1.0, 1.0);
           // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
-          if (step.tally) dissipated_local += f_viscous * rdot * dt;
+          if (step.tally) sums.dissipated += f_viscous * rdot * dt;
           if (evflag) {
-            double v[6] = {del[0] * fx, del[1] * fy, del[2] * fz,
-                           del[0] * fy, del[0] * fz, del[1] * fz};
-            v_tally(i, v);
+            virial[0] += c.del[0] * fx;
+            virial[1] += c.del[1] * fy;
+            virial[2] += c.del[2] * fz;
+            virial[3] += c.del[0] * fy;
+            virial[4] += c.del[0] * fz;
+            virial[5] += c.del[1] * fz;
           }
         }
       }

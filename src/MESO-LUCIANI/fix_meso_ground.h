@@ -83,7 +83,15 @@ class FixMesoGround : public Fix {
   void prepare_step();
   // |v - ground velocity|: how fast an atom moving at v sweeps past the ground points
   double speed_against_ground(const double *v) const;
-  void visit_contacts(int i, double *fi);
+  // What the contacts of some atoms add up to: this rank's, or one thread's under /omp.
+  struct ContactSums {
+    double energy = 0.0, dissipated = 0.0;
+    double force[4] = {0.0, 0.0, 0.0, 0.0}; // on the ground (3) and the contact count
+  };
+  void begin_step(int vflag);
+  // Atom i's ground force into fi, its contacts' virial (6, when evflag) into virial.
+  void visit_contacts(int i, double *fi, ContactSums &sums, double *virial) const;
+  void add_sums(const ContactSums &sums);
   void gather_sums();
 };
 

@@ -30,7 +30,28 @@
 #include <string>
 #include <vector>
 
+// The per-contact path (the law's kernels and the evaluator below) is compiled for the host and,
+// in KOKKOS kernels, for the device: KOKKOS_INLINE_FUNCTION where Kokkos is included first, the
+// CUDA/HIP qualifiers where a device compiler reads this header on its own, plain inline
+// otherwise.  Nothing on that path allocates, throws or calls a std:: algorithm.
+#if defined(KOKKOS_INLINE_FUNCTION)
+#define MESO_INLINE KOKKOS_INLINE_FUNCTION
+#elif defined(__CUDACC__) || defined(__HIPCC__)
+#define MESO_INLINE __host__ __device__ inline
+#else
+#define MESO_INLINE inline
+#endif
+
 namespace MesoLuciani {
+
+MESO_INLINE double larger(double a, double b)
+{
+  return a < b ? b : a;
+}
+MESO_INLINE double smaller(double a, double b)
+{
+  return b < a ? b : a;
+}
 
 enum class PieceKind : int { Elastic = 0, Viscous = 1 };
 
@@ -383,12 +404,12 @@ struct BondCoeff {
   bool plastic() const { return std::isfinite(Dyield) && rate > 0.0; }
 };
 
-inline double bond_force(double K, double rest, double Z, double D, double Ddot)
+MESO_INLINE double bond_force(double K, double rest, double Z, double D, double Ddot)
 {
   return K * (D - rest) + Z * Ddot;
 }
 
-inline double bond_energy(double K, double rest, double D)
+MESO_INLINE double bond_energy(double K, double rest, double D)
 {
   const double stretch = D - rest;
   return 0.5 * K * stretch * stretch;
@@ -489,6 +510,22 @@ struct PieceRange {
 // Below this fraction of the cutoff, (x_i - x_j)/D is round-off; use the ID-based direction.
 constexpr double coincident_fraction = 1.0e-10;
 
+// What the kernels read of a PackedTable: plain pointers, so that a device kernel can hold one
+// over device copies of the same three arrays (the KOKKOS styles upload them).
+struct TableView {
+  const PackedPair *pairs = nullptr;
+  const PieceRange *ranges = nullptr;
+  const PackedPiece *pieces = nullptr;
+  int stride = 0;
+  double margin = 0.0;
+
+  MESO_INLINE const PackedPair &pair(int itype, int jtype) const
+  {
+    return pairs[itype * stride + jtype];
+  }
+  MESO_INLINE const PieceRange &range(const PackedPair &p) const { return ranges[&p - pairs]; }
+};
+
 class PackedTable {
  public:
   int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
@@ -551,7 +588,17 @@ class PackedTable {
   {
     return pairs[size_t(itype) * stride + jtype];
   }
-  const PieceRange &range(const PackedPair &p) const { return ranges[size_t(&p - pairs.data())]; }
+  TableView view() const
+  {
+    TableView v;
+    v.pairs = pairs.data();
+    v.ranges = ranges.data();
+    v.pieces = pieces.data();
+    v.stride = stride;
+    v.margin = margin;
+    return v;
+  }
+  operator TableView() const { return view(); }
 };
 
 // Evaluation at distance r.  PIECEWISE=false reads only the four-parameter record, which is
@@ -559,11 +606,11 @@ class PackedTable {
 // (Testing r rather than r^2 against the thresholds measured faster: doc/performance.md.)
 
 template <bool PIECEWISE>
-inline double elastic_force(const PackedTable &t, const PackedPair &p, double r)
+MESO_INLINE double elastic_force(const TableView &t, const PackedPair &p, double r)
 {
   if (!PIECEWISE) return r < p.de ? p.k * (r - p.de) : 0.0;
   const PieceRange &range = t.range(p);
-  const PackedPiece *q = t.pieces.data() + range.first_elastic;
+  const PackedPiece *q = t.pieces + range.first_elastic;
   double f = 0.0;
   for (int m = 0; m < range.n_elastic; ++m)
     if (r >= q[m].lo && r < q[m].hi) f += q[m].k * (r - q[m].d0);
@@ -571,11 +618,11 @@ inline double elastic_force(const PackedTable &t, const PackedPair &p, double r)
 }
 
 template <bool PIECEWISE>
-inline double viscous_force(const PackedTable &t, const PackedPair &p, double r, double rdot)
+MESO_INLINE double viscous_force(const TableView &t, const PackedPair &p, double r, double rdot)
 {
   if (!PIECEWISE) return r < p.dv ? p.z * rdot : 0.0;
   const PieceRange &range = t.range(p);
-  const PackedPiece *q = t.pieces.data() + range.first_viscous;
+  const PackedPiece *q = t.pieces + range.first_viscous;
   double zsum = 0.0;
   for (int m = 0; m < range.n_viscous; ++m)
     if (r >= q[m].lo && r < q[m].hi) zsum += q[m].k;
@@ -598,31 +645,31 @@ inline double viscous_force(const PackedTable &t, const PackedPair &p, double r,
 --------------------------------------------------------------------------- */
 
 // The part of [lo, hi) that the sweep [r - h, r + h] covers, as [a, b) and as a fraction.
-inline double swept_fraction(double lo, double hi, double r, double h, double &a, double &b)
+MESO_INLINE double swept_fraction(double lo, double hi, double r, double h, double &a, double &b)
 {
   if (!(h > 0.0)) { // no motion: the piece acts or not, as at a point
     a = b = r;
     return r >= lo && r < hi ? 1.0 : 0.0;
   }
-  a = std::max(lo, r - h);
-  b = std::min(hi, r + h);
+  a = larger(lo, r - h);
+  b = smaller(hi, r + h);
   return b > a ? (b - a) / (2.0 * h) : 0.0;
 }
 
 // The mean force of every piece over the sweep, elastic and viscous (the latter returned
 // in `viscous` too, for the dissipation tally).  As h -> 0 it is elastic_force +
 // viscous_force.
-inline double swept_force(const PackedTable &t, const PackedPair &p, double r, double rdot,
-                          double h, double &viscous)
+MESO_INLINE double swept_force(const TableView &t, const PackedPair &p, double r, double rdot,
+                               double h, double &viscous)
 {
   const PieceRange &range = t.range(p);
-  const PackedPiece *q = t.pieces.data() + range.first_elastic;
+  const PackedPiece *q = t.pieces + range.first_elastic;
   double f = 0.0, a, b;
   for (int m = 0; m < range.n_elastic; ++m) {
     const double w = swept_fraction(q[m].lo, q[m].hi, r, h, a, b);
     if (w > 0.0) f += w * q[m].k * (h > 0.0 ? 0.5 * (a + b) - q[m].d0 : r - q[m].d0);
   }
-  q = t.pieces.data() + range.first_viscous;
+  q = t.pieces + range.first_viscous;
   double zsum = 0.0;
   for (int m = 0; m < range.n_viscous; ++m)
     zsum += swept_fraction(q[m].lo, q[m].hi, r, h, a, b) * q[m].k;
@@ -634,7 +681,7 @@ inline double swept_force(const PackedTable &t, const PackedPair &p, double r, d
 // below hi.  Both forms evaluate the same expression, so the specialised kernel is
 // bit-identical.
 template <bool PIECEWISE>
-inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r)
+MESO_INLINE double elastic_energy(const TableView &t, const PackedPair &p, double r)
 {
   if (!PIECEWISE) {
     if (r >= p.de) return 0.0;
@@ -642,11 +689,11 @@ inline double elastic_energy(const PackedTable &t, const PackedPair &p, double r
     return 0.5 * p.k * (a * a);
   }
   const PieceRange &range = t.range(p);
-  const PackedPiece *q = t.pieces.data() + range.first_elastic;
+  const PackedPiece *q = t.pieces + range.first_elastic;
   double u = 0.0;
   for (int m = 0; m < range.n_elastic; ++m) {
     if (r >= q[m].hi) continue;
-    const double a = std::max(r, q[m].lo) - q[m].d0;
+    const double a = larger(r, q[m].lo) - q[m].d0;
     const double b = q[m].hi - q[m].d0;
     u += 0.5 * q[m].k * (a * a - b * b);
   }
@@ -826,7 +873,7 @@ inline double reduced_mass(double m1, double m2)
    the forces equal and opposite.  In 2d, e lies in the xy plane.
 --------------------------------------------------------------------------- */
 
-inline uint64_t mix_bits(uint64_t z)
+MESO_INLINE uint64_t mix_bits(uint64_t z)
 {
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -834,21 +881,166 @@ inline uint64_t mix_bits(uint64_t z)
   return z ^ (z >> 31);
 }
 
-inline void coincident_direction(int64_t tag_i, int64_t tag_j, int dimension, double n[3])
+MESO_INLINE void coincident_direction(int64_t tag_i, int64_t tag_j, int dimension, double n[3])
 {
-  const uint64_t lo = uint64_t(std::min(tag_i, tag_j));
-  const uint64_t hi = uint64_t(std::max(tag_i, tag_j));
+  const uint64_t lo = uint64_t(tag_i < tag_j ? tag_i : tag_j);
+  const uint64_t hi = uint64_t(tag_i < tag_j ? tag_j : tag_i);
   const uint64_t h1 = mix_bits(lo * 0x100000001b3ULL ^ mix_bits(hi));
   const uint64_t h2 = mix_bits(h1);
   const double two_pi = 6.283185307179586;
   const double phi = two_pi * double(h1 >> 11) * (1.0 / 9007199254740992.0);
   double cos_theta = 0.0;
   if (dimension == 3) cos_theta = 2.0 * double(h2 >> 11) * (1.0 / 9007199254740992.0) - 1.0;
-  const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+  const double sin_theta = std::sqrt(larger(0.0, 1.0 - cos_theta * cos_theta));
   const double sign = tag_i > tag_j ? 1.0 : -1.0;
   n[0] = sign * sin_theta * std::cos(phi);
   n[1] = sign * sin_theta * std::sin(phi);
   n[2] = sign * cos_theta;
+}
+
+/* ---------------------------------------------------------------------------
+   One contact, evaluated.  Every site that applies the law to two bodies (the
+   pair kernels, the ground's contact visit, the bond, the network time-step
+   estimate, and their KOKKOS and OPENMP variants) takes the same steps: the
+   distance D and the unit vector n = (x_i - x_j)/D with its fallback for
+   coincident bodies, the approach rate Ddot = (v_i - v_j).n, and the law's
+   force at D or over the step's sweep.  They are written once, here; a site
+   keeps its own loop and bookkeeping.  n is kept as dir * scale (del and 1/D
+   normally), so that the force needs no division of its own.
+--------------------------------------------------------------------------- */
+
+// The effects a kernel is compiled with (evaluate_contact's EFFECTS); a style picks the fewest
+// its coefficients need, and every choice gives the same numbers as ALL_EFFECTS.
+// CROSSING: "crossing resolved", each piece averaged over the distances swept in a step.
+// SIZED: "size radius", every threshold scaled by the pair's sum of radii s.
+enum EffectFlag : int {
+  ELASTIC = 1,
+  VISCOUS = 2,
+  PIECEWISE = 4,
+  ALL_EFFECTS = 7,
+  CROSSING = 8,
+  SIZED = 16
+};
+
+struct Contact {
+  double del[3]; // x_i - x_j (set by the caller)
+  double rsq;    // |del|^2 (set by the caller)
+  double r;      // D
+  double dir[3]; // n = dir * scale
+  double scale;
+  double rdot; // dD/dt, or 0 where the kernel reads no velocities
+};
+
+// Coincident atoms: n from their two IDs (coincident_direction), the same on every rank.
+struct AtomPairFallback {
+  int64_t tag_i, tag_j;
+  int dimension;
+  MESO_INLINE void operator()(double n[3]) const
+  {
+    coincident_direction(tag_i, tag_j, dimension, n);
+  }
+};
+
+// An atom on a ground point: straight off the plane, on the atom's side of it.
+struct PlaneFallback {
+  int axis;
+  double side; // +1 or -1
+  MESO_INLINE void operator()(double n[3]) const
+  {
+    n[0] = n[1] = n[2] = 0.0;
+    n[axis] = side;
+  }
+};
+
+// Whether the sweep or the point can reach the pair at all: below the cutoff, widened by the
+// crossing margin under CROSSING; under SIZED, the cutoff times s, and s > 0.  Tested on rsq,
+// so that nothing beyond it costs a square root.
+template <int EFFECTS>
+MESO_INLINE bool within_reach(const PackedPair &p, double rsq, double s, double margin)
+{
+  constexpr bool RESOLVED = (EFFECTS & CROSSING) != 0;
+  if (EFFECTS & SIZED) {
+    const double reach = RESOLVED ? p.cut * s + margin : p.cut * s;
+    return !(rsq >= reach * reach || !(s > 0.0));
+  }
+  return !(rsq >= (RESOLVED ? p.reach_sq : p.cutsq));
+}
+
+// D and n; below sqrt(coincident_sq) (round-off) n comes from `fallback`.
+template <class Fallback>
+MESO_INLINE void contact_direction(Contact &c, double coincident_sq, const Fallback &fallback)
+{
+  // 1/D as D * (1/D^2): the division runs alongside the square root instead of after it,
+  // which shortens the longest dependency chain of a pair (doc/performance.md).
+  const double rsqinv = 1.0 / c.rsq;
+  c.r = std::sqrt(c.rsq);
+  c.dir[0] = c.del[0];
+  c.dir[1] = c.del[1];
+  c.dir[2] = c.del[2];
+  if (c.rsq > coincident_sq) {
+    c.scale = c.r * rsqinv;
+  } else {
+    fallback(c.dir);
+    c.scale = 1.0;
+  }
+}
+
+// Ddot from the relative velocity v_i - v_j.
+MESO_INLINE double approach_rate(const Contact &c, double dvx, double dvy, double dvz)
+{
+  return (dvx * c.dir[0] + dvy * c.dir[1] + dvz * c.dir[2]) * c.scale;
+}
+
+// The law's force F on the contact (the force on i is -F n) at D, or under CROSSING its mean
+// over the sweep [D - h, D + h], h = |Ddot| dt / 2; `viscous` gets the viscous part (for the
+// dissipation tally).  Under SIZED the law of ratios is read at D/s (scaled_law).
+template <int EFFECTS>
+MESO_INLINE double contact_force(const TableView &t, const PackedPair &p, const Contact &c,
+                                 double s, double half_dt, double &viscous)
+{
+  constexpr bool HAS_ELASTIC = (EFFECTS & ELASTIC) != 0;
+  constexpr bool HAS_VISCOUS = (EFFECTS & VISCOUS) != 0;
+  constexpr bool IS_PIECEWISE = (EFFECTS & PIECEWISE) != 0;
+  constexpr bool RESOLVED = (EFFECTS & CROSSING) != 0;
+  constexpr bool IS_SIZED = (EFFECTS & SIZED) != 0;
+  const double inv_s = IS_SIZED ? 1.0 / s : 1.0;
+  const double ratio = IS_SIZED ? c.r * inv_s : c.r;
+  double fmag = HAS_ELASTIC && !RESOLVED ? s * elastic_force<IS_PIECEWISE>(t, p, ratio) : 0.0;
+  viscous = 0.0;
+  if (HAS_VISCOUS) {
+    if (RESOLVED) {
+      // the sweep in ratio units: rate and half-width over s, the mean force times s
+      const double ratio_rate = IS_SIZED ? c.rdot * inv_s : c.rdot;
+      fmag = s * swept_force(t, p, ratio, ratio_rate, std::fabs(ratio_rate) * half_dt, viscous);
+      if (IS_SIZED) viscous *= s;
+    } else {
+      viscous = viscous_force<IS_PIECEWISE>(t, p, ratio, c.rdot);
+      fmag += viscous;
+    }
+  }
+  return fmag;
+}
+
+// The elastic energy of the contact, times `factor` (a special-bond weight, or 1).
+template <int EFFECTS>
+MESO_INLINE double contact_energy(const TableView &t, const PackedPair &p, const Contact &c,
+                                  double s, double factor)
+{
+  if (!(EFFECTS & ELASTIC)) return 0.0;
+  const double ratio = (EFFECTS & SIZED) ? c.r * (1.0 / s) : c.r;
+  return factor * s * s * elastic_energy<(EFFECTS & PIECEWISE) != 0>(t, p, ratio);
+}
+
+// All of it for a contact within reach: direction, approach rate (from the relative velocity
+// dv, read only when the law has viscous pieces), and the force.
+template <int EFFECTS, class Fallback>
+MESO_INLINE double evaluate_contact(const TableView &t, const PackedPair &p, Contact &c,
+                                    const double dv[3], double s, double half_dt,
+                                    const Fallback &fallback, double &viscous)
+{
+  contact_direction(c, (EFFECTS & SIZED) ? p.coincident_sq * s * s : p.coincident_sq, fallback);
+  c.rdot = (EFFECTS & VISCOUS) ? approach_rate(c, dv[0], dv[1], dv[2]) : 0.0;
+  return contact_force<EFFECTS>(t, p, c, s, half_dt, viscous);
 }
 
 } // namespace MesoLuciani

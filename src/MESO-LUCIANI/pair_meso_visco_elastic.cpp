@@ -12,6 +12,7 @@
 #include "pair_meso_visco_elastic.h"
 #include "meso_law.h"
 #include "meso_lammps_compat.h"
+#include "pair_meso_visco_elastic_kernel.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -34,8 +35,14 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
+using MesoLuciani::ALL_EFFECTS;
+using MesoLuciani::CROSSING;
+using MesoLuciani::ELASTIC;
 using MesoLuciani::PackedPair;
 using MesoLuciani::PairLaw;
+using MesoLuciani::PIECEWISE;
+using MesoLuciani::SIZED;
+using MesoLuciani::VISCOUS;
 
 struct PairMesoViscoElastic::Laws {
   std::vector<PairLaw> coeff_law;  // as pair_coeff said (i <= j; mirrored)
@@ -519,45 +526,15 @@ void PairMesoViscoElastic::advise_network()
   for (int i = 0; i < nall; i++)
     for (int v = 0; v < NETWORK_VALUES; v++) network[i][v] = 0.0;
 
-  double **x = atom->x;
-  const int *type = atom->type;
-  const tagint *tag = atom->tag;
-  const double *special_lj = force->special_lj;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int special = sbmask(jlist[jj]);
-      const int j = jlist[jj] & NEIGHMASK;
-      double n[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-      const double rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-      if (rsq >= cutsq[type[i]][type[j]]) continue;
-      const double r = std::sqrt(rsq);
-      const double scale = threshold_scale(i, j);
-      if (!(scale > 0.0)) continue;
-      double k, z;
-      MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], r / scale, k, z);
-      if (special) {
-        k *= special_lj[special];
-        z *= special_lj[special];
-      }
-      if (k == 0.0 && z == 0.0) continue;
-      if (r > 0.0) {
-        n[0] /= r;
-        n[1] /= r;
-        n[2] /= r;
-      } else {
-        MesoLuciani::coincident_direction(tag[i], tag[j], domain->dimension, n);
-      }
-      for (const int a : {i, j}) {
-        if (a == j && !(newton_pair || j < nlocal)) continue;
-        MesoLuciani::add_network_rows(k, n, &network[a][0]);
-        MesoLuciani::add_network_rows(z, n, &network[a][3]);
-        network[a][6] += k > 0.0 ? 1.0 : 0.0;
-      }
-    }
+  const HostList contacts = host_list();
+  for (int ii = 0; ii < contacts.inum; ii++) {
+    const int i = contacts.ilist[ii];
+    for (int jj = 0; jj < contacts.numneigh[i]; jj++)
+      add_network_contact(i, contacts.firstneigh[i][jj], contacts.half);
   }
   if (newton_pair) MesoCompat::reverse_comm(comm, this);
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
 
   // the smallest dt_c over the atoms, and which atom it is (MINLOC over (dt_c, rank))
   struct {
@@ -585,6 +562,52 @@ void PairMesoViscoElastic::advise_network()
                  fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}", details[0],
                              details[1], details[2]),
                  "no contacts now", MesoTimestepCheck::NETWORK);
+}
+
+PairMesoViscoElastic::HostList PairMesoViscoElastic::host_list()
+{
+  return HostList{list->inum, list->ilist, list->numneigh, list->firstneigh, true};
+}
+
+// One neighbour-list entry (j with its special bits) of atom i: its stiffness and damping
+// rows, to i, and to j too when the list holds the pair once (half lists).
+void PairMesoViscoElastic::add_network_contact(int i, int jentry, bool half_list)
+{
+  double **x = atom->x;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int special = sbmask(jentry);
+  const int j = jentry & NEIGHMASK;
+  MesoLuciani::Contact c;
+  for (int d = 0; d < 3; d++) c.del[d] = x[i][d] - x[j][d];
+  c.rsq = c.del[0] * c.del[0] + c.del[1] * c.del[1] + c.del[2] * c.del[2];
+  if (c.rsq >= cutsq[type[i]][type[j]]) return;
+  const double scale = threshold_scale(i, j);
+  if (!(scale > 0.0)) return;
+  const PackedPair &p = laws->table.pair(type[i], type[j]);
+  MesoLuciani::contact_direction(c, p.coincident_sq * scale * scale,
+                                 MesoLuciani::AtomPairFallback{tag[i], tag[j], domain->dimension});
+  double k, z;
+  MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], c.r / scale, k, z);
+  if (special) {
+    k *= force->special_lj[special];
+    z *= force->special_lj[special];
+  }
+  if (k == 0.0 && z == 0.0) return;
+  const double n[3] = {c.dir[0] * c.scale, c.dir[1] * c.scale, c.dir[2] * c.scale};
+  const int nlocal = atom->nlocal;
+  for (const int a : {i, j}) {
+    if (a == j && !(half_list && (force->newton_pair || j < nlocal))) continue;
+    MesoLuciani::add_network_rows(k, n, &network[a][0]);
+    MesoLuciani::add_network_rows(z, n, &network[a][3]);
+    network[a][6] += k > 0.0 ? 1.0 : 0.0;
+  }
+}
+
+const MesoLuciani::PackedTable &PairMesoViscoElastic::packed_table()
+{
+  if (table_stale) refresh_table();
+  return laws->table;
 }
 
 int PairMesoViscoElastic::pack_reverse_comm(int n, int first, double *buf)
@@ -645,6 +668,7 @@ void PairMesoViscoElastic::refresh_table()
 {
   laws->table.build(atom->ntypes, laws->active_law, crossing_resolved ? crossing_margin : 0.0);
   table_stale = false;
+  ++table_version;
   effects = (laws->table.any_elastic ? ELASTIC : 0) | (laws->table.any_viscous ? VISCOUS : 0) |
             (laws->table.all_four_parameter ? 0 : PIECEWISE);
   if (general_kernel) effects = ALL_EFFECTS;
@@ -728,6 +752,14 @@ void PairMesoViscoElastic::check_neighbor_settings()
 void PairMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  prepare_compute();
+  run_kernel(0, list->inum, atom->f[0], SerialTally{this});
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+// Everything a force evaluation does before the pair loop, for this style and its /omp variant.
+void PairMesoViscoElastic::prepare_compute()
+{
   if (table_stale) refresh_table();
   if (dtcheck.atoms_changed(lmp)) advise_timestep(true);
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
@@ -738,162 +770,11 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
   if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
       (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
     advise_network();
-
-  // Each kernel carries only the terms this scene uses: no velocity reads without
-  // viscous pieces, no piece loop when every pair is four-parameter.
-  if (size_by_radius) {
-    if (evflag)
-      force->newton_pair ? eval_dispatch<1, 1, SIZED>() : eval_dispatch<1, 0, SIZED>();
-    else
-      force->newton_pair ? eval_dispatch<0, 1, SIZED>() : eval_dispatch<0, 0, SIZED>();
-  } else {
-    if (evflag)
-      force->newton_pair ? eval_dispatch<1, 1, 0>() : eval_dispatch<1, 0, 0>();
-    else
-      force->newton_pair ? eval_dispatch<0, 1, 0>() : eval_dispatch<0, 0, 0>();
-  }
-  if (vflag_fdotr) virial_fdotr_compute();
 }
 
-template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG> void PairMesoViscoElastic::eval_dispatch()
+MesoLuciani::TableView PairMesoViscoElastic::table_view() const
 {
-  switch (effects) {
-  case 0:
-    return; // no pair interacts: nothing is even in the neighbour lists
-  case ELASTIC:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | SIZE_FLAG>();
-  case VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | SIZE_FLAG>();
-  case ELASTIC | VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS | SIZE_FLAG>();
-  case PIECEWISE:
-    return;
-  case ELASTIC | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE | SIZE_FLAG>();
-  case VISCOUS | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE | SIZE_FLAG>();
-  case ALL_EFFECTS | CROSSING:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING | SIZE_FLAG>();
-  default:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | SIZE_FLAG>();
-  }
-}
-
-template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void PairMesoViscoElastic::eval()
-{
-  constexpr bool HAS_ELASTIC = (EFFECTS & ELASTIC) != 0;
-  constexpr bool HAS_VISCOUS = (EFFECTS & VISCOUS) != 0;
-  constexpr bool IS_PIECEWISE = (EFFECTS & PIECEWISE) != 0;
-  constexpr bool RESOLVED = (EFFECTS & CROSSING) != 0;
-  constexpr bool IS_SIZED = (EFFECTS & SIZED) != 0;
-  const double half_dt = 0.5 * update->dt;
-  const int inum = list->inum;
-  if (inum == 0) return;
-  // Flat views of x, v, f (LAMMPS stores them contiguously): one indirection less per pair.
-  const double *const __restrict x = atom->x[0];
-  const double *const __restrict v = HAS_VISCOUS ? atom->v[0] : nullptr;
-  double *const __restrict f = atom->f[0];
-  const double *const radius = IS_SIZED ? atom->radius : nullptr;
-  const int *const type = atom->type;
-  const tagint *const tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const double *const special_lj = force->special_lj;
-  const int dimension = domain->dimension;
-  const int *const ilist = list->ilist;
-  const int *const numneigh = list->numneigh;
-  int **const firstneigh = list->firstneigh;
-  const MesoLuciani::PackedTable &t = laws->table;
-  const double margin = t.margin;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
-    const double radius_i = IS_SIZED ? radius[i] : 0.0;
-    const PackedPair *const row = &t.pairs[size_t(type[i]) * t.stride];
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-
-    for (int jj = 0; jj < jnum; jj++) {
-      int j = jlist[jj];
-      const int special = sbmask(j);
-      j &= NEIGHMASK;
-
-      const double delx = xi - x[3 * j];
-      const double dely = yi - x[3 * j + 1];
-      const double delz = zi - x[3 * j + 2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const PackedPair &p = row[type[j]];
-      // Under "size radius" the table holds the law of ratios: its distances times the pair's
-      // contact distance s (meso_law.h, scaled_law), evaluated at D/s.
-      const double s = IS_SIZED ? radius_i + radius[j] : 1.0;
-      if (IS_SIZED) {
-        const double reach = RESOLVED ? p.cut * s + margin : p.cut * s;
-        if (rsq >= reach * reach || !(s > 0.0)) continue;
-      } else if (rsq >= (RESOLVED ? p.reach_sq : p.cutsq)) {
-        continue; // no square root beyond it
-      }
-
-      // 1/D as D * (1/D^2): the division runs alongside the square root instead of after it,
-      // which shortens the longest dependency chain of a pair (doc/performance.md).
-      const double rsqinv = 1.0 / rsq;
-      const double r = std::sqrt(rsq);
-      // n = (x_i - x_j)/D written as dir * scale: del/r normally, the ID-based unit vector
-      // for coincident atoms.
-      double dir[3] = {delx, dely, delz};
-      double scale;
-      if (rsq > (IS_SIZED ? p.coincident_sq * s * s : p.coincident_sq)) {
-        scale = r * rsqinv;
-      } else {
-        MesoLuciani::coincident_direction(tag[i], tag[j], dimension, dir);
-        scale = 1.0;
-      }
-      const double inv_s = IS_SIZED ? 1.0 / s : 1.0;
-      const double ratio = IS_SIZED ? r * inv_s : r; // D/s: where the law of ratios is read
-
-      double fmag = HAS_ELASTIC && !RESOLVED
-                        ? s * MesoLuciani::elastic_force<IS_PIECEWISE>(t, p, ratio)
-                        : 0.0;
-      if (HAS_VISCOUS) {
-        const double rdot =
-            ((v[3 * i] - v[3 * j]) * dir[0] + (v[3 * i + 1] - v[3 * j + 1]) * dir[1] +
-             (v[3 * i + 2] - v[3 * j + 2]) * dir[2]) *
-            scale;
-        if (RESOLVED) {
-          // the sweep in ratio units: rate and half-width over s, the mean force times s
-          double viscous;
-          const double ratio_rate = IS_SIZED ? rdot * inv_s : rdot;
-          fmag = s * MesoLuciani::swept_force(t, p, ratio, ratio_rate,
-                                              std::fabs(ratio_rate) * half_dt, viscous);
-        } else {
-          fmag += MesoLuciani::viscous_force<IS_PIECEWISE>(t, p, ratio, rdot);
-        }
-      }
-      if (special) fmag *= special_lj[special];
-
-      const double fpair = -fmag * scale;
-      const double fx = fpair * dir[0], fy = fpair * dir[1], fz = fpair * dir[2];
-      fxi += fx;
-      fyi += fy;
-      fzi += fz;
-      if (NEWTON_PAIR || j < nlocal) {
-        f[3 * j] -= fx;
-        f[3 * j + 1] -= fy;
-        f[3 * j + 2] -= fz;
-      }
-      if (EVFLAG) {
-        const double factor_lj = special ? special_lj[special] : 1.0;
-        const double evdwl =
-            eflag_either && HAS_ELASTIC
-                ? factor_lj * s * s * MesoLuciani::elastic_energy<IS_PIECEWISE>(t, p, ratio)
-                : 0.0;
-        ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
-      }
-    }
-    f[3 * i] += fxi;
-    f[3 * i + 1] += fyi;
-    f[3 * i + 2] += fzi;
-  }
+  return laws->table.view();
 }
 
 /* ----------------------------------------------------------------------

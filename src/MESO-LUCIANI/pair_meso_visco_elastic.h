@@ -25,7 +25,9 @@ PairStyle(meso/visco-elastic,PairMesoViscoElastic);
 
 namespace MesoLuciani {
 struct PairLaw;
-}
+struct TableView;
+class PackedTable;
+} // namespace MesoLuciani
 
 namespace LAMMPS_NS {
 
@@ -58,6 +60,16 @@ class PairMesoViscoElastic : public Pair {
   // What the thresholds of atoms i and j are multiplied by: 1, or under "size radius" the sum
   // of their radii (a law's distances are then ratios of the contact distance).
   double threshold_scale(int i, int j) const;
+  // The neighbour list of the last force evaluation as host arrays, for the host loops around
+  // the kernel (the network advice, compute meso/contacts); `half`: each pair is listed once.
+  // The KOKKOS variant copies its device list here.
+  struct HostList {
+    int inum;
+    const int *ilist, *numneigh;
+    int *const *firstneigh;
+    bool half;
+  };
+  virtual HostList host_list();
 
  protected:
   // What pair_coeff said and what is in force after mixing and fix adapt, per type pair,
@@ -66,6 +78,8 @@ class PairMesoViscoElastic : public Pair {
   struct Laws;
   std::unique_ptr<Laws> laws;
   bool table_stale;
+  int table_version = 0; // counts the rebuilds of the packed table (KOKKOS uploads each)
+  const MesoLuciani::PackedTable &packed_table();
   MesoTimestepCheck dtcheck;
 
   // Four-parameter values per type pair, exposed through extract() so that
@@ -88,20 +102,12 @@ class PairMesoViscoElastic : public Pair {
   double **network = nullptr;
   int network_nmax = 0;
   void advise_network();
+  void add_network_contact(int i, int jentry, bool half_list);
   void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();
 
-  // The effects a kernel is compiled with; init picks the fewest the coefficients need.
-  // CROSSING: "crossing resolved", each piece averaged over the distances swept in a step.
-  // SIZED: "size radius", every threshold scaled by the pair's sum of radii.
-  enum Effect {
-    ELASTIC = 1,
-    VISCOUS = 2,
-    PIECEWISE = 4,
-    ALL_EFFECTS = 7,
-    CROSSING = 8,
-    SIZED = 16
-  };
+  // The effects the kernel is compiled with (MesoLuciani::EffectFlag); init picks the fewest
+  // the coefficients need.
   int effects;
   bool general_kernel;    // "kernel general": always all effects (for tests and benchmarks)
   bool crossing_resolved; // "crossing resolved"
@@ -117,8 +123,18 @@ class PairMesoViscoElastic : public Pair {
   void find_largest_radii();
   void check_radii();
   bool zero_radius_warned = false; // atoms of radius 0 under size radius (said once a run)
-  template <int EVFLAG, int NEWTON_PAIR, int EFFECTS> void eval();
-  template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG> void eval_dispatch();
+
+  // The force evaluation (pair_meso_visco_elastic_kernel.h): what precedes the pair loop, and
+  // the loop over list entries [iifrom, iito) into the force array f (3 per atom), tallying
+  // energy and virial through `tally` (ev_tally_xyz here, a thread's tally in /omp).
+  void prepare_compute();
+  MesoLuciani::TableView table_view() const;
+  struct SerialTally;
+  template <class Tally> void run_kernel(int iifrom, int iito, double *f, const Tally &tally);
+  template <int EVFLAG, int NEWTON_PAIR, int SIZE_FLAG, class Tally>
+  void eval_dispatch(int iifrom, int iito, double *f, const Tally &tally);
+  template <int EVFLAG, int NEWTON_PAIR, int EFFECTS, class Tally>
+  void eval(int iifrom, int iito, double *f, const Tally &tally);
 };
 
 } // namespace LAMMPS_NS

@@ -1,0 +1,125 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""Every shipped example input under the accelerator variants, against the plain styles.
+
+Run by ctest (accelerators_<version>) with the lmp of the KOKKOS + OPENMP in-tree build
+(cmake/build-lammps-intree.sh with MESO_INTREE_ACCELERATORS=yes) in MESO_KOKKOS_LMP.  Each
+input is cut to its first 100 steps (its first `run` becomes `run 100` and LAMMPS quits
+there), then run plain, with `-k on t N -sf kk` and with `-sf omp -pk omp N` at 1 and 2
+threads, and at 2 MPI ranks: every thermo value of the last line must equal the plain run's
+within 1e-10 relative.  LAMMPS 29Aug2024 itself refuses fix pour under KOKKOS ("Cannot yet use
+fix pour with the KOKKOS package"): for the inputs that pour, the /kk runs must stop with that
+error and nothing else.  A variant that computed another force (a missing ghost velocity, a
+kernel without the viscous term, a table not uploaded after pair_coeff) fails it."""
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LMP = os.environ.get("MESO_KOKKOS_LMP", "")
+INPUTS = sorted(ROOT.glob("examples/*/in.*"))
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1", OMP_PROC_BIND="false")
+VARIANTS = {
+    "kk-1": (1, ["-k", "on", "t", "1", "-sf", "kk"]),
+    "kk-2": (1, ["-k", "on", "t", "2", "-sf", "kk"]),
+    "omp-1": (1, ["-sf", "omp", "-pk", "omp", "1"]),
+    "omp-2": (1, ["-sf", "omp", "-pk", "omp", "2"]),
+    "kk-2ranks": (2, ["-k", "on", "t", "1", "-sf", "kk"]),
+    "omp-2ranks": (2, ["-sf", "omp", "-pk", "omp", "1"]),
+}
+
+
+# fix langevin/kk draws from Kokkos's random pool, not from the plain fix's generator: in the
+# accelerated runs fix langevin keeps its plain style (`suffix off` around it), so that the
+# comparison is of this package's variants alone.
+OWN_RANDOM_NUMBERS = re.compile(r"^\s*fix\s+\S+\s+\S+\s+langevin\s")
+
+
+def first_100_steps(tree, accelerated):
+    """The examples' copy whose inputs stop after 100 steps of their first run, with thermo
+    values printed to 15 digits."""
+    shutil.copytree(ROOT / "examples", tree)
+    for script in tree.glob("*/in.*"):
+        lines = script.read_text().split("\n")
+        for n, line in enumerate(lines):
+            continued = n > 0 and lines[n - 1].rstrip().endswith("&")
+            if accelerated and OWN_RANDOM_NUMBERS.match(line) and not continued:
+                lines[n] = f"suffix off\n{line}\nsuffix on"
+            if re.match(r"\s*run\s", line) and not continued:
+                lines[n] = "thermo_modify format float %.15g\nrun 100\nquit"
+                break
+        script.write_text("\n".join(lines))
+
+
+@pytest.fixture(scope="module")
+def scenes(tmp_path_factory):
+    if not LMP:
+        pytest.fail("MESO_KOKKOS_LMP names no lmp (ctest sets it for the KOKKOS lane)")
+    trees = {}
+    for kind in ("plain", "accelerated"):
+        trees[kind] = tmp_path_factory.mktemp(kind) / "examples"
+        first_100_steps(trees[kind], kind == "accelerated")
+    return trees
+
+
+def last_thermo(log):
+    """The last thermo line, with the header it is printed under."""
+    last, header = (None, None), None
+    for line in log.split("\n"):
+        words = line.split()
+        if words[:1] == ["Step"]:
+            header = words
+        elif header and len(words) == len(header):
+            try:
+                last = (header, [float(w) for w in words])
+            except ValueError:
+                header = None
+    return last
+
+
+# What LAMMPS, not this package, refuses under the KOKKOS package.
+KOKKOS_REFUSED = "Cannot yet use fix pour with the KOKKOS package"
+
+
+def run(trees, script, name, ranks, flags):
+    scenes = trees["accelerated" if flags else "plain"]
+    work = scenes.parent / f"{script.parent.name}-{script.name}-{name}"
+    work.mkdir()
+    cmd = ([LMP] if ranks == 1 else ["mpirun", "-np", str(ranks), LMP]) + [
+        "-in", str(scenes / script.parent.name / script.name), "-var", "scenes", str(scenes),
+        "-log", "log.lammps", "-screen", "none", "-nocite"] + flags
+    done = subprocess.run(cmd, cwd=work, env=ENV, capture_output=True, text=True, timeout=600)
+    log = (work / "log.lammps").read_text() if (work / "log.lammps").exists() else ""
+    if done.returncode != 0 and "-sf" in flags and flags[flags.index("-sf") + 1] == "kk" \
+            and f"ERROR: {KOKKOS_REFUSED}" in log:
+        return None
+    assert done.returncode == 0, (name, log[-3000:] + done.stderr[-2000:])
+    return log
+
+
+@pytest.mark.parametrize("script", INPUTS, ids=[f"{p.parent.name}/{p.name}" for p in INPUTS])
+def test_example_matches_the_plain_run(scenes, script):
+    """Each variant against the plain styles on as many ranks (an input may draw per-rank
+    random numbers, as `random()` in an atom-style variable does)."""
+    plain = {ranks: last_thermo(run(scenes, script, f"plain-{ranks}ranks", ranks, []))
+             for ranks in (1, 2)}
+    assert plain[1][1] is not None, "no thermo output"
+    included = [p for p in (ROOT / "examples").glob("*/in.*")
+                if f"/{p.parent.name}/{p.name}" in script.read_text()]
+    pours = any(re.search(r"fix\s+\S+\s+\S+\s+pour\s", p.read_text())
+                for p in [script] + included)
+    for name, (ranks, flags) in VARIANTS.items():
+        log = run(scenes, script, name, ranks, flags)
+        if log is None:
+            assert pours, (name, "refused fix pour, but the input pours nothing")
+            continue
+        plain_header, values_plain = plain[ranks]
+        header, values = last_thermo(log)
+        assert header == plain_header and values is not None, (name, log[-2000:])
+        for word, a, b in zip(header, values, values_plain):
+            assert abs(a - b) <= 1e-10 * max(abs(b), 1e-300) or a == b, (name, word, a, b)
