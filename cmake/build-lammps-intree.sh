@@ -20,9 +20,22 @@ options="-DPKG_GRANULAR=on -DPKG_MOLECULE=on -DBUILD_MPI=on -DLAMMPS_EXCEPTIONS=
  -DBUILD_SHARED_LIBS=on -DCMAKE_BUILD_TYPE=Release -DWITH_JPEG=off -DWITH_PNG=off
  -DWITH_FFMPEG=off -DWITH_GZIP=off"
 accelerators=${MESO_INTREE_ACCELERATORS:-no}
-if [ "$accelerators" = yes ]; then
-  options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_OPENMP=on -DKokkos_ENABLE_SERIAL=on
- -DPKG_OPENMP=on -DBUILD_OMP=on"
+case "$accelerators" in
+  no) ;;
+  yes)
+    options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_OPENMP=on -DKokkos_ENABLE_SERIAL=on
+ -DPKG_OPENMP=on -DBUILD_OMP=on" ;;
+  cuda) # bench/gpu/run.sh: KOKKOS on an NVIDIA Hopper GPU (sm_90), nvcc through Kokkos's wrapper
+    options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_CUDA=on -DKokkos_ENABLE_SERIAL=on
+ -DKokkos_ARCH_HOPPER90=on -DCMAKE_CXX_COMPILER=$tree/lib/kokkos/bin/nvcc_wrapper" ;;
+  *) echo "build-lammps-intree: MESO_INTREE_ACCELERATORS is no, yes or cuda, not '$accelerators'" >&2
+     exit 1 ;;
+esac
+# MESO_INTREE_MPI=no: LAMMPS's serial STUBS instead of MPI (a machine without MPI), and then
+# no style testers (they need MPI); MESO_INTREE_TESTERS=no skips the testers alone.
+if [ "${MESO_INTREE_MPI:-yes}" = no ]; then
+  options=${options/-DBUILD_MPI=on/-DBUILD_MPI=off}
+  MESO_INTREE_TESTERS=no
 fi
 key=$(printf '%s\n%s\n' "$tree" "$options" | md5sum | cut -c1-12)
 copy="$cache/lammps-intree-$key/tree"
@@ -31,7 +44,7 @@ if [ ! -d "$copy/src" ]; then
   mkdir -p "$copy"
   cp -a "$tree/cmake" "$tree/src" "$tree/unittest" "$copy/"
 fi
-if [ "$accelerators" = yes ] && [ ! -d "$copy/lib/kokkos" ]; then
+if [ "$accelerators" != no ] && [ ! -d "$copy/lib/kokkos" ]; then
   mkdir -p "$copy/lib"
   cp -a "$tree/lib/kokkos" "$copy/lib/"
 fi
@@ -50,7 +63,7 @@ install_files() { # <destination> <files...>
   done
 }
 install_files "$copy/src" "$here"/src/MESO-LUCIANI/*.cpp "$here"/src/MESO-LUCIANI/*.h
-if [ "$accelerators" = yes ]; then
+if [ "$accelerators" != no ]; then
   install_files "$copy/src/KOKKOS" "$here"/src/KOKKOS/*.cpp "$here"/src/KOKKOS/*.h
   install_files "$copy/src/OPENMP" "$here"/src/OPENMP/*.cpp "$here"/src/OPENMP/*.h
 fi
@@ -63,5 +76,7 @@ if [ ! -f "$build/CMakeCache.txt" ] || [ "$new_file" = yes ]; then
 fi
 cmake --build "$build" -j "$(nproc)" >"$build/build.log" 2>&1 ||
   { tail -n 30 "$build/build.log" >&2; exit 1; }
-bash "$here/cmake/build-style-tester.sh" "$copy" "$build" "$(bash "$here/cmake/lammps-defines.sh" "$build")"
+if [ "${MESO_INTREE_TESTERS:-yes}" != no ]; then
+  bash "$here/cmake/build-style-tester.sh" "$copy" "$build" "$(bash "$here/cmake/lammps-defines.sh" "$build")"
+fi
 echo "$build"

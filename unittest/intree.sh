@@ -51,4 +51,20 @@ for f in "$root"/src/MESO-LUCIANI/*.cpp "$root"/src/MESO-LUCIANI/*.h; do
 done
 (cd src/MESO-LUCIANI && sh Install.sh 0)
 if ls src/*.cpp src/*.h 2>/dev/null | grep -q .; then echo "Install.sh 0 left files"; exit 1; fi
-echo "Install.sh installs and uninstalls"
+# the variants, copied beside LAMMPS's packages: installed only while that package is
+mkdir -p src/KOKKOS src/OPENMP
+cp "$root"/src/KOKKOS/* src/KOKKOS/
+cp "$root"/src/OPENMP/* src/OPENMP/
+(cd src/MESO-LUCIANI && sh Install.sh 1)
+if ls src/*_kokkos.* src/*_omp.* 2>/dev/null | grep -q .; then
+  echo "Install.sh installed variants of packages that are not installed"; exit 1
+fi
+touch src/kokkos.h src/thr_omp.h # as `make yes-kokkos yes-openmp` would leave them
+(cd src/MESO-LUCIANI && sh Install.sh 2)
+for f in "$root"/src/KOKKOS/* "$root"/src/OPENMP/*; do
+  cmp -s "$f" "src/$(basename "$f")" || { echo "Install.sh did not install $(basename "$f")"; exit 1; }
+done
+(cd src/MESO-LUCIANI && sh Install.sh 0)
+rm src/kokkos.h src/thr_omp.h
+if ls src/*.cpp src/*.h 2>/dev/null | grep -q .; then echo "Install.sh 0 left files"; exit 1; fi
+echo "Install.sh installs and uninstalls, the variants with their packages"

@@ -11,7 +11,10 @@ Run:  /usr/bin/python3 bench/throughput/run.py [OUTDIR] [--quick] [--groups=G1,G
 throughput.csv (default build/bench/throughput).  The chute reads data.chute from the LAMMPS
 source tree that `make` unpacked (not committed).  Runs are in Debian's LAMMPS 29Sep2021 through
 build/lmp-meso, except the "chute 29Aug2024" group: LAMMPS 29Aug2024 built by
-`make plugin-lammps`, its lmp with `plugin load`, for its pair_style granular.
+`make plugin-lammps`, its lmp with `plugin load`, for its pair_style granular; and the
+"accelerators" group: the KOKKOS + OPENMP LAMMPS 29Aug2024 of `make kokkos-lammps` (this package
+in-tree), the /kk (Kokkos OpenMP backend) and /omp variants on 2 threads against the plain styles
+on 2 MPI ranks, ours and LAMMPS's gran/hooke/history, on the chute and on a 3d pile of 1M grains.
 """
 
 import csv
@@ -44,10 +47,23 @@ def lammps_2024():
     return os.path.join(folder, "lmp"), os.path.join(BUILD, "plugin-lammps", "mesolucianiplugin.so")
 
 
+def kokkos_lammps():
+    """The lmp of the in-tree build with KOKKOS and OPENMP (make kokkos-lammps / make test)."""
+    for folder in open(os.path.join(BUILD, "intree-lammps-dirs")).read().split():
+        cache = open(os.path.join(folder, "CMakeCache.txt")).read()
+        if re.search(r"^PKG_KOKKOS:BOOL=(ON|on|1)$", cache, re.M):
+            return os.path.join(folder, "lmp")
+    raise SystemExit("no KOKKOS in-tree build: run `make kokkos-lammps` first")
+
+
 def run(script, nprocs=1, lammps="29Sep2021"):
-    """Run a script with lmp-meso (29Sep2021) or with 29Aug2024's lmp after a `plugin load`;
+    """Run a script with lmp-meso (29Sep2021), with 29Aug2024's lmp after a `plugin load`, or
+    with the KOKKOS in-tree lmp and the flags after "kokkos" ("kokkos -sf omp -pk omp 2");
     return the numbers of its log."""
-    lmp, env = LMP, MPI_ENV
+    lmp, env, flags = LMP, MPI_ENV, []
+    if lammps.startswith("kokkos"):
+        lmp, flags = kokkos_lammps(), lammps.split()[1:]
+        env = dict(MPI_ENV, OMP_PROC_BIND="false", OMP_NUM_THREADS="1")
     if lammps == "29Aug2024":
         lmp, plugin = lammps_2024()
         script = f"plugin load {plugin}\n" + script
@@ -55,7 +71,7 @@ def run(script, nprocs=1, lammps="29Sep2021"):
     with tempfile.TemporaryDirectory() as work:
         with open(os.path.join(work, "in.bench"), "w") as out:
             out.write(script)
-        cmd = [lmp, "-in", "in.bench", "-log", "log.lammps", "-screen", "none", "-nocite"]
+        cmd = [lmp, "-in", "in.bench", "-log", "log.lammps", "-screen", "none", "-nocite"] + flags
         if nprocs > 1:
             cmd = ["mpirun", "--allow-run-as-root", "-np", str(nprocs), *cmd]
         result = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
@@ -168,6 +184,68 @@ run {steps}
 """
 
 
+def pile(pair_lines, integrator="nve", side=100):
+    """A 3d pile of side^3 grains of diameter 1 on a simple cubic lattice 0.98 apart (every
+    neighbour pressed in), under gravity on a reflecting floor: 1M grains at side 100."""
+    steps = 10 if QUICK else 40
+    return f"""units lj
+atom_style sphere
+boundary p p fm
+newton off
+comm_modify vel yes
+lattice sc 1.0 spacing 0.98 0.98 0.98
+region box block 0 {side} 0 {side} 0 {side + 5}
+create_box 1 box
+region grains block 0 {side} 0 {side} 0 {side}
+create_atoms 1 region grains
+set group all diameter 1.0
+set group all density 1.0
+{pair_lines}
+neighbor 0.1 bin
+neigh_modify every 1 delay 0
+timestep 0.0001
+fix 1 all gravity 1.0 vector 0 0 -1
+fix 2 all wall/reflect zlo EDGE
+fix 3 all {integrator}
+thermo {steps}
+run {steps}
+"""
+
+
+# Side by side on 2 cores: the plain styles on 2 MPI ranks, the OPENMP and KOKKOS (OpenMP
+# backend) variants on 2 threads of 1 rank, this package's and LAMMPS's granular peer's.
+ACCELERATED = [
+    ("plain, 2 MPI ranks", 2, "kokkos"),
+    ("/omp, 2 threads", 1, "kokkos -sf omp -pk omp 2"),
+    ("/kk, 2 OpenMP threads", 1, "kokkos -k on t 2 -sf kk"),
+]
+
+
+def accelerator_runs():
+    """The runs, each against the plain styles on 2 ranks, and rows that set this package's
+    variants against LAMMPS's (a row without a script repeats the run it names)."""
+    runs = []
+    scenes = [("chute", chute)]
+    if not QUICK:
+        scenes.append(("pile 1M", pile))
+    for scene, make in scenes:
+        group = f"accelerators {scene}"
+        for law, lines, integrator in [("gran/hooke/history", GRAN_HISTORY, "nve/sphere"),
+                                       ("meso/visco-elastic IP3", MESO_IP3, "nve")]:
+            plain = f"{law}, {ACCELERATED[0][0]}"
+            for how, ranks, lammps in ACCELERATED:
+                name = f"{law}, {how}"
+                reference = (group, plain) if name != plain else None
+                if law != "gran/hooke/history" and name == plain:
+                    reference = (group, f"gran/hooke/history, {how}")
+                runs.append((group, name, make(lines, integrator), ranks, reference, lammps))
+        for how, _, lammps in ACCELERATED[1:]:
+            runs.append((group, f"meso/visco-elastic IP3, {how} / gran/hooke/history, {how}",
+                         None, f"meso/visco-elastic IP3, {how}",
+                         (group, f"gran/hooke/history, {how}"), lammps))
+    return runs
+
+
 def plan():
     """Every run of the benchmark: (group, name, script, ranks, reference name or None)."""
     runs = [
@@ -222,6 +300,7 @@ def plan():
         (new, "meso/visco-elastic IP3 / granular without tangential force", None, 1,
          (new, "granular hooke, no"), "29Aug2024"),
     ]
+    runs += accelerator_runs()
     for n in ((32_000,) if QUICK else (32_000, 256_000)):
         steps = 20 if QUICK else max(20, int(4e7 / n))
         script = melt(ip3, cells=round((n / 4) ** (1 / 3)), steps=steps, comm="comm_modify vel yes")
@@ -264,8 +343,9 @@ def main(outdir):
 
     base_rs = None
     for group, name, script, nprocs, reference, _ in runs:
-        if script is None:
-            r = fastest[(group, "meso/visco-elastic IP3, nve (plugin load)")]
+        if script is None:    # repeats the run it names (nprocs), against another reference
+            r = fastest[(group, nprocs if isinstance(nprocs, str)
+                         else "meso/visco-elastic IP3, nve (plugin load)")]
         else:
             r = fastest[(group, name)]
         ref = find(*reference) if reference else None

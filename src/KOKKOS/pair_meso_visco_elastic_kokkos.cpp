@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "pair_meso_visco_elastic_kokkos.h"
+#include "meso_kokkos_table.h"
 #include "meso_law.h"
 
 #include "atom_kokkos.h"
@@ -160,10 +161,15 @@ struct MesoPairKernel {
 
 } // namespace
 
-template <class DeviceType> struct PairMesoViscoElasticKokkos<DeviceType>::DeviceTable {
-  Kokkos::View<MesoLuciani::PackedPair *, DeviceType> pairs;
-  Kokkos::View<MesoLuciani::PieceRange *, DeviceType> ranges;
-  Kokkos::View<MesoLuciani::PackedPiece *, DeviceType> pieces;
+template <class DeviceType>
+struct PairMesoViscoElasticKokkos<DeviceType>::DeviceTable : MesoDeviceTable<DeviceType> {
+  // The per-thread copies of f that half lists on threads need (Kokkos's OpenMP backend):
+  // kept from step to step, as allocating them anew each step costs more than the pair loop
+  // on a large, sparse system (bench/throughput/run.py, the 1M pile).
+  KKScatterView<F_FLOAT *[3], typename DAT::t_f_array::array_layout,
+                typename KKDevice<DeviceType>::value, KKScatterSum,
+                NeedDup_v<HALFTHREAD, DeviceType>>
+      dup_f;
 };
 
 template <class DeviceType>
@@ -205,17 +211,7 @@ template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::upload_
 {
   const MesoLuciani::PackedTable &t = packed_table();
   if (table_version == uploaded_version) return;
-  auto upload = [](auto &device, const auto &host, const char *label) {
-    using View = typename std::remove_reference<decltype(device)>::type;
-    device = View(std::string(label), host.size());
-    using Value = typename View::value_type;
-    Kokkos::View<const Value *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> from(
-        host.data(), host.size());
-    Kokkos::deep_copy(device, from);
-  };
-  upload(device_table->pairs, t.pairs, "meso/visco-elastic/kk:pairs");
-  upload(device_table->ranges, t.ranges, "meso/visco-elastic/kk:ranges");
-  upload(device_table->pieces, t.pieces, "meso/visco-elastic/kk:pieces");
+  device_table->upload(t, "meso/visco-elastic/kk");
   uploaded_version = table_version;
 }
 
@@ -365,17 +361,22 @@ EV_FLOAT PairMesoViscoElasticKokkos<DeviceType>::launch()
   k.numneigh = k_list->d_numneigh;
   auto d_eatom = k_eatom.template view<DeviceType>();
   auto d_vatom = k_vatom.template view<DeviceType>();
-  k.dup_f = Kokkos::Experimental::create_scatter_view<KKScatterSum, typename Kernel::DUP>(f);
+  if constexpr (std::is_same<typename Kernel::DUP, KKScatterDuplicated>::value &&
+                std::is_same<NeedDup_v<HALFTHREAD, DeviceType>, KKScatterDuplicated>::value) {
+    auto &dup_f = device_table->dup_f;
+    if (!dup_f.is_allocated() || dup_f.subview().extent(0) != f.extent(0))
+      dup_f = Kokkos::Experimental::create_scatter_view<KKScatterSum, KKScatterDuplicated>(f);
+    else
+      dup_f.reset_except(f);
+    k.dup_f = dup_f;
+  } else {
+    k.dup_f = Kokkos::Experimental::create_scatter_view<KKScatterSum, typename Kernel::DUP>(f);
+  }
   k.dup_eatom =
       Kokkos::Experimental::create_scatter_view<KKScatterSum, typename Kernel::DUP>(d_eatom);
   k.dup_vatom =
       Kokkos::Experimental::create_scatter_view<KKScatterSum, typename Kernel::DUP>(d_vatom);
-  const MesoLuciani::PackedTable &t = packed_table();
-  k.table.pairs = device_table->pairs.data();
-  k.table.ranges = device_table->ranges.data();
-  k.table.pieces = device_table->pieces.data();
-  k.table.stride = t.stride;
-  k.table.margin = t.margin;
+  k.table = device_table->view;
   for (int s = 0; s < 4; s++) k.special_lj[s] = force->special_lj[s];
   k.half_dt = 0.5 * update->dt;
   k.nlocal = atom->nlocal;

@@ -4,7 +4,8 @@
 # the traditional make build.  From lammps/src, with this folder copied there as MESO-LUCIANI:
 #   add MESO-LUCIANI to PACKUSER in src/Makefile, then `make yes-meso-luciani`, or run
 #   `cd MESO-LUCIANI && sh Install.sh 1 && cd ..` by hand; then `make mpi` as usual.
-# LAMMPS's CMake build needs no script: copy the files into src/ (cmake/build-lammps-intree.sh).
+# LAMMPS's CMake build needs no script: copy the files into src/, and the variants into
+# src/KOKKOS and src/OPENMP (cmake/build-lammps-intree.sh).
 
 mode=$1
 
@@ -23,3 +24,23 @@ action () {
 for file in *.cpp *.h; do
   action "$file"
 done
+
+# The /kk and /omp variants.  The project keeps them in src/KOKKOS and src/OPENMP, as LAMMPS
+# keeps its packages' variants: copied there beside LAMMPS's own, they are installed while
+# that package is installed too (its header in src/), and removed otherwise.
+variant () { # variant <package folder> <a header that package installs>
+  for file in ../"$1"/*meso_*.cpp ../"$1"/*meso_*.h; do
+    test -f "$file" || continue
+    name=$(basename "$file")
+    if test "$mode" = 0 || ! test -e "../$2"; then
+      rm -f "../$name"
+    elif ! cmp -s "$file" "../$name"; then
+      cp "$file" ..
+      if test "$mode" = 2; then
+        echo "  updating src/$name"
+      fi
+    fi
+  done
+}
+variant KOKKOS kokkos.h
+variant OPENMP thr_omp.h

@@ -10,6 +10,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_meso_ground.h"
+#include "meso_ground_lattice.h"
 #include "meso_law.h"
 #include "meso_lammps_compat.h"
 
@@ -34,6 +35,7 @@ using namespace FixConst;
 struct FixMesoGround::Law {
   MesoLuciani::PairLaw law;
   MesoLuciani::PackedTable table;
+  MesoLuciani::GroundWalk walk; // set by prepare_step() for every force evaluation
 };
 
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
@@ -323,6 +325,19 @@ void FixMesoGround::prepare_step()
   const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
   const double period[2] = {spacing, hex ? 2.0 * row : row};
   const char *const name[2] = {"A", "B"};
+  MesoLuciani::GroundWalk &walk = ground->walk;
+  walk.axis = axis;
+  walk.dir_a = dir_a;
+  walk.dir_b = dir_b;
+  walk.plane = plane;
+  walk.spacing = spacing;
+  walk.hex = hex;
+  walk.ground_velocity[0] = ground_velocity[0];
+  walk.ground_velocity[1] = ground_velocity[1];
+  walk.cut = cut;
+  walk.dt = update->dt;
+  walk.crossing_resolved = crossing_resolved;
+  walk.virial = evflag != 0;
   // The reach this rank's atoms scan: the cutoff, and under "crossing resolved" the sweep of
   // the fastest one against the ground (visit_contacts).  The guard below bounds that reach,
   // not the cutoff: one blown-up atom would otherwise scan millions of points a step without a
@@ -331,7 +346,8 @@ void FixMesoGround::prepare_step()
   if (crossing_resolved) {
     double fastest = 0.0;
     for (int i = 0; i < atom->nlocal; i++)
-      if (atom->mask[i] & groupbit) fastest = std::max(fastest, speed_against_ground(atom->v[i]));
+      if (atom->mask[i] & groupbit)
+        fastest = std::max(fastest, MesoLuciani::speed_against_ground(walk, atom->v[i]));
     scanned += 0.5 * update->dt * fastest;
     if (!std::isfinite(scanned))
       MesoCompat::error_one(lmp, FLERR,
@@ -342,9 +358,12 @@ void FixMesoGround::prepare_step()
   }
   double work = 1.0; // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
-    step.anchor[d] = 0.0;
-    step.length[d] = 0.0;
-    step.images[d] = 0;
+    walk.anchor[d] = 0.0;
+    walk.length[d] = 0.0;
+    walk.images[d] = 0;
+    walk.periodic[d] = dir[d] >= 0 && domain->periodicity[dir[d]];
+    walk.boxlo[d] = dir[d] >= 0 ? domain->boxlo[dir[d]] : 0.0;
+    walk.boxhi[d] = dir[d] >= 0 ? domain->boxhi[dir[d]] : 0.0;
     if (dir[d] < 0) continue;
     const double anchor = origin[d] + ground_velocity[d] * (now - time_defined);
     if (!(std::fabs(anchor) / period[d] < EXACT_INTEGERS))
@@ -353,15 +372,15 @@ void FixMesoGround::prepare_step()
                  "0, where round-off loses its position (origin and velocity x time must stay "
                  "below 2^52 = 4.5e15 periods)",
                  label, name[d], anchor, std::fabs(anchor) / period[d]);
-    step.anchor[d] = std::fmod(anchor, period[d]);
+    walk.anchor[d] = std::fmod(anchor, period[d]);
     double across = 2.0 * scanned / spacing + 1.0;
     const double far = std::max(std::fabs(domain->boxlo[dir[d]]), std::fabs(domain->boxhi[dir[d]]));
     if (domain->periodicity[dir[d]]) {
-      step.length[d] = domain->prd[dir[d]];
-      const double images = std::ceil(scanned / step.length[d]);
+      walk.length[d] = domain->prd[dir[d]];
+      const double images = std::ceil(scanned / walk.length[d]);
       across += 2.0 * images + 1.0;
-      if (images < max_points_per_atom) step.images[d] = int(images);
-      if (!((far + images * step.length[d] + scanned) / spacing < EXACT_INTEGERS))
+      if (images < max_points_per_atom) walk.images[d] = int(images);
+      if (!((far + images * walk.length[d] + scanned) / spacing < EXACT_INTEGERS))
         across = HUGE_VAL;
     } else if (!((far + scanned) / spacing < EXACT_INTEGERS)) {
       across = HUGE_VAL;
@@ -383,122 +402,31 @@ void FixMesoGround::prepare_step()
                "the box reaches too far for lattice indices",
                label, work, max_points_per_atom, cut, spacing);
   }
-  step.tally = update->setupflag == 0;
+  walk.tally = update->setupflag == 0;
 }
 
-double FixMesoGround::speed_against_ground(const double *v) const
+const MesoLuciani::PackedTable &FixMesoGround::packed_table() const
 {
-  const double va = v[dir_a] - ground_velocity[0];
-  const double vb = dir_b >= 0 ? v[dir_b] - ground_velocity[1] : 0.0;
-  return std::sqrt(va * va + vb * vb + v[axis] * v[axis]);
+  return ground->table;
+}
+
+const MesoLuciani::GroundWalk &FixMesoGround::ground_walk() const
+{
+  return ground->walk;
 }
 
 void FixMesoGround::visit_contacts(int i, double *fi, ContactSums &sums, double *virial) const
 {
-  const double *xi = atom->x[i];
-  const double *vi = atom->v[i];
-  const MesoLuciani::TableView t = ground->table.view();
-  const MesoLuciani::PackedPair &p = t.pair(1, 1);
-  const double dt = update->dt;
-  const double half_dt = 0.5 * dt;
-  // crossing resolved: a contact is swept over [D - s, D + s], s = |dD/dt| dt / 2, and
-  // |dD/dt| is at most the atom's speed against the ground: so look that much further
-  double atom_cut = cut;
-  if (crossing_resolved) atom_cut += 0.5 * dt * speed_against_ground(vi);
-  const double atom_cutsq = crossing_resolved ? atom_cut * atom_cut : p.cutsq;
-  const double h = xi[axis] - plane;
-  if (std::fabs(h) >= atom_cut) return;
-  const MesoLuciani::PlaneFallback off_plane{axis, h < 0.0 ? -1.0 : 1.0};
-  // the velocity against the ground, the same for every point
-  double vrel[3] = {vi[0], vi[1], vi[2]};
-  vrel[dir_a] -= ground_velocity[0];
-  if (dir_b >= 0) vrel[dir_b] -= ground_velocity[1];
-  const double reach = std::sqrt(atom_cut * atom_cut - h * h);
-  const int dims = dir_b < 0 ? 1 : 2;
-  const int dir[2] = {dir_a, dir_b};
-  const double *anchor = step.anchor;
-  const double *length = step.length;
-  const int *images = step.images;
-  const double row = hex ? spacing * std::sqrt(3.0) / 2.0 : spacing;
-
-  // An image of the atom matters only if it comes within reach of the box's lattice points.
-  auto needed = [&](int d, double u) {
-    return !domain->periodicity[dir[d]] ||
-           (u + reach >= domain->boxlo[dir[d]] && u - reach < domain->boxhi[dir[d]]);
-  };
-  for (int ka = -images[0]; ka <= images[0]; ka++)
-    for (int kb = -images[1]; kb <= images[1]; kb++) {
-      const double ua = xi[dir_a] + ka * length[0];
-      const double ub = dims == 2 ? xi[dir_b] + kb * length[1] : 0.0;
-      if (!needed(0, ua) || (dims == 2 && !needed(1, ub))) continue;
-      // prepare_step() bounds every index below 2^52, and their count by max_points_per_atom
-      long long jlo = 0, jhi = 0;
-      if (dims == 2) {
-        jlo = (long long) std::ceil((ub - anchor[1] - reach) / row);
-        jhi = (long long) std::floor((ub - anchor[1] + reach) / row);
-      }
-      for (long long j = jlo; j <= jhi; j++) {
-        const double pb = anchor[1] + double(j) * row;
-        const double shift = hex && (j % 2 != 0) ? 0.5 * spacing : 0.0;
-        const long long ilo = (long long) std::ceil((ua - anchor[0] - shift - reach) / spacing);
-        const long long ihi = (long long) std::floor((ua - anchor[0] - shift + reach) / spacing);
-        for (long long ia = ilo; ia <= ihi; ia++) {
-          double point[3];
-          point[axis] = plane;
-          point[dir_a] = anchor[0] + shift + double(ia) * spacing;
-          if (dims == 2)
-            point[dir_b] = pb;
-          else
-            point[2] = 0.0;
-          bool outside = false;
-          for (int d = 0; d < dims; d++)
-            if (domain->periodicity[dir[d]] &&
-                (point[dir[d]] < domain->boxlo[dir[d]] || point[dir[d]] >= domain->boxhi[dir[d]]))
-              outside = true;
-          if (outside) continue;
-          if (region && !region->match(point[0], point[1], point[2])) continue;
-
-          MesoLuciani::Contact c;
-          c.del[axis] = h;
-          c.del[dir_a] = ua - point[dir_a];
-          if (dims == 2)
-            c.del[dir_b] = ub - point[dir_b];
-          else
-            c.del[2] = 0.0;
-          c.rsq = c.del[0] * c.del[0] + c.del[1] * c.del[1] + c.del[2] * c.del[2];
-          if (c.rsq >= atom_cutsq) continue;
-          double f_viscous;
-          const double fmag =
-              crossing_resolved
-                  ? MesoLuciani::evaluate_contact<MesoLuciani::ALL_EFFECTS | MesoLuciani::CROSSING>(
-                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous)
-                  : MesoLuciani::evaluate_contact<MesoLuciani::ALL_EFFECTS>(
-                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous);
-          const double r = c.r, rdot = c.rdot;
-          if (fmag == 0.0 && r >= cut) continue; // swept clear of every piece: no contact
-          const double fpair = -fmag * c.scale;
-          const double fx = fpair * c.dir[0], fy = fpair * c.dir[1], fz = fpair * c.dir[2];
-          fi[0] += fx;
-          fi[1] += fy;
-          fi[2] += fz;
-          sums.force[0] -= fx;
-          sums.force[1] -= fy;
-          sums.force[2] -= fz;
-          sums.force[3] += 1.0;
-          sums.energy += MesoLuciani::contact_energy<MesoLuciani::ALL_EFFECTS>(t, p, c, 1.0, 1.0);
-          // Power taken out by the dashpot: F_v Ddot = Z Ddot^2 >= 0.
-          if (step.tally) sums.dissipated += f_viscous * rdot * dt;
-          if (evflag) {
-            virial[0] += c.del[0] * fx;
-            virial[1] += c.del[1] * fy;
-            virial[2] += c.del[2] * fz;
-            virial[3] += c.del[0] * fy;
-            virial[4] += c.del[0] * fz;
-            virial[5] += c.del[1] * fz;
-          }
-        }
-      }
+  // fix meso/ground's region keyword: the points of the lattice inside it
+  struct InRegion {
+    Region *region;
+    bool operator()(const double *point) const
+    {
+      return !region || region->match(point[0], point[1], point[2]);
     }
+  };
+  MesoLuciani::visit_ground(ground->walk, ground->table.view(), atom->x[i], atom->v[i],
+                            InRegion{region}, fi, sums, virial);
 }
 
 void FixMesoGround::gather_sums()

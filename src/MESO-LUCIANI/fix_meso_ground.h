@@ -23,6 +23,11 @@ FixStyle(meso/ground,FixMesoGround);
 #include <memory>
 #include <string>
 
+namespace MesoLuciani {
+class PackedTable;
+struct GroundWalk;
+} // namespace MesoLuciani
+
 namespace LAMMPS_NS {
 
 class FixMesoGround : public Fix {
@@ -73,16 +78,11 @@ class FixMesoGround : public Fix {
   double sums[5];
   double **ground_force; // per-atom: force of the ground on each atom
 
-  // What every atom of one force evaluation shares: set once per post_force().
-  struct StepGeometry {
-    double anchor[2]; // where the (possibly moving) lattice is anchored now
-    double length[2]; // box lengths of the periodic in-plane directions, else 0
-    int images[2];    // atom images to try in each in-plane direction
-    bool tally;       // false while setup() evaluates forces: no dissipation is counted
-  } step;
+  // What every atom of one force evaluation shares (MesoLuciani::GroundWalk, in `ground`).
   void prepare_step();
-  // |v - ground velocity|: how fast an atom moving at v sweeps past the ground points
-  double speed_against_ground(const double *v) const;
+  // for the KOKKOS variant, which copies both to the device
+  const MesoLuciani::PackedTable &packed_table() const;
+  const MesoLuciani::GroundWalk &ground_walk() const;
   // What the contacts of some atoms add up to: this rank's, or one thread's under /omp.
   struct ContactSums {
     double energy = 0.0, dissipated = 0.0;

@@ -11,19 +11,16 @@ within 1e-10 relative.  LAMMPS 29Aug2024 itself refuses fix pour under KOKKOS ("
 fix pour with the KOKKOS package"): for the inputs that pour, the /kk runs must stop with that
 error and nothing else.  A variant that computed another force (a missing ghost velocity, a
 kernel without the viscous term, a table not uploaded after pair_coeff) fails it."""
-import os
 import pathlib
 import re
 import shutil
-import subprocess
 
 import pytest
 
+from accelerated import LMP, run_lmp, thermo
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-LMP = os.environ.get("MESO_KOKKOS_LMP", "")
 INPUTS = sorted(ROOT.glob("examples/*/in.*"))
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1", OMP_PROC_BIND="false")
 VARIANTS = {
     "kk-1": (1, ["-k", "on", "t", "1", "-sf", "kk"]),
     "kk-2": (1, ["-k", "on", "t", "2", "-sf", "kk"]),
@@ -53,6 +50,10 @@ def first_100_steps(tree, accelerated):
             if re.match(r"\s*run\s", line) and not continued:
                 lines[n] = "thermo_modify format float %.15g\nrun 100\nquit"
                 break
+            if re.match(r"\s*if\s.*\"run\s[^\"]*\"", line) and not continued:
+                lines[n] = re.sub(r'"run\s[^"]*"',
+                                  '"thermo_modify format float %.15g" "run 100" "quit"', line)
+                break
         script.write_text("\n".join(lines))
 
 
@@ -69,17 +70,8 @@ def scenes(tmp_path_factory):
 
 def last_thermo(log):
     """The last thermo line, with the header it is printed under."""
-    last, header = (None, None), None
-    for line in log.split("\n"):
-        words = line.split()
-        if words[:1] == ["Step"]:
-            header = words
-        elif header and len(words) == len(header):
-            try:
-                last = (header, [float(w) for w in words])
-            except ValueError:
-                header = None
-    return last
+    rows = thermo(log)
+    return rows[-1] if rows else (None, None)
 
 
 # What LAMMPS, not this package, refuses under the KOKKOS package.
@@ -89,16 +81,12 @@ KOKKOS_REFUSED = "Cannot yet use fix pour with the KOKKOS package"
 def run(trees, script, name, ranks, flags):
     scenes = trees["accelerated" if flags else "plain"]
     work = scenes.parent / f"{script.parent.name}-{script.name}-{name}"
-    work.mkdir()
-    cmd = ([LMP] if ranks == 1 else ["mpirun", "-np", str(ranks), LMP]) + [
-        "-in", str(scenes / script.parent.name / script.name), "-var", "scenes", str(scenes),
-        "-log", "log.lammps", "-screen", "none", "-nocite"] + flags
-    done = subprocess.run(cmd, cwd=work, env=ENV, capture_output=True, text=True, timeout=600)
-    log = (work / "log.lammps").read_text() if (work / "log.lammps").exists() else ""
-    if done.returncode != 0 and "-sf" in flags and flags[flags.index("-sf") + 1] == "kk" \
+    returncode, log = run_lmp(work, scenes / script.parent.name / script.name, flags, ranks,
+                              ["-var", "scenes", str(scenes)])
+    if returncode != 0 and "-sf" in flags and flags[flags.index("-sf") + 1] == "kk" \
             and f"ERROR: {KOKKOS_REFUSED}" in log:
         return None
-    assert done.returncode == 0, (name, log[-3000:] + done.stderr[-2000:])
+    assert returncode == 0, (name, log[-3000:])
     return log
 
 
@@ -106,8 +94,10 @@ def run(trees, script, name, ranks, flags):
 def test_example_matches_the_plain_run(scenes, script):
     """Each variant against the plain styles on as many ranks (an input may draw per-rank
     random numbers, as `random()` in an atom-style variable does)."""
-    plain = {ranks: last_thermo(run(scenes, script, f"plain-{ranks}ranks", ranks, []))
-             for ranks in (1, 2)}
+    logs = {ranks: run(scenes, script, f"plain-{ranks}ranks", ranks, []) for ranks in (1, 2)}
+    # the cut took: the run that ended it was of 100 steps
+    assert re.search(r"Loop time of \S+ on \d+ procs for 100 steps", logs[1]), logs[1][-2000:]
+    plain = {ranks: last_thermo(log) for ranks, log in logs.items()}
     assert plain[1][1] is not None, "no thermo output"
     included = [p for p in (ROOT / "examples").glob("*/in.*")
                 if f"/{p.parent.name}/{p.name}" in script.read_text()]

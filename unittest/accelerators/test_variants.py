@@ -4,15 +4,9 @@
 specialised and general kernels under each KOKKOS neighbour-list setting, crossing resolved,
 size radius, fix adapt, restart and write_data, and bad input (MESO_KOKKOS_LMP as in
 test_examples_accelerated.py)."""
-import os
-import pathlib
-import subprocess
-
 import pytest
 
-LMP = os.environ.get("MESO_KOKKOS_LMP", "")
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMP_PROC_BIND="false")
+from accelerated import run_lmp, thermo
 KK = ["-k", "on", "t", "2", "-sf", "kk"]
 OMP = ["-sf", "omp", "-pk", "omp", "2"]
 
@@ -54,32 +48,15 @@ timestep 0.001
 
 
 def lmp(tmp_path, name, script, flags, ranks=1, check=True):
-    if not LMP:
-        pytest.fail("MESO_KOKKOS_LMP names no lmp (ctest sets it for the KOKKOS lane)")
-    work = tmp_path / name
-    work.mkdir()
-    (work / "in.test").write_text(script)
-    cmd = ([LMP] if ranks == 1 else ["mpirun", "-np", str(ranks), LMP]) + [
-        "-in", "in.test", "-log", "log.lammps", "-screen", "none", "-nocite"] + flags
-    done = subprocess.run(cmd, cwd=work, env=ENV, capture_output=True, text=True, timeout=300)
-    log = (work / "log.lammps").read_text() if (work / "log.lammps").exists() else ""
+    (tmp_path / f"{name}.in").write_text(script)
+    returncode, log = run_lmp(tmp_path / name, tmp_path / f"{name}.in", flags, ranks)
     if check:
-        assert done.returncode == 0, (name, log[-3000:] + done.stderr[-1000:])
-    return done.returncode, log
+        assert returncode == 0, (name, log[-3000:])
+    return returncode, log
 
 
-def thermo(log):
-    rows, header = [], None
-    for line in log.split("\n"):
-        words = line.split()
-        if words[:1] == ["Step"]:
-            header = words
-        elif header and len(words) == len(header):
-            try:
-                rows.append([float(w) for w in words])
-            except ValueError:
-                header = None
-    return rows
+def values(log):
+    return [row for _, row in thermo(log)]
 
 
 def assert_same_thermo(a, b, what, rtol=1e-10):
@@ -104,6 +81,7 @@ def test_the_suffixes_select_the_variants(tmp_path):
     assert "pair meso/visco-elastic/omp," in omp_log, omp_log[-3000:]
     assert "style = meso/ground/omp" in omp_log, omp_log[-3000:]
     assert "pair meso/visco-elastic/kk," in kk_log, kk_log[-3000:]
+    assert "style = meso/ground/kk" in kk_log, kk_log[-3000:]
 
 
 @pytest.mark.parametrize("pair_settings,ground_settings", [
@@ -118,7 +96,7 @@ def test_variants_match_the_plain_styles(tmp_path, pair_settings, ground_setting
     and KOKKOS list setting equal the plain run's to 1e-10 over 200 steps."""
     script = scene(pair_settings, ground_settings)
     _, plain = lmp(tmp_path, "plain", script, [])
-    reference = thermo(plain)
+    reference = values(plain)
     for name, flags, ranks in [
             ("omp", OMP, 1),
             ("kk-half-newton", KK + ["-pk", "kokkos", "neigh", "half", "newton", "on"], 1),
@@ -126,10 +104,34 @@ def test_variants_match_the_plain_styles(tmp_path, pair_settings, ground_setting
             ("kk-full", KK + ["-pk", "kokkos", "neigh", "full", "newton", "off"], 1),
             ("kk-2ranks", ["-k", "on", "t", "1", "-sf", "kk"], 2)]:
         _, log = lmp(tmp_path, name, script, flags, ranks)
-        assert_same_thermo(thermo(log), reference, name)
+        assert_same_thermo(values(log), reference, name)
         if "every 20" in pair_settings:
             assert log.count("the contact network's critical time step") == \
                 plain.count("the contact network's critical time step"), name
+
+
+def test_ground_with_a_region_under_kk(tmp_path):
+    """fix meso/ground/kk with the region keyword walks on the host (a region is a host
+    object): the same numbers as the plain fix, on a ground that is only part of the floor."""
+    script = scene().replace(
+        "fix floor all meso/ground y 0.0 0.5 2000 0.75 5 0.75 ",
+        "region strip block 4 12 INF INF INF INF units box\n"
+        "fix bottom all wall/reflect ylo EDGE\n"
+        "fix floor all meso/ground y 0.0 0.5 2000 0.75 5 0.75 region strip ")
+    assert "region strip" in script
+    reference = values(lmp(tmp_path, "plain", script, [])[1])
+    assert reference[-1][4] != 0.0, "the scene must touch the ground"
+    assert_same_thermo(values(lmp(tmp_path, "kk", script, KK)[1]), reference, "kk")
+
+
+def test_host_styles_beside_the_variants(tmp_path):
+    """fix meso/nve and compute meso/contacts have no variant: under -sf kk they run on the
+    host, LAMMPS syncing the atoms to them (the examples cover the bond style and its state
+    fix).  The same numbers as the plain run: fails if a host style read stale data."""
+    script = scene("crossing resolved").replace("fix move all nve/sphere", "fix move all meso/nve")
+    reference = values(lmp(tmp_path, "plain", script, [])[1])
+    assert_same_thermo(values(lmp(tmp_path, "kk", script, KK)[1]), reference, "kk")
+    assert_same_thermo(values(lmp(tmp_path, "omp", script, OMP)[1]), reference, "omp")
 
 
 def test_fix_adapt_reaches_the_device(tmp_path):
@@ -138,9 +140,9 @@ def test_fix_adapt_reaches_the_device(tmp_path):
     extra = ("variable k equal ramp(2000,200)\n"
              "fix ad all adapt 1 pair meso/visco-elastic K 1 1 v_k reset no\n")
     script = scene(extra=extra)
-    reference = thermo(lmp(tmp_path, "plain", script, [])[1])
-    assert_same_thermo(thermo(lmp(tmp_path, "kk", script, KK)[1]), reference, "kk")
-    assert_same_thermo(thermo(lmp(tmp_path, "omp", script, OMP)[1]), reference, "omp")
+    reference = values(lmp(tmp_path, "plain", script, [])[1])
+    assert_same_thermo(values(lmp(tmp_path, "kk", script, KK)[1]), reference, "kk")
+    assert_same_thermo(values(lmp(tmp_path, "omp", script, OMP)[1]), reference, "omp")
 
 
 def test_restart_and_data_files_under_kk(tmp_path):
@@ -163,13 +165,13 @@ run 100
 """
     for name, flags in [("plain", []), ("kk", KK)]:
         lmp(tmp_path, name, first, flags)
-    restarted = {name: thermo(lmp(tmp_path, f"{name}-again", again.format(name=name), flags)[1])
+    restarted = {name: values(lmp(tmp_path, f"{name}-again", again.format(name=name), flags)[1])
                  for name, flags in [("plain", []), ("kk", KK)]}
     assert_same_thermo(restarted["kk"], restarted["plain"], "restart")
     data = again.replace("read_restart ../{name}/state.restart",
                          "atom_style sphere\ndimension 2\nboundary p f p\n"
                          "pair_style meso/visco-elastic\nread_data ../{name}/state.data")
-    from_data = {name: thermo(lmp(tmp_path, f"{name}-data", data.format(name=name), flags)[1])
+    from_data = {name: values(lmp(tmp_path, f"{name}-data", data.format(name=name), flags)[1])
                  for name, flags in [("plain", []), ("kk", KK)]}
     assert_same_thermo(from_data["kk"], from_data["plain"], "data file")
 
