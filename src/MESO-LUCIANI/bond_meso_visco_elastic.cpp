@@ -288,8 +288,9 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
                   contact.del[2] * contact.del[2];
     // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
     const double coincident = MesoLuciani::coincident_fraction * d0[type];
-    MesoLuciani::contact_direction(contact, coincident * coincident,
-                                   MesoLuciani::AtomPairFallback{tag[i1], tag[i2], dimension});
+    MesoLuciani::contact_direction<MesoLuciani::DirectionForm::RECIPROCAL>(
+        contact, coincident * coincident,
+        MesoLuciani::AtomPairFallback{tag[i1], tag[i2], dimension});
     const double r = contact.r;
     // crossing resolved: a bond that reaches Dbreak within the step acts for the part of the
     // step before (its mean force over the swept lengths below Dbreak), then breaks

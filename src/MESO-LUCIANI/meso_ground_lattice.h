@@ -125,10 +125,10 @@ MESO_INLINE void visit_ground(const GroundWalk &g, const TableView &t, const dou
           if (c.rsq >= atom_cutsq) continue;
           double f_viscous;
           const double fmag = g.crossing_resolved
-                                  ? evaluate_contact<ALL_EFFECTS | CROSSING>(
+                                  ? evaluate_contact<ALL_EFFECTS | CROSSING, DirectionForm::UNIT>(
                                         t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous)
-                                  : evaluate_contact<ALL_EFFECTS>(t, p, c, vrel, 1.0, half_dt,
-                                                                  off_plane, f_viscous);
+                                  : evaluate_contact<ALL_EFFECTS, DirectionForm::UNIT>(
+                                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous);
           if (fmag == 0.0 && c.r >= g.cut) continue; // swept clear of every piece: no contact
           const double fpair = -fmag * c.scale;
           const double fx = fpair * c.dir[0], fy = fpair * c.dir[1], fz = fpair * c.dir[2];

@@ -966,22 +966,30 @@ MESO_INLINE bool within_reach(const PackedPair &p, double rsq, double s, double 
   return !(rsq >= (RESOLVED ? p.reach_sq : p.cutsq));
 }
 
+// How n is written: the pair kernels' dir = del, scale = D * (1/D^2) (the division beside the
+// square root: doc/performance.md); the bond's scale = 1/D; the ground's dir = del / D itself,
+// scale 1.  The same vector to round-off; each site keeps the arithmetic its results, logs and
+// gallery numbers were made with, bit for bit.
+enum class DirectionForm { SCALED, RECIPROCAL, UNIT };
+
 // D and n; below sqrt(coincident_sq) (round-off) n comes from `fallback`.
-template <class Fallback>
+template <DirectionForm FORM = DirectionForm::SCALED, class Fallback>
 MESO_INLINE void contact_direction(Contact &c, double coincident_sq, const Fallback &fallback)
 {
-  // 1/D as D * (1/D^2): the division runs alongside the square root instead of after it,
-  // which shortens the longest dependency chain of a pair (doc/performance.md).
   const double rsqinv = 1.0 / c.rsq;
   c.r = std::sqrt(c.rsq);
   c.dir[0] = c.del[0];
   c.dir[1] = c.del[1];
   c.dir[2] = c.del[2];
-  if (c.rsq > coincident_sq) {
-    c.scale = c.r * rsqinv;
-  } else {
+  c.scale = 1.0;
+  if (!(c.rsq > coincident_sq)) {
     fallback(c.dir);
-    c.scale = 1.0;
+  } else if (FORM == DirectionForm::SCALED) {
+    c.scale = c.r * rsqinv;
+  } else if (FORM == DirectionForm::RECIPROCAL) {
+    c.scale = 1.0 / c.r;
+  } else {
+    for (int d = 0; d < 3; d++) c.dir[d] = c.del[d] / c.r;
   }
 }
 
@@ -1033,12 +1041,13 @@ MESO_INLINE double contact_energy(const TableView &t, const PackedPair &p, const
 
 // All of it for a contact within reach: direction, approach rate (from the relative velocity
 // dv, read only when the law has viscous pieces), and the force.
-template <int EFFECTS, class Fallback>
+template <int EFFECTS, DirectionForm FORM = DirectionForm::SCALED, class Fallback>
 MESO_INLINE double evaluate_contact(const TableView &t, const PackedPair &p, Contact &c,
                                     const double dv[3], double s, double half_dt,
                                     const Fallback &fallback, double &viscous)
 {
-  contact_direction(c, (EFFECTS & SIZED) ? p.coincident_sq * s * s : p.coincident_sq, fallback);
+  contact_direction<FORM>(c, (EFFECTS & SIZED) ? p.coincident_sq * s * s : p.coincident_sq,
+                          fallback);
   c.rdot = (EFFECTS & VISCOUS) ? approach_rate(c, dv[0], dv[1], dv[2]) : 0.0;
   return contact_force<EFFECTS>(t, p, c, s, half_dt, viscous);
 }
