@@ -101,7 +101,7 @@ struct MesoPairKernel {
       }
       double viscous;
       double fmag = MesoLuciani::evaluate_contact<EFFECTS>(
-          table, p, c, dv, s, half_dt, MesoLuciani::AtomPairFallback{tag(i), tag(j), dimension},
+          table, p, c, dv, s, half_dt, MesoLuciani::atom_pair_fallback(tag, i, j, dimension),
           viscous);
       if (special) fmag *= special_lj[special];
 

@@ -289,8 +289,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
     const double coincident = MesoLuciani::coincident_fraction * d0[type];
     MesoLuciani::contact_direction<MesoLuciani::DirectionForm::RECIPROCAL>(
-        contact, coincident * coincident,
-        MesoLuciani::AtomPairFallback{tag[i1], tag[i2], dimension});
+        contact, coincident * coincident, MesoLuciani::atom_pair_fallback(tag, i1, i2, dimension));
     const double r = contact.r;
     // crossing resolved: a bond that reaches Dbreak within the step acts for the part of the
     // step before (its mean force over the swept lengths below Dbreak), then breaks

@@ -931,15 +931,22 @@ struct Contact {
   double rdot; // dD/dt, or 0 where the kernel reads no velocities
 };
 
-// Coincident atoms: n from their two IDs (coincident_direction), the same on every rank.
-struct AtomPairFallback {
-  int64_t tag_i, tag_j;
-  int dimension;
+// Coincident atoms i and j: n from their two IDs (coincident_direction), the same on every
+// rank.  The IDs are read only then: a pair loop that loaded tag[j] for every pair would add a
+// gather to its hottest path.  `Tags` is anything indexed by atom (a pointer, a Kokkos view).
+template <class Tags> struct AtomPairFallback {
+  const Tags &tags;
+  int i, j, dimension;
   MESO_INLINE void operator()(double n[3]) const
   {
-    coincident_direction(tag_i, tag_j, dimension, n);
+    coincident_direction(int64_t(tags[i]), int64_t(tags[j]), dimension, n);
   }
 };
+template <class Tags>
+MESO_INLINE AtomPairFallback<Tags> atom_pair_fallback(const Tags &tags, int i, int j, int dimension)
+{
+  return AtomPairFallback<Tags>{tags, i, j, dimension};
+}
 
 // An atom on a ground point: straight off the plane, on the atom's side of it.
 struct PlaneFallback {

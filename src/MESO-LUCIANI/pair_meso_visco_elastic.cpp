@@ -586,7 +586,7 @@ void PairMesoViscoElastic::add_network_contact(int i, int jentry, bool half_list
   if (!(scale > 0.0)) return;
   const PackedPair &p = laws->table.pair(type[i], type[j]);
   MesoLuciani::contact_direction(c, p.coincident_sq * scale * scale,
-                                 MesoLuciani::AtomPairFallback{tag[i], tag[j], domain->dimension});
+                                 MesoLuciani::atom_pair_fallback(tag, i, j, domain->dimension));
   double k, z;
   MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], c.r / scale, k, z);
   if (special) {

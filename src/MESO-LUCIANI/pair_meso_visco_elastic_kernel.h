@@ -136,8 +136,7 @@ void PairMesoViscoElastic::eval(int iifrom, int iito, double *const f, const Tal
       }
       double viscous;
       double fmag = MesoLuciani::evaluate_contact<EFFECTS>(
-          t, p, c, dv, s, half_dt, MesoLuciani::AtomPairFallback{tag[i], tag[j], dimension},
-          viscous);
+          t, p, c, dv, s, half_dt, MesoLuciani::atom_pair_fallback(tag, i, j, dimension), viscous);
       if (special) fmag *= special_lj[special];
 
       const double fpair = -fmag * c.scale;
