@@ -88,14 +88,16 @@ plugin-lammps: setup lammps-2024
 # 29Aug2024 (cached the same way), each with LAMMPS's style testers.  The 29Aug2024 one also
 # has KOKKOS (OpenMP and Serial backends) and OPENMP, with this package's /kk and /omp
 # variants: `make kokkos-lammps` builds it alone and prints the folder of its lmp last.
+# `make test` runs the in-tree lane in that one only (doc/building.md says why).
 INTREE_LAMMPS_FILE := $(BUILD)/intree-lammps-dirs
+KOKKOS_LAMMPS_FILE := $(BUILD)/kokkos-lammps-dir
 KOKKOS_LAMMPS = MESO_INTREE_ACCELERATORS=yes LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_2024_FILE)) \
   bash cmake/build-lammps-intree.sh | tail -n 1
 intree-lammps: setup lammps-2024
 	@{ LAMMPS_SOURCE_DIR=$$(cat $(LAMMPS_SRC_FILE)) bash cmake/build-lammps-intree.sh | tail -n 1; \
 	   $(KOKKOS_LAMMPS); } > $(INTREE_LAMMPS_FILE)
 kokkos-lammps: setup lammps-2024
-	@$(KOKKOS_LAMMPS)
+	@$(KOKKOS_LAMMPS) | tee $(KOKKOS_LAMMPS_FILE)
 
 # playwright-core (npm registry, the version in unittest/browser/package-lock.json) for the
 # explorer's browser test; it drives Debian's chromium, which the set-up step installs.
@@ -109,10 +111,10 @@ $(BROWSER_DIR)/node_modules/.package-lock.json: $(BROWSER_DIR)/package-lock.json
 explorer-bench: build browser-deps
 	node bench/explorer/measure.mjs
 
-test: build plugin-lammps intree-lammps browser-deps
+test: build plugin-lammps kokkos-lammps browser-deps
 	cmake -S . -B $(BUILD) -DMESO_PLUGIN_LAMMPS_DIR=$$(cat $(PLUGIN_LAMMPS_FILE)) \
 	  -DMESO_PLUGIN_LAMMPS_SRC=$(PLUGIN_TREE_SRC) \
-	  "-DMESO_INTREE_LAMMPS_DIRS=$$(paste -sd ';' $(INTREE_LAMMPS_FILE))" > /dev/null
+	  -DMESO_INTREE_LAMMPS_DIRS=$$(cat $(KOKKOS_LAMMPS_FILE)) > /dev/null
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 format:

@@ -37,7 +37,26 @@ if [ "${MESO_INTREE_MPI:-yes}" = no ]; then
   options=${options/-DBUILD_MPI=on/-DBUILD_MPI=off}
   MESO_INTREE_TESTERS=no
 fi
-key=$(printf '%s\n%s\n' "$tree" "$options" | md5sum | cut -c1-12)
+# LAMMPS's CMake compiles the KOKKOS variant of every style in src/, and those take most of the
+# build (about 30 s a file on this machine).  Unless MESO_INTREE_KOKKOS_STYLES=all, the copy
+# leaves out the variants of styles that nothing here runs (charged, molecular force fields,
+# tabulated and short-range pair styles): under `-sf kk` LAMMPS then runs the plain style.
+kokkos_styles=${MESO_INTREE_KOKKOS_STYLES:-used}
+case "$kokkos_styles" in
+  used | all) ;;
+  *) echo "build-lammps-intree: MESO_INTREE_KOKKOS_STYLES is used or all, not '$kokkos_styles'" >&2
+     exit 1 ;;
+esac
+unused_kokkos_styles="pair_lj_charmm_coul_charmm pair_lj_charmm_coul_charmm_implicit pair_table
+ pair_buck pair_buck_coul_cut pair_zbl pair_coul_cut pair_coul_debye pair_coul_dsf pair_coul_wolf
+ pair_lj_cut_coul_cut pair_soft pair_yukawa pair_morse pair_lj_expand dihedral_harmonic
+ dihedral_charmm dihedral_charmmfsw dihedral_opls improper_harmonic angle_harmonic angle_charmm
+ angle_cosine bond_fene compute_orientorder_atom compute_coord_atom fix_spring_self fix_efield
+ fix_nvt_sllod fix_wall_lj93"
+# (the key of a build without KOKKOS stays what it was)
+kokkos_key=""
+[ "$accelerators" = no ] || kokkos_key="kokkos styles: $kokkos_styles"
+key=$(printf '%s\n%s\n%s' "$tree" "$options" "$kokkos_key" | md5sum | cut -c1-12)
 copy="$cache/lammps-intree-$key/tree"
 build="$cache/lammps-intree-$key/build"
 if [ ! -d "$copy/src" ]; then
@@ -47,6 +66,11 @@ fi
 if [ "$accelerators" != no ] && [ ! -d "$copy/lib/kokkos" ]; then
   mkdir -p "$copy/lib"
   cp -a "$tree/lib/kokkos" "$copy/lib/"
+  if [ "$kokkos_styles" = used ]; then
+    for style in $unused_kokkos_styles; do
+      rm -f "$copy/src/KOKKOS/${style}_kokkos.cpp" "$copy/src/KOKKOS/${style}_kokkos.h"
+    done
+  fi
 fi
 # The package, as `make yes-meso-luciani` would place it.  Only files whose content differs are
 # copied, so the others keep their timestamps and the incremental build recompiles just those.

@@ -20,12 +20,14 @@ add_dependencies(test_plugin_init mesolucianiplugin)
 gtest_discover_tests(test_plugin_init)
 
 # The LAMMPS-level tests use Debian's python3-lammps, which works only with /usr/bin/python3.
+# COST (seconds, measured): on a clean clone, with no timings of its own yet, ctest -j starts
+# the longest tests first, so that they do not end the run alone.
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME pytest
          COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 1500)
+  TIMEOUT 1500 COST 800)
 
 # The doc figures are made by the styles themselves; keep the scripts working.
 foreach(figure force_law ground_dimple)
@@ -134,12 +136,16 @@ if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
   set_tests_properties(plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 600)
   add_test(NAME pytest_plugin_load
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500)
+  set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500
+                       COST 1200)
+  # The model's measurements (conftest.py, `measurement`) run once, here, in the release users run.
+  set_property(TEST pytest APPEND PROPERTY ENVIRONMENT "MESO_LUCIANI_MEASURE_IN=plugin")
   add_style_tester_tests(plugin ${MESO_PLUGIN_LAMMPS_DIR} "LAMMPS_PLUGIN_PATH=${PLUGIN_BUILD}")
 endif()
 
-# The in-tree builds (cmake/build-lammps-intree.sh; make test passes 29Sep2021's and
-# 29Aug2024's): each against the plugin, and LAMMPS's style testers on each.
+# The in-tree builds (cmake/build-lammps-intree.sh; make test passes 29Aug2024's, with KOKKOS
+# and OPENMP, and `make intree-lammps` also builds 29Sep2021's): each against the plugin, and
+# LAMMPS's style testers on each.
 set(MESO_INTREE_LAMMPS_DIRS "" CACHE STRING "build folders of LAMMPS with MESO-LUCIANI in-tree")
 foreach(intree ${MESO_INTREE_LAMMPS_DIRS})
   if(NOT EXISTS "${intree}/lmp")
@@ -157,7 +163,7 @@ foreach(intree ${MESO_INTREE_LAMMPS_DIRS})
     add_test(NAME accelerators_${lane}
              COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs
                      ${CMAKE_CURRENT_SOURCE_DIR}/accelerators)
-    set_tests_properties(accelerators_${lane} PROPERTIES TIMEOUT 2400
+    set_tests_properties(accelerators_${lane} PROPERTIES TIMEOUT 2400 COST 300
                          ENVIRONMENT "MESO_KOKKOS_LMP=${intree}/lmp;${MPI_ROOT_ENV}")
   endif()
 endforeach()

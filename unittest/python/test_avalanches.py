@@ -7,7 +7,7 @@ surface flows in bursts and where it flows most of the time; these assert both f
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_lmp_meso, study_module
+from conftest import ROOT, measurement, run_lmp_meso, study_module
 
 study = study_module("avalanches")
 
@@ -29,6 +29,7 @@ def fed_heap(tmp_path, seed, **change):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
+@measurement
 def test_viscous_links_make_the_surface_flow_in_bursts(tmp_path, seed):
     quiet, sizes, _ = fed_heap(tmp_path, seed, Rs=1.2)
     assert quiet > 0.9          # quiet almost all the time ...
@@ -36,6 +37,7 @@ def test_viscous_links_make_the_surface_flow_in_bursts(tmp_path, seed):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
+@measurement
 def test_a_monodisperse_heap_in_a_viscous_medium_flows_most_of_the_time(tmp_path, seed):
     quiet, sizes, _ = fed_heap(tmp_path, seed, dispersity=0.0, ambient=2.0)
     assert quiet < 0.6

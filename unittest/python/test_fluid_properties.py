@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, lammps_command, run_lmp_meso, study_module
+from conftest import ROOT, lammps_command, measurement, run_lmp_meso, study_module
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity, isothermal_sound_speed,
                                 muller_plathe_viscosity)
 
@@ -85,6 +85,7 @@ def test_ip2_pressure_is_the_ideal_gas_pressure(tmp_path):
     assert T == pytest.approx(0.1, rel=0.1)  # a strong Langevin holds even IP2 at T
 
 
+@measurement
 def test_ip2_viscosity_is_its_dashpots_at_every_shear_rate():
     """IP2 in homogeneous shear: pi rho^2 Z Dv^4 / 32 (0.149), the affine dashpot stress of an
     ideal gas's pairs, at two shear rates: a Newtonian fluid of that viscosity."""

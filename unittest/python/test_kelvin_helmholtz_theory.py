@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import lammps_command, study_module
+from conftest import lammps_command, measurement, study_module
 
 STUDY = study_module("kelvin-helmholtz")
 
@@ -74,6 +74,7 @@ def test_the_seeds_mean_mode_recovers_a_rate_that_single_runs_scatter_about(tmp_
     assert np.percentile(boot, 2.5) <= sigma <= np.percentile(boot, 97.5)
 
 
+@measurement
 def test_the_measured_viscosity_holds_the_base_flow(tmp_path):
     """The body force -m nu u'' cancels the layer's viscous spreading when nu is the fluid's:
     with the viscosity fluid-properties measured, the tanh layer keeps its thickness over

@@ -8,7 +8,7 @@ fixed damping ratio.  These assert the three facts."""
 
 import pytest
 
-from conftest import ROOT, open_lammps, run_lmp_meso, study_module
+from conftest import ROOT, measurement, open_lammps, run_lmp_meso, study_module
 
 study = study_module("material-map")
 
@@ -27,6 +27,7 @@ def test_a_stiff_dry_cell_is_granular(seed):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
+@measurement
 def test_a_stiff_cell_with_long_viscous_links_creeps_and_holds_a_tilt(seed):
     row = cell(1554.0, 1.6, seed)
     assert not row["at_rest"]                     # still creeping after 150 time units ...
@@ -36,6 +37,7 @@ def test_a_stiff_cell_with_long_viscous_links_creeps_and_holds_a_tilt(seed):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
+@measurement
 def test_the_softest_cell_is_not_a_fluid(seed):
     """K = 30 (K d / m g = 30) at the same damping ratio comes to rest and holds a tilt."""
     row = cell(30.0, 1.0, seed)

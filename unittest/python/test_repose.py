@@ -16,7 +16,7 @@ import pytest
 from meso_luciani import repose
 from meso_luciani.analysis import confidence_interval, repose_angle
 
-from conftest import open_lammps
+from conftest import measurement, open_lammps
 
 SHORT = {"dim": 2, "grains": 150, "pour_time": 75}
 SEEDS = (4767, 5113, 6271)
@@ -82,6 +82,7 @@ def interval(results):
     return confidence_interval([r["angle"] for r in results])
 
 
+@measurement
 def test_size_dispersity_sets_the_angle():
     """Measured: monodisperse discs crystallise and stand steeply; a wide size mix flattens the
     pile.  Every monodisperse pile stands steeper than every mixed one, and the means differ by
@@ -94,6 +95,7 @@ def test_size_dispersity_sets_the_angle():
     assert np.mean(steep) > np.mean(flat) + 8.0
 
 
+@measurement
 def test_K_at_a_fixed_damping_ratio_does_not_set_the_angle():
     """The paper's map has sand at high K and fluid at low K.  At a fixed damping ratio, a
     hundredfold K changes the angle of a pile at rest by less than the seeds resolve: the
@@ -103,6 +105,7 @@ def test_K_at_a_fixed_damping_ratio_does_not_set_the_angle():
     assert min(soft[0], stiff[0]) > 3.0
 
 
+@measurement
 def test_in_3d_a_surrounding_fluid_sets_the_angle():
     """Measured in 3d: dry frictionless piles spread nearly flat, and fix viscous 2 holds them
     up steeply (the study: 0.5 +- 0.3 against 17.3 +- 1.4 degrees)."""

@@ -14,7 +14,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_lmp_meso
+from conftest import ROOT, measurement, run_lmp_meso
 from meso_luciani.analysis import lane_observables, read_dump
 
 
@@ -157,6 +157,7 @@ def kelvin_helmholtz(tmp_path, law):
     return np.array(mixing), np.array(waves)
 
 
+@measurement
 def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
     """Measured, not the paper's claim: with pure thresholded viscosity (IP2) a periodic shear
     layer mixes least and its interface does not wave; with collisions (IP1, IP4) it does."""
@@ -169,6 +170,7 @@ def test_kelvin_helmholtz_layers_mix_and_only_collisions_make_waves(tmp_path):
     assert late_waves["ip1"] > 2 * late_waves["ip2"] and late_waves["ip4"] > 2 * late_waves["ip2"]
 
 
+@measurement
 def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
     """The warm liquid's viscosity, each law averaged over three seeds (the single runs scatter
     by about 15%).  Dv stays below the particle spacing: beyond it the matter is linked into a
@@ -225,6 +227,7 @@ def closed_energy_drift(workdir):
     return (closed[:, 2].max() - closed[:, 2].min()) / closed[:, 3].mean()
 
 
+@measurement
 def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
     from meso_luciani.analysis import shedding_spectrum
     spectra = {}
@@ -260,6 +263,7 @@ def jet_into_medium_vorticity(workdir, **variables):
     return np.array(fields)
 
 
+@measurement
 def test_jet_into_medium_turns_a_growing_region_of_the_medium(tmp_path):
     """Figure 7 bottom: turbulence propagates from the jet into the resting medium.  Measured
     as the area where the flow turns (|omega| above 3 times the rms vorticity of the same
@@ -280,6 +284,7 @@ def test_jet_into_medium_turns_a_growing_region_of_the_medium(tmp_path):
     assert np.sqrt((jet[-4:] ** 2).mean()) > 2 * noise
 
 
+@measurement
 def test_opposite_jets_in_a_channel_wave_with_collisions_not_with_ip2(tmp_path):
     """The paper's own set-up for Figure 7 top (two opposite jets, here in an enclosed channel)
     gives the same answer as the periodic layer: with IP2 the shear layer barely waves; with
