@@ -117,9 +117,11 @@ test: build plugin-lammps kokkos-lammps browser-deps
 	  -DMESO_INTREE_LAMMPS_DIRS=$$(cat $(KOKKOS_LAMMPS_FILE)) > /dev/null
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# LAMMPS's own .clang-format settings (test_package_layout.py checks that this changes nothing).
+FORMATTED = src/MESO-LUCIANI/*.cpp src/MESO-LUCIANI/*.h src/KOKKOS/*.cpp src/KOKKOS/*.h \
+  src/OPENMP/*.cpp src/OPENMP/*.h src/plugin/*.cpp src/plugin/*.h tools/*.cpp unittest/cpp/*.cpp
 format:
-	clang-format -i src/MESO-LUCIANI/*.cpp src/MESO-LUCIANI/*.h src/plugin/*.cpp src/plugin/*.h tools/*.cpp \
-	  unittest/cpp/*.cpp
+	clang-format -i $(FORMATTED)
 
 clean:
 	rm -rf $(BUILD)

@@ -4,9 +4,9 @@
 
     PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py      (or: make gallery; about 10 minutes on 2 cores)
 
-Each scene's last frame goes to examples/<scene>/<scene>.png (its README shows it) and to the
-gallery.  The verdict lines are computed from the measured numbers, so they stay true when the
-scenes change.
+Each scene's last frame goes to examples/<scene>/<scene>.png, its one copy (its README shows it,
+and the gallery links to it).  The verdict lines are computed from the measured numbers, so they
+stay true when the scenes change.
 """
 
 import os
@@ -86,14 +86,14 @@ def run(scene, workdir, *variables):
     return log, lanes, dict(lane_observables(last), frame=last, frames=timed)
 
 
-def publish(figures, scene, name, source=None, fig=None):
-    """Put a picture both in the gallery and next to its scene's README: a file a run wrote
-    (`source`) or a matplotlib figure."""
-    for target in (figures / name, ROOT / "examples" / scene / name):
-        if fig is not None:
-            fig.savefig(target, dpi=100)
-        else:
-            shutil.copy(source, target)
+def publish(scene, name, source=None, fig=None):
+    """Put a picture next to its scene's README, its one copy (the gallery links to it): a file
+    a run wrote (`source`) or a matplotlib figure."""
+    target = ROOT / "examples" / scene / name
+    if fig is not None:
+        fig.savefig(target, dpi=100)
+    else:
+        shutil.copy(source, target)
 
 
 def trend(values, rising):
@@ -225,7 +225,7 @@ def gas_jets(tmp, figures):
             results[closed, dt] = (times, ks_all, ks_middle, drift, int(closed_part[0, 4]),
                                    int((np.abs(frames[max(frames)]["x"] - 40.0) < 20.0).sum()))
             if (closed, dt) == ("walls", 0.002):
-                publish(figures, "gas-jets", "gas-jets.png", work / "gas-jets.png")
+                publish("gas-jets", "gas-jets.png", work / "gas-jets.png")
     periodic = (results["periodic", 0.002][3], results["periodic", 0.001][3])
     results = {dt: results["walls", dt] for dt in (0.002, 0.001)}
     times, ks_all, ks_middle, drift, atoms, middle_count = results[0.002]
@@ -245,7 +245,7 @@ def gas_jets(tmp, figures):
             "and become chaotic).  Jets at speed 3 from the left (blue) and right (orange) "
             "walls of a closed 80 x 40 box, outlets in the top and bottom walls; at t = 120 the "
             "jets and outlets stop and the box runs closed for 40.", "",
-            "![gas-jets](figures/gallery/gas-jets.png)", "",
+            "![gas-jets](../examples/gas-jets/gas-jets.png)", "",
             "![KS statistic against time](figures/gallery/gas-jets-ks.png)", "",
             "`build/lmp-meso -in examples/gas-jets/in.gas-jets` (short mode: `-var short 1`)", "",
             f"The jets arrive at one speed (KS statistic {ks_all[0]:.2f} against the 2d "
@@ -367,7 +367,7 @@ def jet_into_medium(tmp, figures):
                                       u[ny // 2 - 1:ny // 2 + 1].mean(axis=0))
         if key == "jet":
             last = frames[max(frames)]
-            publish(figures, "jet-into-medium", "jet-into-medium.png", work / "jet-into-medium.png")
+            publish("jet-into-medium", "jet-into-medium.png", work / "jet-into-medium.png")
     noise = np.sqrt(np.mean([(w ** 2).mean() for w, _ in fields["control"].values()]))
     times = np.array(sorted(fields["jet"]))
     area = np.array([rotational_area(fields["jet"][t][0], noise, cell * cell) for t in times])
@@ -393,7 +393,7 @@ def jet_into_medium(tmp, figures):
             "warm IP4 medium (K 5, De 1.2 > Dv 0.8, Z 0.05; temperature 0.1, settled for 20 "
             "time units under a thermostat before the jet starts) in a 160 x 80 channel; "
             "coloured by vx.", "",
-            "![jet-into-medium](figures/gallery/jet-into-medium.png)", "",
+            "![jet-into-medium](../examples/jet-into-medium/jet-into-medium.png)", "",
             "![turning area against time; vorticity and streamlines](figures/gallery/jet-into-medium-flow.png)",
             "", "`build/lmp-meso -in examples/jet-into-medium/in.jet-into-medium` (the control: "
             "`-var U 0`; short mode: `-var short 1`)", "",
@@ -510,8 +510,8 @@ def solid_impact(tmp, figures):
     axes[2].set_xlabel("brittle fragments, largest first")
     axes[2].set_ylabel("particles")
     fig.tight_layout()
-    publish(figures, "solid-impact", "solid-impact-order.png", fig=fig)
-    publish(figures, "solid-impact", "solid-impact.png", work / "solid-impact.png")
+    publish("solid-impact", "solid-impact-order.png", fig=fig)
+    publish("solid-impact", "solid-impact.png", work / "solid-impact.png")
     lowest = int(np.argmin(elastic_y))
     small = sizes[2][sizes[2] < 10]
     return ["## solid-impact", "",
@@ -520,8 +520,8 @@ def solid_impact(tmp, figures):
             "`bond_style meso/visco-elastic` link to each nearest neighbour) fall at speed 8 on "
             "a rough `fix meso/ground`.  Left (blue): links that hold; right (orange): the same "
             "links with `break 1.15`.", "",
-            "![solid-impact](figures/gallery/solid-impact.png)", "",
-            "![heights, broken bonds, fragment sizes](figures/gallery/solid-impact-order.png)", "",
+            "![solid-impact](../examples/solid-impact/solid-impact.png)", "",
+            "![heights, broken bonds, fragment sizes](../examples/solid-impact/solid-impact-order.png)", "",
             "`build/lmp-meso -in examples/solid-impact/in.solid-impact` (short mode: `-var short 1`)",
             "",
             f"The elastic block stays in {len(sizes[1])} piece and bounces: its centre of mass "
@@ -558,8 +558,8 @@ def melting(tmp, figures):
         ax.set_xlabel("time")
         ax.legend(fontsize=8, loc="center right")
     fig.tight_layout()
-    publish(figures, "melting", "melting-order.png", fig=fig)
-    publish(figures, "melting", "melting.png", work / "melting.png")
+    publish("melting", "melting-order.png", fig=fig)
+    publish("melting", "melting.png", work / "melting.png")
 
     def aspect_at(t):
         return aspect[np.argmin(np.abs(times - t))]
@@ -579,8 +579,8 @@ def melting(tmp, figures):
             "smaller) stands on the ground; then its links fade (`fix adapt` on the bond K, with "
             "`break 1.15`), then the pair K falls from granular (2000) to fluid (20), then the "
             "viscous reach grows from Rs = 1 to 2.5 (IP5).  Coloured by elastic contacts.", "",
-            "![melting](figures/gallery/melting.png)", "",
-            "![order parameters](figures/gallery/melting-order.png)", "",
+            "![melting](../examples/melting/melting.png)", "",
+            "![order parameters](../examples/melting/melting-order.png)", "",
             "`build/lmp-meso -in examples/melting/in.melting` (short mode: `-var short 1`)", "",
             "| end of phase | bonded fraction | heap aspect ratio | elastic contacts | viscous links |",
             "|---|---|---|---|---|"] + [
@@ -605,7 +605,7 @@ def evaporation(tmp, figures):
         run_example("evaporation", work, *extra)
         orders[key] = np.loadtxt(work / "evaporation.order")
         if key == "heated":
-            publish(figures, "evaporation", "evaporation.png", work / "evaporation.png")
+            publish("evaporation", "evaporation.png", work / "evaporation.png")
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
     for key, order in orders.items():
         axes[0].plot(order[:, 1], order[:, 2], label=key)
@@ -617,15 +617,15 @@ def evaporation(tmp, figures):
         ax.set_ylabel(label)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    publish(figures, "evaporation", "evaporation-order.png", fig=fig)
+    publish("evaporation", "evaporation-order.png", fig=fig)
     late = {key: order[order[:, 1] > 0.75 * order[-1, 1]].mean(axis=0)
             for key, order in orders.items()}
     return ["## evaporation", "",
             "The gas-fluid boundary in one model: a cohesive puddle (K 200, De 1, Z 2, Dv 1.4) "
             "on the ground, its bottom 2.5 heated (`fix langevin` on a dynamic group) from "
             "temperature 0.01 to 40; the control stays at 0.01.  Coloured by elastic contacts.",
-            "", "![evaporation](figures/gallery/evaporation.png)", "",
-            "![order parameters, heated and control](figures/gallery/evaporation-order.png)", "",
+            "", "![evaporation](../examples/evaporation/evaporation.png)", "",
+            "![order parameters, heated and control](../examples/evaporation/evaporation-order.png)", "",
             "`build/lmp-meso -in examples/evaporation/in.evaporation` (the control: "
             "`-var T_hot 0.01`; short mode: `-var short 1`)", "",
             f"Over the last quarter of the run the heated puddle has a gas fraction of "
@@ -648,7 +648,7 @@ def von_karman(tmp, figures):
         probe = np.loadtxt(work / "von-karman.probe")
         spectra[d] = shedding_spectrum(probe[:, 1], probe[:, 3], after=100.0)
         if d:
-            publish(figures, "von-karman", "von-karman.png", work / "von-karman.png")
+            publish("von-karman", "von-karman.png", work / "von-karman.png")
     f, _, freqs, power = spectra[10]
     control = spectra[0][3]
     peak = int(np.argmax(power))
@@ -659,7 +659,7 @@ def von_karman(tmp, figures):
             "Paper: section 5.1.4, Figure 7 bottom (IP4: von Karman paths behind an object in a "
             "jet).  An IP4 stream (K 5, De 1.2 > Dv 0.8, Z 0.05) at U = 1.5 past a disk of "
             "frozen particles (d = 10) in a 160 x 60 channel, coloured by the transverse "
-            "velocity.", "", "![von-karman](figures/gallery/von-karman.png)", "",
+            "velocity.", "", "![von-karman](../examples/von-karman/von-karman.png)", "",
             "`build/lmp-meso -in examples/von-karman/in.von-karman` (the control: `-var d 0`; "
             "short mode: `-var short 1`)", "",
             f"The transverse velocity 1.5-2.5 d behind the disk has its strongest frequency at "
@@ -696,9 +696,9 @@ def main():
             work = pathlib.Path(tmp) / scene
             log, lanes, obs = run(scene, work, "-var", "dump_count", "20")
             image = work / f"{scene}.png"
-            publish(figures, scene, f"{scene}.png", image)
+            publish(scene, f"{scene}.png", image)
             out += [f"## {scene}", "", f"Paper: {paper}.  {what}", "",
-                    f"![{scene}](figures/gallery/{scene}.png)", "",
+                    f"![{scene}](../examples/{scene}/{scene}.png)", "",
                     f"`build/lmp-meso -in examples/{scene}/in.{scene}` "
                     f"(short mode: `-var short 1`)", "",
                     "| lane | K | Z | Rs | grains | aspect | slope | width | contacts | links |",

@@ -66,7 +66,7 @@ template <class DeviceType> struct GroundKernel {
   }
 };
 
-} // namespace
+}    // namespace
 
 template <class DeviceType> struct FixMesoGroundKokkos<DeviceType>::DeviceData {
   MesoDeviceTable<DeviceType> table;
@@ -154,4 +154,4 @@ template class FixMesoGroundKokkos<LMPDeviceType>;
 #ifdef LMP_KOKKOS_GPU
 template class FixMesoGroundKokkos<LMPHostType>;
 #endif
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS

@@ -42,7 +42,7 @@ template <class DeviceType> class FixMesoGroundKokkos : public FixMesoGround {
   std::unique_ptr<DeviceData> device;
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

@@ -23,7 +23,7 @@ template <class DeviceType> struct MesoDeviceTable {
   Kokkos::View<MesoLuciani::PackedPair *, DeviceType> pairs;
   Kokkos::View<MesoLuciani::PieceRange *, DeviceType> ranges;
   Kokkos::View<MesoLuciani::PackedPiece *, DeviceType> pieces;
-  MesoLuciani::TableView view; // over the device arrays
+  MesoLuciani::TableView view;    // over the device arrays
 
   void upload(const MesoLuciani::PackedTable &t, const std::string &label)
   {
@@ -44,11 +44,12 @@ template <class DeviceType> struct MesoDeviceTable {
     using Value = typename View::value_type;
     to = View(label, from.size());
     Kokkos::deep_copy(
-        to, Kokkos::View<const Value *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(
-                from.data(), from.size()));
+        to,
+        Kokkos::View<const Value *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(
+            from.data(), from.size()));
   }
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif

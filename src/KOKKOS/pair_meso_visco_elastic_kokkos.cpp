@@ -129,13 +129,13 @@ struct MesoPairKernel {
                                     const MesoLuciani::PackedPair &p, const MesoLuciani::Contact &c,
                                     double s, int special, double fx, double fy, double fz) const
   {
-    const double share =
-        HALF_LIST ? (NEWTON_PAIR ? 1.0 : 0.5 * (1.0 + (j < nlocal ? 1.0 : 0.0))) : 0.5;
+    const double share = HALF_LIST ? (NEWTON_PAIR ? 1.0 : 0.5 * (1.0 + (j < nlocal ? 1.0 : 0.0)))
+                                   : 0.5;
     if (eflag_global || eflag_atom) {
       const double factor = special ? special_lj[special] : 1.0;
       const double evdwl = (EFFECTS & MesoLuciani::ELASTIC)
-                               ? MesoLuciani::contact_energy<EFFECTS>(table, p, c, s, factor)
-                               : 0.0;
+          ? MesoLuciani::contact_energy<EFFECTS>(table, p, c, s, factor)
+          : 0.0;
       if (eflag_global) ev.evdwl += share * evdwl;
       if (eflag_atom) {
         auto a_eatom = dup_eatom.template access<AtomicDup_v<NEIGHFLAG, DeviceType>>();
@@ -159,7 +159,7 @@ struct MesoPairKernel {
   }
 };
 
-} // namespace
+}    // namespace
 
 template <class DeviceType>
 struct PairMesoViscoElasticKokkos<DeviceType>::DeviceTable : MesoDeviceTable<DeviceType> {
@@ -219,8 +219,7 @@ template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::upload_
 // to date on the steps that run them (at list rebuilds, and when the network is checked).
 template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::sync_for_host_checks()
 {
-  const bool network =
-      dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
+  const bool network = dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
       (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0));
   if (neighbor->ago == 0 || network)
     atomKK->sync(Host, X_MASK | V_MASK | TYPE_MASK | TAG_MASK | RADIUS_MASK | RMASS_MASK);
@@ -282,12 +281,12 @@ void PairMesoViscoElasticKokkos<DeviceType>::compute(int eflag, int vflag)
     ev = evflag ? launch_effects<FULL, 0, 1>() : launch_effects<FULL, 0, 0>();
   else if (neighflag == HALFTHREAD)
     ev = force->newton_pair
-             ? (evflag ? launch_effects<HALFTHREAD, 1, 1>() : launch_effects<HALFTHREAD, 1, 0>())
-             : (evflag ? launch_effects<HALFTHREAD, 0, 1>() : launch_effects<HALFTHREAD, 0, 0>());
+        ? (evflag ? launch_effects<HALFTHREAD, 1, 1>() : launch_effects<HALFTHREAD, 1, 0>())
+        : (evflag ? launch_effects<HALFTHREAD, 0, 1>() : launch_effects<HALFTHREAD, 0, 0>());
   else
     ev = force->newton_pair
-             ? (evflag ? launch_effects<HALF, 1, 1>() : launch_effects<HALF, 1, 0>())
-             : (evflag ? launch_effects<HALF, 0, 1>() : launch_effects<HALF, 0, 0>());
+        ? (evflag ? launch_effects<HALF, 1, 1>() : launch_effects<HALF, 1, 0>())
+        : (evflag ? launch_effects<HALF, 0, 1>() : launch_effects<HALF, 0, 0>());
 
   if (eflag_global) eng_vdwl += ev.evdwl;
   if (vflag_global)
@@ -310,36 +309,36 @@ EV_FLOAT PairMesoViscoElasticKokkos<DeviceType>::launch_effects()
   using namespace MesoLuciani;
   const int sized = size_by_radius ? SIZED : 0;
   switch (effects | sized) {
-  case ELASTIC:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC>();
-  case VISCOUS:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS>();
-  case ELASTIC | VISCOUS:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | VISCOUS>();
-  case ELASTIC | PIECEWISE:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | PIECEWISE>();
-  case VISCOUS | PIECEWISE:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | PIECEWISE>();
-  case ALL_EFFECTS:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS>();
-  case ALL_EFFECTS | CROSSING:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | CROSSING>();
-  case ELASTIC | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | SIZED>();
-  case VISCOUS | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | SIZED>();
-  case ELASTIC | VISCOUS | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | VISCOUS | SIZED>();
-  case ELASTIC | PIECEWISE | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | PIECEWISE | SIZED>();
-  case VISCOUS | PIECEWISE | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | PIECEWISE | SIZED>();
-  case ALL_EFFECTS | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | SIZED>();
-  case ALL_EFFECTS | CROSSING | SIZED:
-    return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | CROSSING | SIZED>();
-  default: // no pair interacts (0, PIECEWISE alone): nothing is even in the neighbour lists
-    return EV_FLOAT();
+    case ELASTIC:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC>();
+    case VISCOUS:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS>();
+    case ELASTIC | VISCOUS:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | VISCOUS>();
+    case ELASTIC | PIECEWISE:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | PIECEWISE>();
+    case VISCOUS | PIECEWISE:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | PIECEWISE>();
+    case ALL_EFFECTS:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS>();
+    case ALL_EFFECTS | CROSSING:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | CROSSING>();
+    case ELASTIC | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | SIZED>();
+    case VISCOUS | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | SIZED>();
+    case ELASTIC | VISCOUS | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | VISCOUS | SIZED>();
+    case ELASTIC | PIECEWISE | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC | PIECEWISE | SIZED>();
+    case VISCOUS | PIECEWISE | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, VISCOUS | PIECEWISE | SIZED>();
+    case ALL_EFFECTS | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | SIZED>();
+    case ALL_EFFECTS | CROSSING | SIZED:
+      return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ALL_EFFECTS | CROSSING | SIZED>();
+    default:    // no pair interacts (0, PIECEWISE alone): nothing is even in the neighbour lists
+      return EV_FLOAT();
   }
 }
 
@@ -405,4 +404,4 @@ template class PairMesoViscoElasticKokkos<LMPDeviceType>;
 #ifdef LMP_KOKKOS_GPU
 template class PairMesoViscoElasticKokkos<LMPHostType>;
 #endif
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS

@@ -65,7 +65,7 @@ template <class DeviceType> class PairMesoViscoElasticKokkos : public PairMesoVi
   template <int NEIGHFLAG, int NEWTON_PAIR, int EVFLAG> EV_FLOAT launch_effects();
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

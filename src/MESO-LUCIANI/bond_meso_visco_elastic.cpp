@@ -11,8 +11,8 @@
 ------------------------------------------------------------------------- */
 
 #include "bond_meso_visco_elastic.h"
-#include "meso_law.h"
 #include "fix_meso_bond_state.h"
+#include "meso_law.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -146,7 +146,7 @@ void BondMesoViscoElastic::settings(int narg, char **arg)
 // Made again when atoms arrive during a run (compute()).
 void BondMesoViscoElastic::report_timestep()
 {
-  if (update->whichflag != 1) return; // dynamics only (create_bonds, minimize also call init)
+  if (update->whichflag != 1) return;    // dynamics only (create_bonds, minimize also call init)
   const double mu = 0.5 * MesoTimestepCheck::smallest_mass(lmp, 1);
   double dt_critical = INFINITY;
   std::string origin;
@@ -218,7 +218,7 @@ void BondMesoViscoElastic::find_or_create_state()
   }
   auto found = dynamic_cast<FixMesoBondState *>(modify->fix[ifix]);
   if (!found) error->all(FLERR, "{}: fix ID {} is taken by another fix", STYLE, STATE_ID);
-  if (found != state) broken_at_special_build = found->broken(); // a restart built its own
+  if (found != state) broken_at_special_build = found->broken();    // a restart built its own
   state = found;
 }
 
@@ -277,7 +277,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
 
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[n][2];
-    if (type <= 0) continue; // broken since the bond list was built
+    if (type <= 0) continue;    // broken since the bond list was built
     const int i1 = bondlist[n][0];
     const int i2 = bondlist[n][1];
     const BondCoeff &c = coeffs->types[type];
@@ -285,7 +285,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     MesoLuciani::Contact contact;
     for (int d = 0; d < 3; d++) contact.del[d] = x[i1][d] - x[i2][d];
     contact.rsq = contact.del[0] * contact.del[0] + contact.del[1] * contact.del[1] +
-                  contact.del[2] * contact.del[2];
+        contact.del[2] * contact.del[2];
     // n = (x_i - x_j)/D, from the IDs for coincident atoms (as in the pair style)
     const double coincident = MesoLuciani::coincident_fraction * d0[type];
     MesoLuciani::contact_direction<MesoLuciani::DirectionForm::RECIPROCAL>(
@@ -323,8 +323,8 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
         const double w = MesoLuciani::swept_fraction(-INFINITY, c.Dbreak, r, h, a, b);
         // rdot <= 0 beyond Dbreak: the crossing was in an earlier step's sweep, so no force
         fmag = rdot > 0.0 && w > 0.0
-                   ? w * MesoLuciani::bond_force(k[type], rest, z[type], 0.5 * (a + b), rdot)
-                   : 0.0;
+            ? w * MesoLuciani::bond_force(k[type], rest, z[type], 0.5 * (a + b), rdot)
+            : 0.0;
         break_bond(i1, i2);
         bondlist[n][2] = 0;
         if (fmag == 0.0) continue;
@@ -389,7 +389,7 @@ void *BondMesoViscoElastic::extract(const char *name, int &dim)
 /* ---------------------------------------------------------------------- */
 
 namespace {
-constexpr int RECORD = 6; // K D0 Z Dbreak Dyield rate
+constexpr int RECORD = 6;    // K D0 Z Dbreak Dyield rate
 }
 
 void BondMesoViscoElastic::write_restart(FILE *fp)
@@ -400,8 +400,9 @@ void BondMesoViscoElastic::write_restart(FILE *fp)
     record.insert(record.end(), {c.K, c.D0, c.Z, c.Dbreak, c.Dyield, c.rate});
   }
   // the dtcheck settings, as the pair style keeps them
-  record.insert(record.end(), {double(dtcheck.policy), dtcheck.warn_fraction,
-                               dtcheck.error_fraction, crossing_resolved ? 1.0 : 0.0});
+  record.insert(record.end(),
+                {double(dtcheck.policy), dtcheck.warn_fraction, dtcheck.error_fraction,
+                 crossing_resolved ? 1.0 : 0.0});
   fwrite(record.data(), sizeof(double), record.size(), fp);
 }
 

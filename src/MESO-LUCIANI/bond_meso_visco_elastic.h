@@ -46,12 +46,12 @@ class BondMesoViscoElastic : public Bond {
  protected:
   // Per bond type; k, d0 and z are separate arrays so that fix adapt can ramp them.
   double *k, *d0, *z;
-  struct Coeffs; // per bond type; in the .cpp, so that meso_law.h stays out of style_bond.h
+  struct Coeffs;    // per bond type; in the .cpp, so that meso_law.h stays out of style_bond.h
   std::unique_ptr<Coeffs> coeffs;
   bool any_breakable, any_plastic, any_viscous;
   class FixMesoBondState *state;
   MesoTimestepCheck dtcheck;
-  bool crossing_resolved = false; // "crossing resolved": a bond breaks within its step
+  bool crossing_resolved = false;    // "crossing resolved": a bond breaks within its step
   void report_timestep();
   bigint broken_at_special_build;
 
@@ -64,7 +64,7 @@ class BondMesoViscoElastic : public Bond {
   void break_bond(int i1, int i2);
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

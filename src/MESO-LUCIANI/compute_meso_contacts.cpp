@@ -16,8 +16,8 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_meso_contacts.h"
-#include "meso_law.h"
 #include "meso_lammps_compat.h"
+#include "meso_law.h"
 #include "pair_meso_visco_elastic.h"
 
 #include "atom.h"
@@ -99,7 +99,7 @@ void ComputeMesoContacts::compute_peratom()
       const double dx = x[i][0] - x[j][0];
       const double dy = x[i][1] - x[j][1];
       const double dz = x[i][2] - x[j][2];
-      const double scale = pair->threshold_scale(i, j); // "size radius": a law of ratios
+      const double scale = pair->threshold_scale(i, j);    // "size radius": a law of ratios
       if (!(scale > 0.0)) continue;
       const double r = std::sqrt(dx * dx + dy * dy + dz * dz) / scale;
       const MesoLuciani::PairLaw &law = pair->law_in_force(type[i], type[j]);

@@ -34,11 +34,11 @@ class ComputeMesoContacts : public Compute {
 
  private:
   int nmax;
-  double **contacts; // per atom: [0] elastic contacts, [1] viscous links
+  double **contacts;    // per atom: [0] elastic contacts, [1] viscous links
   class PairMesoViscoElastic *pair;
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

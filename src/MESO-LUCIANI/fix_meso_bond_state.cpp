@@ -82,7 +82,7 @@ void FixMesoBondState::post_run()
 // Keeps atom->nbonds (thermo 'bonds', write_data, restart headers) equal to the bonds left.
 void FixMesoBondState::account_broken()
 {
-  if (!breakable) return; // the same on every rank: the coefficients are global
+  if (!breakable) return;    // the same on every rank: the coefficients are global
   bigint here = broken_here, all = 0;
   MPI_Allreduce(&here, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   broken_here = 0;
@@ -158,7 +158,7 @@ int FixMesoBondState::unpack_exchange(int i, double *buf)
 
 int FixMesoBondState::pack_restart(int i, double *buf)
 {
-  buf[0] = 2 * slots + 1; // LAMMPS's convention: the first value counts the values
+  buf[0] = 2 * slots + 1;    // LAMMPS's convention: the first value counts the values
   return pack_exchange(i, buf + 1) + 1;
 }
 

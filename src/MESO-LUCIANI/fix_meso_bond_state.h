@@ -59,17 +59,17 @@ class FixMesoBondState : public Fix {
   void set_breakable(bool flag) { breakable = flag; }
 
  private:
-  int slots;        // atom->bond_per_atom when the fix was made
-  double **partner; // per slot: the partner ID its state belongs to (0: none)
-  double **rest;    // per slot: the current rest length
+  int slots;           // atom->bond_per_atom when the fix was made
+  double **partner;    // per slot: the partner ID its state belongs to (0: none)
+  double **rest;       // per slot: the current rest length
   int allocated_rows;
   bool breakable;
-  bigint broken_here;  // broken on this rank since the last end_of_step
-  bigint broken_total; // all ranks, all time (kept in restart files)
+  bigint broken_here;     // broken on this rank since the last end_of_step
+  bigint broken_total;    // all ranks, all time (kept in restart files)
   void account_broken();
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

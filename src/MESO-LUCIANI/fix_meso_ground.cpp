@@ -11,8 +11,8 @@
 
 #include "fix_meso_ground.h"
 #include "meso_ground_lattice.h"
-#include "meso_law.h"
 #include "meso_lammps_compat.h"
+#include "meso_law.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -35,7 +35,7 @@ using namespace FixConst;
 struct FixMesoGround::Law {
   MesoLuciani::PairLaw law;
   MesoLuciani::PackedTable table;
-  MesoLuciani::GroundWalk walk; // set by prepare_step() for every force evaluation
+  MesoLuciani::GroundWalk walk;    // set by prepare_step() for every force evaluation
 };
 
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
@@ -82,8 +82,9 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   const size_t law_words = MesoLuciani::law_extent(words, 0);
   const std::vector<std::string> law_args(words.begin(), words.begin() + law_words);
   int iarg = 6 + int(law_words);
-  MesoLuciani::parse_law(law_args, ground->law,
-                         [&](const std::string &msg) { error->all(FLERR, "{}: {}", STYLE, msg); });
+  MesoLuciani::parse_law(law_args, ground->law, [&](const std::string &msg) {
+    error->all(FLERR, "{}: {}", STYLE, msg);
+  });
 
   origin[0] = origin[1] = 0.0;
   ground_velocity[0] = ground_velocity[1] = 0.0;
@@ -121,7 +122,7 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "{}: unknown keyword '{}'", STYLE, word);
     }
   }
-  if (hex && domain->dimension == 2) hex = false; // a line of points either way
+  if (hex && domain->dimension == 2) hex = false;    // a line of points either way
 
   ground->table.build(
       1, {MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), ground->law});
@@ -213,7 +214,7 @@ void FixMesoGround::warn_about_fixed_faces()
     // along A, the odd rows of a hex lattice are shifted by half a spacing
     const int nshift = d == 0 && hex && dir_b >= 0 ? 2 : 1;
     for (int side = 0; side < 2; side++) {
-      if (domain->boundary[k][side] != 1) continue; // only a fixed face loses atoms
+      if (domain->boundary[k][side] != 1) continue;    // only a fixed face loses atoms
       const double face = side == 0 ? domain->boxlo[k] : domain->boxhi[k];
       double worst = HUGE_VAL;
       for (int sh = 0; sh < nshift; sh++) {
@@ -312,7 +313,7 @@ void FixMesoGround::add_sums(const ContactSums &sums)
 
 // Lattice indices and image counts are whole numbers held in doubles; beyond 2^52 a double no
 // longer tells consecutive whole numbers apart, so every such quantity is checked against it.
-static const double EXACT_INTEGERS = 4503599627370496.0; // 2^52
+static const double EXACT_INTEGERS = 4503599627370496.0;    // 2^52
 
 void FixMesoGround::prepare_step()
 {
@@ -356,7 +357,7 @@ void FixMesoGround::prepare_step()
                                         "lower the time step)",
                                         label));
   }
-  double work = 1.0; // ground points an atom may visit, images included
+  double work = 1.0;    // ground points an atom may visit, images included
   for (int d = 0; d < 2; d++) {
     walk.anchor[d] = 0.0;
     walk.length[d] = 0.0;
@@ -388,7 +389,7 @@ void FixMesoGround::prepare_step()
     work *= across;
   }
   if (!(work <= max_points_per_atom)) {
-    if (scanned > cut) // this rank's atoms alone: the other ranks may not have one so fast
+    if (scanned > cut)    // this rank's atoms alone: the other ranks may not have one so fast
       MesoCompat::error_one(
           lmp, FLERR,
           fmt::format("{}: crossing resolved: the fastest atom of the group sweeps {:.3g} in a "

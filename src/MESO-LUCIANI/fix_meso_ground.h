@@ -26,7 +26,7 @@ FixStyle(meso/ground,FixMesoGround);
 namespace MesoLuciani {
 class PackedTable;
 struct GroundWalk;
-} // namespace MesoLuciani
+}    // namespace MesoLuciani
 
 namespace LAMMPS_NS {
 
@@ -51,11 +51,11 @@ class FixMesoGround : public Fix {
   static constexpr double max_points_per_atom = 10000.0;
 
  protected:
-  int axis, dir_a, dir_b; // plane normal and the in-plane directions (dir_b = -1 in 2d)
+  int axis, dir_a, dir_b;    // plane normal and the in-plane directions (dir_b = -1 in 2d)
   double plane, spacing;
   bool hex;
   double origin[2], ground_velocity[2];
-  double time_defined; // the lattice sits at `origin` at this simulation time
+  double time_defined;    // the lattice sits at `origin` at this simulation time
   std::string region_id;
   class Region *region;
   // The ground's law and its packed table (defined in the .cpp: meso_law.h stays out of
@@ -63,20 +63,20 @@ class FixMesoGround : public Fix {
   struct Law;
   std::unique_ptr<Law> ground;
   double cut;
-  bool crossing_resolved = false; // "crossing resolved": pieces averaged over each step's sweep
+  bool crossing_resolved = false;    // "crossing resolved": pieces averaged over each step's sweep
   int ilevel_respa;
-  std::string label; // "fix meso/ground ID", the start of every message
+  std::string label;    // "fix meso/ground ID", the start of every message
   MesoTimestepCheck dtcheck;
   void advise_timestep();
   void warn_about_fixed_faces();
   bool faces_checked = false;
-  bool law_checked = false; // warn_about_energy() said its piece once
+  bool law_checked = false;    // warn_about_energy() said its piece once
 
   double energy_local, dissipated_local, dissipated_total;
-  double force_local[4]; // force on the ground (3) and contact count
+  double force_local[4];    // force on the ground (3) and contact count
   bool sums_current;
   double sums[5];
-  double **ground_force; // per-atom: force of the ground on each atom
+  double **ground_force;    // per-atom: force of the ground on each atom
 
   // What every atom of one force evaluation shares (MesoLuciani::GroundWalk, in `ground`).
   void prepare_step();
@@ -86,7 +86,7 @@ class FixMesoGround : public Fix {
   // What the contacts of some atoms add up to: this rank's, or one thread's under /omp.
   struct ContactSums {
     double energy = 0.0, dissipated = 0.0;
-    double force[4] = {0.0, 0.0, 0.0, 0.0}; // on the ground (3) and the contact count
+    double force[4] = {0.0, 0.0, 0.0, 0.0};    // on the ground (3) and the contact count
   };
   void begin_step(int vflag);
   // Atom i's ground force into fi, its contacts' virial (6, when evflag) into virial.
@@ -95,7 +95,7 @@ class FixMesoGround : public Fix {
   void gather_sums();
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

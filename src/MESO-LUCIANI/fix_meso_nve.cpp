@@ -54,7 +54,7 @@ FixMesoNVE::FixMesoNVE(LAMMPS *lmp, int narg, char **arg) :
     }
   }
   time_integrate = 1;
-  create_attribute = 1; // atoms made mid-step (fix deposit, fix pour) get set_arrays()
+  create_attribute = 1;    // atoms made mid-step (fix deposit, fix pour) get set_arrays()
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
 }
@@ -104,7 +104,7 @@ template <class Visit> void FixMesoNVE::each_atom(Visit visit)
 void FixMesoNVE::initial_integrate(int)
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
-  const double predict = 2.0 * lambda; // lambda dt f/m = predict * dtf/m
+  const double predict = 2.0 * lambda;    // lambda dt f/m = predict * dtf/m
   each_atom([&](int i, double inverse_mass) {
     const double dtfm = dtf * inverse_mass;
     for (int d = 0; d < 3; d++) {

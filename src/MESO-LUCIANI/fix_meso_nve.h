@@ -40,9 +40,9 @@ class FixMesoNVE : public Fix {
   double memory_usage() override;
 
  protected:
-  double lambda; // predicted v(t+dt) = v(t+dt/2) + lambda dt f(t)/m
+  double lambda;    // predicted v(t+dt) = v(t+dt/2) + lambda dt f(t)/m
   double dtv, dtf;
-  double **v_half; // the true half-step velocity, kept while atom->v holds the prediction
+  double **v_half;    // the true half-step velocity, kept while atom->v holds the prediction
 
   // rRESPA: the prediction is made for the outermost level's forces (the pair style's, where
   // the dashpots are), from their kick of the previous step; atom->v holds it from the last
@@ -56,7 +56,7 @@ class FixMesoNVE : public Fix {
   template <class Visit> void each_atom(Visit visit);
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

@@ -24,19 +24,19 @@ namespace MesoLuciani {
 
 // Everything the walk reads that is the same for every atom of one force evaluation.
 struct GroundWalk {
-  int axis, dir_a, dir_b; // plane normal and the in-plane directions (dir_b = -1 in 2d)
+  int axis, dir_a, dir_b;    // plane normal and the in-plane directions (dir_b = -1 in 2d)
   double plane, spacing;
   bool hex;
   double ground_velocity[2];
-  double anchor[2]; // where the (possibly moving) lattice is anchored now
-  double length[2]; // box lengths of the periodic in-plane directions, else 0
-  int images[2];    // atom images to try in each in-plane direction
-  bool periodic[2]; // along dir_a, dir_b
+  double anchor[2];    // where the (possibly moving) lattice is anchored now
+  double length[2];    // box lengths of the periodic in-plane directions, else 0
+  int images[2];       // atom images to try in each in-plane direction
+  bool periodic[2];    // along dir_a, dir_b
   double boxlo[2], boxhi[2];
   double cut, dt;
   bool crossing_resolved;
-  bool tally;  // count the dissipation (not while setup() evaluates forces)
-  bool virial; // add up the contacts' virial
+  bool tally;     // count the dissipation (not while setup() evaluates forces)
+  bool virial;    // add up the contacts' virial
 };
 
 // |v - ground velocity|: how fast an atom moving at v sweeps past the ground points.
@@ -125,11 +125,11 @@ MESO_INLINE void visit_ground(const GroundWalk &g, const TableView &t, const dou
           if (c.rsq >= atom_cutsq) continue;
           double f_viscous;
           const double fmag = g.crossing_resolved
-                                  ? evaluate_contact<ALL_EFFECTS | CROSSING, DirectionForm::UNIT>(
-                                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous)
-                                  : evaluate_contact<ALL_EFFECTS, DirectionForm::UNIT>(
-                                        t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous);
-          if (fmag == 0.0 && c.r >= g.cut) continue; // swept clear of every piece: no contact
+              ? evaluate_contact<ALL_EFFECTS | CROSSING, DirectionForm::UNIT>(
+                    t, p, c, vrel, 1.0, half_dt, off_plane, f_viscous)
+              : evaluate_contact<ALL_EFFECTS, DirectionForm::UNIT>(t, p, c, vrel, 1.0, half_dt,
+                                                                   off_plane, f_viscous);
+          if (fmag == 0.0 && c.r >= g.cut) continue;    // swept clear of every piece: no contact
           const double fpair = -fmag * c.scale;
           const double fx = fpair * c.dir[0], fy = fpair * c.dir[1], fz = fpair * c.dir[2];
           fi[0] += fx;
@@ -155,6 +155,6 @@ MESO_INLINE void visit_ground(const GroundWalk &g, const TableView &t, const dou
     }
 }
 
-} // namespace MesoLuciani
+}    // namespace MesoLuciani
 
 #endif

@@ -58,8 +58,8 @@ enum class PieceKind : int { Elastic = 0, Viscous = 1 };
 // One linear piece acting while lo <= D < hi.  For a viscous piece d0 is unused.
 struct Piece {
   PieceKind kind;
-  double k;  // K (force per length) or Z (force per velocity)
-  double d0; // rest length of an elastic piece
+  double k;     // K (force per length) or Z (force per velocity)
+  double d0;    // rest length of an elastic piece
   double lo, hi;
 };
 
@@ -235,9 +235,9 @@ inline bool check_four_parameter(double K, double De, double Z, double Dv, const
   if (Dv < 0.0) return fail("threshold Dv must be >= 0, got " + exact_text(Dv));
   if (De == 0.0 && Dv == 0.0) return fail("at least one threshold, De or Dv, must be > 0");
   const std::string values = "K De Z Dv = " + exact_text(K) + " " + exact_text(De) + " " +
-                             exact_text(Z) + " " + exact_text(Dv);
+      exact_text(Z) + " " + exact_text(Dv);
   return check_piece_magnitudes(PieceKind::Elastic, K, De, 0.0, De, values, error) &&
-         check_piece_magnitudes(PieceKind::Viscous, Z, 0.0, 0.0, Dv, values, error);
+      check_piece_magnitudes(PieceKind::Viscous, Z, 0.0, 0.0, Dv, values, error);
 }
 
 // A word that can only have been meant as a number: 'nan', 'inf', '0x10', '1.5.2'.
@@ -270,7 +270,9 @@ inline size_t law_extent(const std::vector<std::string> &args, size_t start)
 inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const ErrorSink &error)
 {
   const ArgumentReader reader{args, error};
-  auto fail = [&](const std::string &msg) { return reader.fail(msg); };
+  auto fail = [&](const std::string &msg) {
+    return reader.fail(msg);
+  };
   auto number = [&](size_t i, const char *name, double &value) {
     return reader.number(i, name, value);
   };
@@ -294,7 +296,7 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
     const std::string &word = args[i];
     Piece p{PieceKind::Elastic, 0.0, 0.0, 0.0, 0.0};
     const size_t first = i;
-    size_t lo_at = i + 3; // where Dlo stands: messages quote the numbers as they were given
+    size_t lo_at = i + 3;    // where Dlo stands: messages quote the numbers as they were given
     if (word == "elastic") {
       if (!number(i + 1, "elastic K", p.k) || !number(i + 2, "elastic D0", p.d0) ||
           !number(i + 3, "elastic Dlo", p.lo) || !number(i + 4, "elastic Dhi", p.hi))
@@ -329,7 +331,9 @@ inline bool parse_law(const std::vector<std::string> &args, PairLaw &law, const 
 inline std::string format_law(const PairLaw &law)
 {
   std::string out;
-  auto add = [&](double v) { out += " " + exact_text(v); };
+  auto add = [&](double v) {
+    out += " " + exact_text(v);
+  };
   if (law.four_parameter) {
     add(law.K);
     add(law.De);
@@ -397,8 +401,8 @@ inline bool deserialize_law(const std::vector<double> &in, PairLaw &law)
 
 struct BondCoeff {
   double K = 0.0, D0 = 0.0, Z = 0.0;
-  double Dbreak = INFINITY; // no break
-  double Dyield = INFINITY; // no plasticity
+  double Dbreak = INFINITY;    // no break
+  double Dyield = INFINITY;    // no plasticity
   double rate = 0.0;
   bool breakable() const { return std::isfinite(Dbreak); }
   bool plastic() const { return std::isfinite(Dyield) && rate > 0.0; }
@@ -446,7 +450,9 @@ inline bool parse_bond_coeff(const std::vector<std::string> &args, BondCoeff &c,
                              const ErrorSink &error)
 {
   const ArgumentReader reader{args, error};
-  auto fail = [&](const std::string &msg) { return reader.fail(msg); };
+  auto fail = [&](const std::string &msg) {
+    return reader.fail(msg);
+  };
   auto number = [&](size_t i, const char *name, double &value) {
     return reader.number(i, name, value);
   };
@@ -495,11 +501,11 @@ struct PackedPiece {
 // One cache line per type pair: everything the four-parameter kernels read about the pair.
 struct alignas(64) PackedPair {
   double cutsq;
-  double coincident_sq; // below this squared distance the direction comes from the IDs
-  double k, de;         // four-parameter elastic piece (zero for piecewise pairs)
-  double z, dv;         // four-parameter viscous piece
-  double reach_sq;      // (cutoff + crossing margin)^2: how far "crossing resolved" looks
-  double cut;           // the cutoff itself (zero for a pair that does not interact)
+  double coincident_sq;    // below this squared distance the direction comes from the IDs
+  double k, de;            // four-parameter elastic piece (zero for piecewise pairs)
+  double z, dv;            // four-parameter viscous piece
+  double reach_sq;         // (cutoff + crossing margin)^2: how far "crossing resolved" looks
+  double cut;              // the cutoff itself (zero for a pair that does not interact)
 };
 
 // Where a pair's pieces sit in the flat piece array (elastic first, then viscous).
@@ -528,11 +534,11 @@ struct TableView {
 
 class PackedTable {
  public:
-  int stride = 0; // ntypes + 1, so types index from 1 as in LAMMPS
+  int stride = 0;    // ntypes + 1, so types index from 1 as in LAMMPS
   bool any_elastic = false;
   bool any_viscous = false;
   bool all_four_parameter = true;
-  double margin = 0.0; // the crossing margin reach_sq includes
+  double margin = 0.0;    // the crossing margin reach_sq includes
   std::vector<PackedPair> pairs;
   std::vector<PieceRange> ranges;
   std::vector<PackedPiece> pieces;
@@ -647,7 +653,7 @@ MESO_INLINE double viscous_force(const TableView &t, const PackedPair &p, double
 // The part of [lo, hi) that the sweep [r - h, r + h] covers, as [a, b) and as a fraction.
 MESO_INLINE double swept_fraction(double lo, double hi, double r, double h, double &a, double &b)
 {
-  if (!(h > 0.0)) { // no motion: the piece acts or not, as at a point
+  if (!(h > 0.0)) {    // no motion: the piece acts or not, as at a point
     a = b = r;
     return r >= lo && r < hi ? 1.0 : 0.0;
   }
@@ -923,12 +929,12 @@ enum EffectFlag : int {
 };
 
 struct Contact {
-  double del[3]; // x_i - x_j (set by the caller)
-  double rsq;    // |del|^2 (set by the caller)
-  double r;      // D
-  double dir[3]; // n = dir * scale
+  double del[3];    // x_i - x_j (set by the caller)
+  double rsq;       // |del|^2 (set by the caller)
+  double r;         // D
+  double dir[3];    // n = dir * scale
   double scale;
-  double rdot; // dD/dt, or 0 where the kernel reads no velocities
+  double rdot;    // dD/dt, or 0 where the kernel reads no velocities
 };
 
 // Coincident atoms i and j: n from their two IDs (coincident_direction), the same on every
@@ -951,7 +957,7 @@ MESO_INLINE AtomPairFallback<Tags> atom_pair_fallback(const Tags &tags, int i, i
 // An atom on a ground point: straight off the plane, on the atom's side of it.
 struct PlaneFallback {
   int axis;
-  double side; // +1 or -1
+  double side;    // +1 or -1
   MESO_INLINE void operator()(double n[3]) const
   {
     n[0] = n[1] = n[2] = 0.0;
@@ -1059,6 +1065,6 @@ MESO_INLINE double evaluate_contact(const TableView &t, const PackedPair &p, Con
   return contact_force<EFFECTS>(t, p, c, s, half_dt, viscous);
 }
 
-} // namespace MesoLuciani
+}    // namespace MesoLuciani
 
 #endif

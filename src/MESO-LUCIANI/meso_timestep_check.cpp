@@ -99,7 +99,7 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   const char *const what = limit == NETWORK ? "the contact network's critical time step"
                                             : "critical velocity-Verlet time step";
   Reported &last = reported[limit];
-  if (policy == NO || lmp->update->whichflag != 1) return; // dynamics only
+  if (policy == NO || lmp->update->whichflag != 1) return;    // dynamics only
   checked_natoms = double(lmp->atom->natoms);
   const double dt = lmp->update->dt;
   const bool limited = std::isfinite(dt_critical);
@@ -107,10 +107,9 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   const int level = fraction > error_fraction ? 2 : fraction > warn_fraction ? 1 : 0;
   // Said again only when it is news: another dt, another verdict, or a limit that moved by
   // more than 10% (a fix adapt ramp would otherwise repeat it every step).
-  const bool same_limit = limited
-                              ? std::isfinite(last.critical) &&
-                                    std::fabs(dt_critical - last.critical) <= 0.1 * last.critical
-                              : !std::isfinite(last.critical);
+  const bool same_limit = limited ? std::isfinite(last.critical) &&
+          std::fabs(dt_critical - last.critical) <= 0.1 * last.critical
+                                  : !std::isfinite(last.critical);
   if (dt == last.dt && level == last.level && same_limit) return;
   last.dt = dt;
   last.critical = dt_critical;
@@ -169,7 +168,7 @@ bool MesoTimestepCheck::atoms_changed(LAMMPS *lmp)
   // natoms and the reneighbouring step are the same on every rank, so all ranks answer alike
   // and the advice that follows may use collectives.
   return policy != NO && lmp->update->whichflag == 1 && lmp->neighbor->ago == 0 &&
-         double(lmp->atom->natoms) != checked_natoms;
+      double(lmp->atom->natoms) != checked_natoms;
 }
 
 std::vector<double> MesoTimestepCheck::smallest_mass_per_type(LAMMPS *lmp, int groupbit)

@@ -26,10 +26,10 @@ class MesoTimestepCheck {
  public:
   enum Policy { NO = 0, WARN = 1, ERROR = 2 };
   int policy = WARN;
-  double warn_fraction = 0.5;  // warn above this fraction of dt_c
-  double error_fraction = 1.0; // the run is unstable above this fraction of dt_c
+  double warn_fraction = 0.5;     // warn above this fraction of dt_c
+  double error_fraction = 1.0;    // the run is unstable above this fraction of dt_c
 
-  int every = 0; // "every N": the pair style checks its contact network every N steps too
+  int every = 0;    // "every N": the pair style checks its contact network every N steps too
 
   // Reads "dtcheck POLICY [WARN ERROR] [every N]" starting at arg[iarg] (which is "dtcheck");
   // returns the index after it.  `every` only where allow_every.
@@ -72,10 +72,10 @@ class MesoTimestepCheck {
   struct Reported {
     double dt = -1.0, critical = -1.0;
     int level = -1;
-  } reported[2];                // what each Limit last said
-  double checked_natoms = -1.0; // atoms in the system when the advice was last made
+  } reported[2];                   // what each Limit last said
+  double checked_natoms = -1.0;    // atoms in the system when the advice was last made
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif

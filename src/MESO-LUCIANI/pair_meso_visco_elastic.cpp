@@ -10,17 +10,17 @@
 ------------------------------------------------------------------------- */
 
 #include "pair_meso_visco_elastic.h"
-#include "meso_law.h"
 #include "meso_lammps_compat.h"
+#include "meso_law.h"
 #include "pair_meso_visco_elastic_kernel.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
-#include "fix.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
@@ -45,10 +45,10 @@ using MesoLuciani::SIZED;
 using MesoLuciani::VISCOUS;
 
 struct PairMesoViscoElastic::Laws {
-  std::vector<PairLaw> coeff_law;  // as pair_coeff said (i <= j; mirrored)
-  std::vector<PairLaw> active_law; // in force after mixing and fix adapt
-  MesoLuciani::PackedTable table;  // built from active_law
-  std::vector<PairLaw> warned_law; // the laws warn_about_energy() last looked at
+  std::vector<PairLaw> coeff_law;     // as pair_coeff said (i <= j; mirrored)
+  std::vector<PairLaw> active_law;    // in force after mixing and fix adapt
+  MesoLuciani::PackedTable table;     // built from active_law
+  std::vector<PairLaw> warned_law;    // the laws warn_about_energy() last looked at
   // K De Z Dv last given to each mixed pair (NaN: none yet).  Values that differ from them were
   // set by someone else (fix adapt): from then on the pair is held at the values it is given
   // and no longer mixed, until a pair_coeff of either of its types.  A held pair cannot be told
@@ -68,7 +68,7 @@ PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false), crossing_resolved(false),
     crossing_margin(0.0), crossing_warned(false), size_by_radius(false)
 {
-  comm_reverse = NETWORK_VALUES; // the contact network's rows (advise_network)
+  comm_reverse = NETWORK_VALUES;    // the contact network's rows (advise_network)
   writedata = 1;
   reinitflag = 1;
   single_enable = 1;
@@ -335,7 +335,7 @@ void PairMesoViscoElastic::check_data_lines()
   std::string too_long;
   for (int i = 1; i <= atom->ntypes && too_long.empty(); i++)
     for (int j = i; j <= atom->ntypes; j++) {
-      if (!setflag[i][j]) continue; // mixed pairs are four-parameter: short lines
+      if (!setflag[i][j]) continue;    // mixed pairs are four-parameter: short lines
       const std::string line =
           fmt::format("{} {} {}", i, j, MesoLuciani::format_law(current_law(i, j)));
       if (line.size() > READ_DATA_LINE) {
@@ -407,7 +407,7 @@ void PairMesoViscoElastic::check_radii()
     double excess;
     int type;
   } local = {0.0, 1}, global;
-  double pointlike = 0.0; // atoms of radius 0: two of them never touch
+  double pointlike = 0.0;    // atoms of radius 0: two of them never touch
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->radius[i] > 0.0)) pointlike += 1.0;
     const double excess = atom->radius[i] - largest_radius[atom->type[i]];
@@ -490,7 +490,7 @@ void PairMesoViscoElastic::advise_timestep(bool masses_changed)
       warn_about_energy(i, j, law);
       const double mi = per_atom ? lightest[i] : atom->mass[i];
       const double mj = per_atom ? lightest[j] : atom->mass[j];
-      if (!std::isfinite(mi) || !std::isfinite(mj)) continue; // no such atoms yet
+      if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // no such atoms yet
       const double mu = MesoLuciani::reduced_mass(mi, mj);
       const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
       if (dt_pair < dt_critical) {
@@ -551,7 +551,7 @@ void PairMesoViscoElastic::advise_network()
     }
   }
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
-  double details[3] = {0.0, 0.0, 0.0}; // atom ID, contacts, mass
+  double details[3] = {0.0, 0.0, 0.0};    // atom ID, contacts, mass
   if (comm->me == global.rank && at >= 0) {
     details[0] = double(tag[at]);
     details[1] = network[at][6];
@@ -670,7 +670,7 @@ void PairMesoViscoElastic::refresh_table()
   table_stale = false;
   ++table_version;
   effects = (laws->table.any_elastic ? ELASTIC : 0) | (laws->table.any_viscous ? VISCOUS : 0) |
-            (laws->table.all_four_parameter ? 0 : PIECEWISE);
+      (laws->table.all_four_parameter ? 0 : PIECEWISE);
   if (general_kernel) effects = ALL_EFFECTS;
   if (crossing_resolved && effects) effects = ALL_EFFECTS | CROSSING;
 }
@@ -695,8 +695,8 @@ static double fastest_local_speed(const Atom *atom)
   const double *const v = atom->v[0];
   double vmax_sq = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
-    vmax_sq = std::max(vmax_sq, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
-                                    v[3 * i + 2] * v[3 * i + 2]);
+    vmax_sq = std::max(
+        vmax_sq, v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
   return std::sqrt(vmax_sq);
 }
 
@@ -730,7 +730,7 @@ void PairMesoViscoElastic::check_neighbor_settings()
 {
   if (neighbor_warned || update->whichflag != 1) return;
   const int unwatched = std::max(neighbor->delay, neighbor->every);
-  if (unwatched <= 1 && neighbor->dist_check) return; // rebuilt whenever needed
+  if (unwatched <= 1 && neighbor->dist_check) return;    // rebuilt whenever needed
   const double local = fastest_local_speed(atom);
   double speed = 0.0;
   MPI_Allreduce(&local, &speed, 1, MPI_DOUBLE, MPI_MAX, world);

@@ -27,7 +27,7 @@ namespace MesoLuciani {
 struct PairLaw;
 struct TableView;
 class PackedTable;
-} // namespace MesoLuciani
+}    // namespace MesoLuciani
 
 namespace LAMMPS_NS {
 
@@ -78,7 +78,7 @@ class PairMesoViscoElastic : public Pair {
   struct Laws;
   std::unique_ptr<Laws> laws;
   bool table_stale;
-  int table_version = 0; // counts the rebuilds of the packed table (KOKKOS uploads each)
+  int table_version = 0;    // counts the rebuilds of the packed table (KOKKOS uploads each)
   const MesoLuciani::PackedTable &packed_table();
   MesoTimestepCheck dtcheck;
 
@@ -109,20 +109,20 @@ class PairMesoViscoElastic : public Pair {
   // The effects the kernel is compiled with (MesoLuciani::EffectFlag); init picks the fewest
   // the coefficients need.
   int effects;
-  bool general_kernel;    // "kernel general": always all effects (for tests and benchmarks)
-  bool crossing_resolved; // "crossing resolved"
-  double crossing_margin; // how much the cutoff is widened for it: half the neighbour skin
-  bool crossing_warned;   // an atom moved more than the margin in one step (said once)
+  bool general_kernel;       // "kernel general": always all effects (for tests and benchmarks)
+  bool crossing_resolved;    // "crossing resolved"
+  double crossing_margin;    // how much the cutoff is widened for it: half the neighbour skin
+  bool crossing_warned;      // an atom moved more than the margin in one step (said once)
   void check_crossing_margin();
-  bool neighbor_warned = false; // the lists may miss contacts at these speeds (said once)
+  bool neighbor_warned = false;    // the lists may miss contacts at these speeds (said once)
   void check_neighbor_settings();
-  bool size_by_radius; // "size radius": an atom's radius sets its apparent size
+  bool size_by_radius;    // "size radius": an atom's radius sets its apparent size
   // Under "size radius", the largest radius of each type the neighbour lists were built for:
   // of the atoms at init and of what fix pour and fix deposit will insert.
   std::vector<double> largest_radius;
   void find_largest_radii();
   void check_radii();
-  bool zero_radius_warned = false; // atoms of radius 0 under size radius (said once a run)
+  bool zero_radius_warned = false;    // atoms of radius 0 under size radius (said once a run)
 
   // The force evaluation (pair_meso_visco_elastic_kernel.h): what precedes the pair loop, and
   // the loop over list entries [iifrom, iito) into the force array f (3 per atom), tallying
@@ -137,7 +137,7 @@ class PairMesoViscoElastic : public Pair {
   void eval(int iifrom, int iito, double *f, const Tally &tally);
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

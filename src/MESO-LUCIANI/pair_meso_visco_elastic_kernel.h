@@ -62,24 +62,24 @@ void PairMesoViscoElastic::eval_dispatch(int iifrom, int iito, double *f, const 
 {
   using namespace MesoLuciani;
   switch (effects) {
-  case 0:
-    return; // no pair interacts: nothing is even in the neighbour lists
-  case ELASTIC:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | SIZE_FLAG>(iifrom, iito, f, tally);
-  case VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | SIZE_FLAG>(iifrom, iito, f, tally);
-  case ELASTIC | VISCOUS:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS | SIZE_FLAG>(iifrom, iito, f, tally);
-  case PIECEWISE:
-    return;
-  case ELASTIC | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE | SIZE_FLAG>(iifrom, iito, f, tally);
-  case VISCOUS | PIECEWISE:
-    return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE | SIZE_FLAG>(iifrom, iito, f, tally);
-  case ALL_EFFECTS | CROSSING:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING | SIZE_FLAG>(iifrom, iito, f, tally);
-  default:
-    return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | SIZE_FLAG>(iifrom, iito, f, tally);
+    case 0:
+      return;    // no pair interacts: nothing is even in the neighbour lists
+    case ELASTIC:
+      return eval<EVFLAG, NEWTON_PAIR, ELASTIC | SIZE_FLAG>(iifrom, iito, f, tally);
+    case VISCOUS:
+      return eval<EVFLAG, NEWTON_PAIR, VISCOUS | SIZE_FLAG>(iifrom, iito, f, tally);
+    case ELASTIC | VISCOUS:
+      return eval<EVFLAG, NEWTON_PAIR, ELASTIC | VISCOUS | SIZE_FLAG>(iifrom, iito, f, tally);
+    case PIECEWISE:
+      return;
+    case ELASTIC | PIECEWISE:
+      return eval<EVFLAG, NEWTON_PAIR, ELASTIC | PIECEWISE | SIZE_FLAG>(iifrom, iito, f, tally);
+    case VISCOUS | PIECEWISE:
+      return eval<EVFLAG, NEWTON_PAIR, VISCOUS | PIECEWISE | SIZE_FLAG>(iifrom, iito, f, tally);
+    case ALL_EFFECTS | CROSSING:
+      return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | CROSSING | SIZE_FLAG>(iifrom, iito, f, tally);
+    default:
+      return eval<EVFLAG, NEWTON_PAIR, ALL_EFFECTS | SIZE_FLAG>(iifrom, iito, f, tally);
   }
 }
 
@@ -152,8 +152,8 @@ void PairMesoViscoElastic::eval(int iifrom, int iito, double *const f, const Tal
       if (EVFLAG) {
         const double factor_lj = special ? special_lj[special] : 1.0;
         const double evdwl = eflag_either && HAS_ELASTIC
-                                 ? MesoLuciani::contact_energy<EFFECTS>(t, p, c, s, factor_lj)
-                                 : 0.0;
+            ? MesoLuciani::contact_energy<EFFECTS>(t, p, c, s, factor_lj)
+            : 0.0;
         tally(i, j, nlocal, NEWTON_PAIR, evdwl, fx, fy, fz, c.del);
       }
     }
@@ -163,6 +163,6 @@ void PairMesoViscoElastic::eval(int iifrom, int iito, double *const f, const Tal
   }
 }
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif

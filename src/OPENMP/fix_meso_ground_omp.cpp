@@ -3,8 +3,8 @@
    MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 ------------------------------------------------------------------------- */
 
-#include "omp_compat.h"
 #include "fix_meso_ground_omp.h"
+#include "omp_compat.h"
 
 #include "atom.h"
 #include "comm.h"

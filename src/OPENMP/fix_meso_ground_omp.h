@@ -33,11 +33,11 @@ class FixMesoGroundOMP : public FixMesoGround {
 
  protected:
   std::vector<ContactSums> thread_sums;
-  double **atom_virial = nullptr; // per atom, when the virial is tallied
+  double **atom_virial = nullptr;    // per atom, when the virial is tallied
   int virial_nmax = 0;
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

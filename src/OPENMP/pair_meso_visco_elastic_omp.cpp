@@ -3,8 +3,8 @@
    MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 ------------------------------------------------------------------------- */
 
-#include "omp_compat.h"
 #include "pair_meso_visco_elastic_omp.h"
+#include "omp_compat.h"
 #include "pair_meso_visco_elastic_kernel.h"
 
 #include "atom.h"

@@ -35,7 +35,7 @@ class PairMesoViscoElasticOMP : public PairMesoViscoElastic, public ThrOMP {
   struct ThreadTally;
 };
 
-} // namespace LAMMPS_NS
+}    // namespace LAMMPS_NS
 
 #endif
 #endif

@@ -64,7 +64,7 @@ void collect_line(lammpsplugin_t *plugin, void *)
   style_lines += std::string(plugin->style) + " " + plugin->name + ": " + plugin->info + "\n";
 }
 
-} // namespace
+}    // namespace
 
 extern "C" {
 

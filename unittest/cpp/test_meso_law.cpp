@@ -43,7 +43,9 @@ Evaluated evaluate(const PairLaw &law)
 PairLaw parse_or_throw(const std::vector<std::string> &args)
 {
   PairLaw law;
-  parse_law(args, law, [](const std::string &msg) { throw std::runtime_error(msg); });
+  parse_law(args, law, [](const std::string &msg) {
+    throw std::runtime_error(msg);
+  });
   return law;
 }
 
@@ -51,7 +53,9 @@ std::string parse_error(const std::vector<std::string> &args)
 {
   PairLaw law;
   std::string seen;
-  const bool ok = parse_law(args, law, [&](const std::string &msg) { seen = msg; });
+  const bool ok = parse_law(args, law, [&](const std::string &msg) {
+    seen = msg;
+  });
   EXPECT_FALSE(ok);
   return seen;
 }
@@ -88,7 +92,7 @@ double quadrature_energy(const PairLaw &law, double D)
   return u;
 }
 
-} // namespace
+}    // namespace
 
 TEST(Pieces, SumOfOverlappingPieces)
 {
@@ -127,7 +131,7 @@ TEST(Energy, MatchesQuadratureAndFiniteDifferences)
   const double h = 1e-6;
   for (double D = 0.0; D < 3.0; D += 0.0371) {
     EXPECT_NEAR(e.energy(D), quadrature_energy(law, D), 1e-9) << "D=" << D;
-    if (D > h) { // away from piece boundaries, F = dU/dD
+    if (D > h) {    // away from piece boundaries, F = dU/dD
       bool near_edge = false;
       for (const Piece &p : law.pieces)
         near_edge = near_edge || std::fabs(D - p.lo) < 2 * h || std::fabs(D - p.hi) < 2 * h;
@@ -281,15 +285,16 @@ TEST(Parsing, ForcesAndEnergiesBeyondADoubleAreRefused)
   EXPECT_NE(parse_error({"1e308", "1e300", "0", "0"}).find("beyond double precision"),
             std::string::npos);
   EXPECT_NE(parse_error({"1e300", "1e5", "0", "0"}).find("beyond double precision"),
-            std::string::npos); // force 1e305 fits, energy 5e309 does not
+            std::string::npos);    // force 1e305 fits, energy 5e309 does not
   EXPECT_NE(parse_error({"elastic", "1e307", "-100", "0", "1"}).find("'elastic 1e307 -100 0 1'"),
             std::string::npos);
   EXPECT_NE(parse_error({"viscous", "1", "0", "1e200"}).find("squared"), std::string::npos);
   EXPECT_NO_THROW(parse_or_throw({"1e308", "1", "0", "0"}));
   EXPECT_NO_THROW(parse_or_throw({"1", "1e150", "1e300", "1e150"}));
   std::string adapt;
-  EXPECT_FALSE(
-      check_four_parameter(1e308, 1e300, 0, 0, [&](const std::string &msg) { adapt = msg; }));
+  EXPECT_FALSE(check_four_parameter(1e308, 1e300, 0, 0, [&](const std::string &msg) {
+    adapt = msg;
+  }));
   EXPECT_NE(adapt.find("beyond double precision"), std::string::npos);
 }
 
@@ -359,15 +364,15 @@ bool verlet_stays_bounded(double K, double Z, double mu, double dt, int steps = 
   double x = 1.0, v = 1.0;
   double f = -K * x - Z * v;
   for (int n = 0; n < steps; ++n) {
-    v += 0.5 * dt * f / mu; // fix nve initial_integrate
+    v += 0.5 * dt * f / mu;    // fix nve initial_integrate
     x += dt * v;
-    f = -K * x - Z * v;     // force with the half-step velocity
-    v += 0.5 * dt * f / mu; // final_integrate
+    f = -K * x - Z * v;        // force with the half-step velocity
+    v += 0.5 * dt * f / mu;    // final_integrate
     if (!(std::fabs(x) < 1e6)) return false;
   }
   return true;
 }
-} // namespace
+}    // namespace
 
 TEST(Timestep, ClosedFormIsTheEdgeOfStabilityOfVelocityVerlet)
 {
@@ -410,7 +415,9 @@ namespace {
 BondCoeff parse_bond_or_throw(const std::vector<std::string> &args)
 {
   BondCoeff c;
-  parse_bond_coeff(args, c, [](const std::string &msg) { throw std::runtime_error(msg); });
+  parse_bond_coeff(args, c, [](const std::string &msg) {
+    throw std::runtime_error(msg);
+  });
   return c;
 }
 
@@ -418,11 +425,13 @@ std::string bond_parse_error(const std::vector<std::string> &args)
 {
   BondCoeff c;
   std::string seen;
-  EXPECT_FALSE(parse_bond_coeff(args, c, [&](const std::string &msg) { seen = msg; }));
+  EXPECT_FALSE(parse_bond_coeff(args, c, [&](const std::string &msg) {
+    seen = msg;
+  }));
   return seen;
 }
 
-} // namespace
+}    // namespace
 
 TEST(BondLaw, ForceIsSpringPlusDashpotAndEnergyItsIntegral)
 {
@@ -470,7 +479,7 @@ TEST(BondLaw, ParsesKeywordsAndFormatsThemBack)
   EXPECT_EQ(again.K, c.K);
   EXPECT_EQ(again.rate, c.rate);
   EXPECT_EQ(again.Dbreak, c.Dbreak);
-  EXPECT_EQ(exact_text(0.1 + 0.2), "0.30000000000000004"); // 17 digits only when needed
+  EXPECT_EQ(exact_text(0.1 + 0.2), "0.30000000000000004");    // 17 digits only when needed
 }
 
 TEST(BondLaw, BadCoefficientsNameTheArgument)
@@ -513,8 +522,9 @@ TEST(Parsing, TheLawSaysHowManyWordsItTakes)
   EXPECT_EQ(MesoLuciani::law_extent(Words{"elastic", "2000", "1"}, 0), 3u);
   MesoLuciani::PairLaw law;
   std::string message;
-  EXPECT_FALSE(MesoLuciani::parse_law(Words{"nan", "1", "0", "0"}, law,
-                                      [&](const std::string &m) { message = m; }));
+  EXPECT_FALSE(MesoLuciani::parse_law(Words{"nan", "1", "0", "0"}, law, [&](const std::string &m) {
+    message = m;
+  }));
   EXPECT_NE(message.find("expected a finite decimal number for K, got 'nan'"), std::string::npos)
       << message;
 }
@@ -524,7 +534,7 @@ namespace {
 // viscous_force) averaged over many evenly spaced distances of [r - h, r + h] (midpoint rule).
 double quadrature_mean(const PackedTable &t, const PackedPair &p, double r, double rdot, double h)
 {
-  const int n = 1000000; // a jump inside costs the rule about jump x h / n
+  const int n = 1000000;    // a jump inside costs the rule about jump x h / n
   double sum = 0.0;
   for (int k = 0; k < n; ++k) {
     const double d = r - h + (k + 0.5) * (2.0 * h / n);
@@ -532,14 +542,16 @@ double quadrature_mean(const PackedTable &t, const PackedPair &p, double r, doub
   }
   return sum / n;
 }
-} // namespace
+}    // namespace
 
 TEST(Crossing, SweptForceIsTheMeanOfThePointLawOverTheSweep)
 {
   PairLaw piecewise;
   ASSERT_TRUE(parse_law({"elastic", "100", "0.5", "0", "1.0", "elastic", "-20", "1.5", "0.8", "1.4",
                          "viscous", "7", "0", "1.2"},
-                        piecewise, [](const std::string &m) { throw std::runtime_error(m); }));
+                        piecewise, [](const std::string &m) {
+                          throw std::runtime_error(m);
+                        }));
   for (const PairLaw &law : {four_parameter_law(2000.0, 1.0, 19.0, 1.0), piecewise}) {
     PackedTable t;
     t.build(1, {PairLaw(), PairLaw(), PairLaw(), law}, 0.3);
@@ -565,13 +577,13 @@ TEST(Crossing, SweptForceIsTheMeanOfThePointLawOverTheSweep)
 TEST(Crossing, SweptFractionIsThePartOfTheSweepInsideAPiece)
 {
   double a, b;
-  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.1, a, b), 0.5); // centred on the edge
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.1, a, b), 0.5);    // centred on the edge
   EXPECT_NEAR(swept_fraction(0.0, 1.0, 1.05, 0.1, a, b), 0.25, 1e-14);
   EXPECT_DOUBLE_EQ(a, 0.95);
   EXPECT_DOUBLE_EQ(b, 1.0);
-  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.2, 0.1, a, b), 0.0); // swept clear of it
-  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.5, 0.1, a, b), 1.0); // inside
-  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.0, a, b), 0.0); // at rest: [lo, hi)
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.2, 0.1, a, b), 0.0);    // swept clear of it
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.5, 0.1, a, b), 1.0);    // inside
+  EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 1.0, 0.0, a, b), 0.0);    // at rest: [lo, hi)
   EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.999, 0.0, a, b), 1.0);
 }
 
@@ -601,7 +613,9 @@ TEST(Network, OneContactIsTheTwoBodyLimitAndManyLowerIt)
   // a negative elastic total does not stiffen the network
   PairLaw law;
   ASSERT_TRUE(parse_law({"elastic", "-50", "1.5", "0", "1.0", "viscous", "3", "0", "1.0"}, law,
-                        [](const std::string &msg) { throw std::runtime_error(msg); }));
+                        [](const std::string &msg) {
+                          throw std::runtime_error(msg);
+                        }));
   double k, z;
   active_slopes(law, 0.5, k, z);
   EXPECT_EQ(k, 0.0);
@@ -615,7 +629,9 @@ TEST(Sized, RatioLawReadAtDOverSIsTheScaledLaw)
   PairLaw piecewise;
   ASSERT_TRUE(parse_law({"elastic", "100", "1.0", "0", "1.0", "elastic", "-20", "1.2", "1.0", "1.2",
                          "viscous", "7", "0", "1.25"},
-                        piecewise, [](const std::string &m) { throw std::runtime_error(m); }));
+                        piecewise, [](const std::string &m) {
+                          throw std::runtime_error(m);
+                        }));
   for (const PairLaw &law : {four_parameter_law(2000.0, 1.0, 19.0, 1.1), piecewise})
     for (double s : {0.55, 1.0, 1.7}) {
       PackedTable ratios, scaled;

@@ -40,7 +40,7 @@ void *open_plugin()
   return handle;
 }
 
-} // namespace
+}    // namespace
 
 TEST(PluginInit, HandsEveryStyleToTheRegistrationFunction)
 {

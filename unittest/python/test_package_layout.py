@@ -5,6 +5,7 @@ file headers, the package folder (README, headers that include only what their c
 no plugin entry point inside), rst cross-references and Restrictions, and a log file for every
 example input."""
 
+import hashlib
 import pathlib
 import re
 import subprocess
@@ -23,6 +24,78 @@ def tracked_files():
     if listed.returncode != 0:
         pytest.skip("not a git checkout")
     return [ROOT / name for name in listed.stdout.split()]
+
+
+# What the repository's root may hold: the build, the docs' entry points and one folder per kind
+# of thing (doc/testing.md says which change goes where).
+ROOT_ENTRIES = {".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "LICENSE", "Makefile",
+                "README.md", "bench", "cmake", "doc", "examples", "python", "src", "tools",
+                "unittest"}
+
+
+def test_the_root_holds_only_its_allowlist():
+    """Every tracked path's first component is on ROOT_ENTRIES: a stray log committed at the
+    root (the 29Sep2021 `stdout` once was) fails it."""
+    stray = sorted({path.relative_to(ROOT).parts[0] for path in tracked_files()} - ROOT_ENTRIES)
+    assert not stray, f"not expected at the repository root: {stray}"
+
+
+def test_make_format_changes_nothing():
+    """Every file `make format` names (its FORMATTED list, read from the Makefile) is as
+    clang-format leaves it with .clang-format, LAMMPS's own settings: an edit that breaks the
+    format, or a .clang-format that drifts from what the sources follow, fails it."""
+    makefile = (ROOT / "Makefile").read_text().replace("\\\n", " ")
+    patterns = re.search(r"^FORMATTED = (.*)$", makefile, re.M).group(1).split()
+    files = sorted(str(f) for pattern in patterns for f in ROOT.glob(pattern))
+    assert len(files) > 20
+    checked = subprocess.run(["clang-format", "--dry-run", "--Werror", *files], cwd=ROOT,
+                             capture_output=True, text=True)
+    assert checked.returncode == 0, checked.stderr[-3000:]
+
+
+FIRST_COMMIT_UNDER_THE_SUBJECT_RULE = "efc9af3"
+
+
+def test_commit_messages_have_a_short_subject_then_a_blank_line():
+    """From the commit where the rule began: every subject is at most 72 characters and is
+    followed by a blank line, so `git log --oneline` reads (a long first line fails it)."""
+    listed = subprocess.run(["git", "log", "--format=%H%x00%B%x01",
+                             f"{FIRST_COMMIT_UNDER_THE_SUBJECT_RULE}^..HEAD"], cwd=ROOT,
+                            capture_output=True, text=True)
+    if listed.returncode != 0:
+        pytest.skip("no git history back to the rule (a shallow clone or an export)")
+    bad = []
+    for entry in filter(str.strip, listed.stdout.split("\x01")):
+        sha, message = entry.strip("\n").split("\x00")
+        lines = message.split("\n")
+        if len(lines[0]) > 72 or (len(lines) > 1 and lines[1].strip()):
+            bad.append((sha[:7], lines[0]))
+    assert not bad
+
+
+def test_no_picture_is_stored_twice():
+    """No two tracked PNGs have the same bytes: the gallery links to a scene's own picture
+    rather than keeping a copy (a copy put back into doc/figures/gallery fails it)."""
+    seen = {}
+    for path in tracked_files():
+        if path.suffix == ".png":
+            seen.setdefault(hashlib.sha256(path.read_bytes()).hexdigest(), []).append(
+                path.relative_to(ROOT).as_posix())
+    assert not [paths for paths in seen.values() if len(paths) > 1]
+
+
+def test_every_picture_a_page_shows_is_in_the_repository():
+    """Every `![...](path)` in a tracked Markdown page names a tracked file, relative to the
+    page (a gallery link left pointing at a removed copy fails it)."""
+    tracked = set(tracked_files())
+    missing = []
+    for page in tracked:
+        if page.suffix != ".md" or "node_modules" in page.parts:
+            continue
+        for link in re.findall(r"!\[[^\]]*\]\(([^)\s]+)\)", page.read_text()):
+            if "://" not in link and (page.parent / link).resolve() not in tracked:
+                missing.append((page.relative_to(ROOT).as_posix(), link))
+    assert not missing
 
 
 def is_source(path):
