@@ -103,10 +103,17 @@ def test_example_matches_the_plain_run(scenes, script):
                 if f"/{p.parent.name}/{p.name}" in script.read_text()]
     pours = any(re.search(r"fix\s+\S+\s+\S+\s+pour\s", p.read_text())
                 for p in [script] + included)
+    kokkos_refused = False
     for name, (ranks, flags) in VARIANTS.items():
+        kokkos = flags[flags.index("-sf") + 1] == "kk"
+        if kokkos and kokkos_refused and ranks > 1:
+            # The refusal is the input's, on any number of ranks; on several, the rank that
+            # ends first can make mpirun stop rank 0 before its log holds the ERROR line.
+            continue
         log = run(scenes, script, name, ranks, flags)
         if log is None:
             assert pours, (name, "refused fix pour, but the input pours nothing")
+            kokkos_refused = True
             continue
         plain_header, values_plain = plain[ranks]
         header, values = last_thermo(log)
