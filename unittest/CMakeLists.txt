@@ -23,11 +23,22 @@ gtest_discover_tests(test_plugin_init)
 # COST (seconds, measured): on a clean clone, with no timings of its own yet, ctest -j starts
 # the longest tests first, so that they do not end the run alone.
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# With the 29Aug2024 plugin lane (below), the model's measurements (conftest.py) run once, in
+# a test of their own there, and both suite lanes leave them out.
+set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
+set(MESO_PLUGIN_LAMMPS_SRC "" CACHE PATH "src/ folder of the tree that LAMMPS was built from")
+set(PLUGIN_LANE OFF)
+set(SUITE_SELECTION "")
+if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
+  set(PLUGIN_LANE ON)
+  set(SUITE_SELECTION -m "not measurement")
+endif()
 add_test(NAME pytest
-         COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+         COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${SUITE_SELECTION}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 1500 COST 800)
+  TIMEOUT 1500 COST 600)
 
 # The doc figures are made by the styles themselves; keep the scripts working.
 foreach(figure force_law ground_dimple)
@@ -117,9 +128,7 @@ endfunction()
 # whole suite again with that LAMMPS's Python module, its lmp and `plugin load` (conftest.py,
 # MESO_LUCIANI_TARGET), then LAMMPS's style testers with the plugin auto-loaded from
 # LAMMPS_PLUGIN_PATH.
-set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
-set(MESO_PLUGIN_LAMMPS_SRC "" CACHE PATH "src/ folder of the tree that LAMMPS was built from")
-if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
+if(PLUGIN_LANE)
   get_filename_component(PLUGIN_LAMMPS_TREE "${MESO_PLUGIN_LAMMPS_SRC}" DIRECTORY)
   meso_lammps_version("${MESO_PLUGIN_LAMMPS_SRC}" PLUGIN_LAMMPS_VERSION)
   set(PLUGIN_BUILD ${CMAKE_BINARY_DIR}/plugin-lammps)
@@ -135,11 +144,15 @@ if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
   set_tests_properties(plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 600)
   add_test(NAME pytest_plugin_load
-           COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python)
+           COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${SUITE_SELECTION}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500
-                       COST 1200)
-  # The model's measurements (conftest.py, `measurement`) run once, here, in the release users run.
-  set_property(TEST pytest APPEND PROPERTY ENVIRONMENT "MESO_LUCIANI_MEASURE_IN=plugin")
+                       COST 700)
+  add_test(NAME pytest_measurements
+           COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs -m measurement
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(pytest_measurements PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}"
+                       TIMEOUT 1500 COST 600)
   add_style_tester_tests(plugin ${MESO_PLUGIN_LAMMPS_DIR} "LAMMPS_PLUGIN_PATH=${PLUGIN_BUILD}")
 endif()
 

@@ -33,13 +33,17 @@ PLUGIN_LMP = os.environ.get("MESO_LUCIANI_LMP", "")
 debian_only = pytest.mark.skipif(TARGET != "debian",
                                  reason="about build/lmp-meso, the launcher for Debian's LAMMPS")
 # A measurement of the model (a minute of runs, or many short ones) asserts a physical fact
-# that no LAMMPS version changes, so `make test` runs it in one lane only: the lane named by
-# MESO_LUCIANI_MEASURE_IN (CMake sets it to the 29Aug2024 plugin lane, the release users
-# run, when that lane exists).  Unset, every lane runs it.
-MEASURE_IN = os.environ.get("MESO_LUCIANI_MEASURE_IN", TARGET)
-measurement = pytest.mark.skipif(MEASURE_IN != TARGET,
-                                 reason=f"a measurement of the model: measured in the "
-                                        f"{MEASURE_IN} lane of this run")
+# that no LAMMPS version changes, so `make test` runs it once: `pytest -m measurement` in the
+# 29Aug2024 plugin lane, the release users run, and `-m "not measurement"` in both suite
+# lanes (unittest/CMakeLists.txt).  A plain `pytest` runs everything.
+measurement = pytest.mark.measurement
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "measurement: a measurement of the model, run once by "
+                                       "make test (in the 29Aug2024 plugin lane)")
+
+
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
 
