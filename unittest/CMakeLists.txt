@@ -38,7 +38,7 @@ add_test(NAME pytest
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 1500 COST 600)
+  TIMEOUT 1500 COST 590)
 
 # The doc figures are made by the styles themselves; keep the scripts working.
 foreach(figure force_law ground_dimple)
@@ -147,12 +147,12 @@ if(PLUGIN_LANE)
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs ${SUITE_SELECTION}
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest_plugin_load PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}" TIMEOUT 1500
-                       COST 700)
+                       COST 620)
   add_test(NAME pytest_measurements
            COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs -m measurement
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest_measurements PROPERTIES ENVIRONMENT "${PLUGIN_TARGET_ENV}"
-                       TIMEOUT 1500 COST 600)
+                       TIMEOUT 1500 COST 710)
   add_style_tester_tests(plugin ${MESO_PLUGIN_LAMMPS_DIR} "LAMMPS_PLUGIN_PATH=${PLUGIN_BUILD}")
 endif()
 
@@ -176,7 +176,7 @@ foreach(intree ${MESO_INTREE_LAMMPS_DIRS})
     add_test(NAME accelerators_${lane}
              COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs
                      ${CMAKE_CURRENT_SOURCE_DIR}/accelerators)
-    set_tests_properties(accelerators_${lane} PROPERTIES TIMEOUT 2400 COST 300
+    set_tests_properties(accelerators_${lane} PROPERTIES TIMEOUT 2400 COST 380
                          ENVIRONMENT "MESO_KOKKOS_LMP=${intree}/lmp;${MPI_ROOT_ENV}")
   endif()
 endforeach()
