@@ -20,8 +20,10 @@ add_dependencies(test_plugin_init mesolucianiplugin)
 gtest_discover_tests(test_plugin_init)
 
 # The LAMMPS-level tests use Debian's python3-lammps, which works only with /usr/bin/python3.
-# COST (seconds, measured): on a clean clone, with no timings of its own yet, ctest -j starts
-# the longest tests first, so that they do not end the run alone.
+# COST (seconds, measured, but `pytest` raised): on a clean clone, with no timings of its own
+# yet, ctest -j starts the highest first.  The Debian lane goes first so that its explorer
+# tests (a rate limit measured against the clock) do not run beside the accelerator lane's
+# oversubscribed threads: there the flood test once saw no rejection.
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 # With the 29Aug2024 plugin lane (below), the model's measurements (conftest.py) run once, in
 # a test of their own there, and both suite lanes leave them out.
@@ -38,7 +40,7 @@ add_test(NAME pytest
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 1500 COST 590)
+  TIMEOUT 1500 COST 720)
 
 # The doc figures are made by the styles themselves; keep the scripts working.
 foreach(figure force_law ground_dimple)
