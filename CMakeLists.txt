@@ -48,6 +48,39 @@ target_compile_definitions(meso_luciani_objects PUBLIC ${LAMMPS_DEFINES} OMPI_SK
 target_compile_options(meso_luciani_objects PRIVATE -Wall -Wextra -fno-math-errno)
 target_link_libraries(meso_luciani_objects PUBLIC MPI::MPI_CXX)
 
+# The /omp variants (src/OPENMP) come with the plugin where the LAMMPS it is built for has the
+# OPENMP package, that is, where its library exports ThrOMP: they derive from ThrOMP, so in a
+# LAMMPS without that package a plugin holding them would not load at all.
+set(MESO_PLUGIN_OPENMP AUTO CACHE STRING
+    "the /omp variants in the plugin: AUTO (where LAMMPS has OPENMP), ON or OFF")
+set_property(CACHE MESO_PLUGIN_OPENMP PROPERTY STRINGS AUTO ON OFF)
+set(PLUGIN_OPENMP ${MESO_PLUGIN_OPENMP})
+if(MESO_PLUGIN_OPENMP STREQUAL AUTO)
+  execute_process(COMMAND ${CMAKE_NM} -D --defined-only ${LAMMPS_LIBRARY}
+                  COMMAND grep -q -m 1 _ZN9LAMMPS_NS6ThrOMP RESULT_VARIABLE no_thr_omp
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_thr_omp EQUAL 0)
+    set(PLUGIN_OPENMP ON)
+  else()
+    set(PLUGIN_OPENMP OFF)
+  endif()
+elseif(NOT MESO_PLUGIN_OPENMP MATCHES "^(ON|OFF)$")
+  message(FATAL_ERROR "MESO_PLUGIN_OPENMP='${MESO_PLUGIN_OPENMP}': expected AUTO, ON or OFF")
+endif()
+if(PLUGIN_OPENMP)
+  if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/OPENMP/thr_omp.h")
+    message(FATAL_ERROR "MESO_PLUGIN_OPENMP: ${LAMMPS_SOURCE_DIR}/OPENMP has no thr_omp.h")
+  endif()
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  file(GLOB OMP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/OPENMP/*.cpp)
+  target_sources(meso_luciani_objects PRIVATE ${OMP_SOURCES})
+  target_include_directories(meso_luciani_objects PUBLIC ${CMAKE_SOURCE_DIR}/src/OPENMP
+                                                         ${LAMMPS_SOURCE_DIR}/OPENMP)
+  target_compile_definitions(meso_luciani_objects PUBLIC MESO_PLUGIN_OPENMP)
+  target_link_libraries(meso_luciani_objects PUBLIC OpenMP::OpenMP_CXX)
+endif()
+message(STATUS "MESO-LUCIANI: /omp variants in the plugin: ${PLUGIN_OPENMP}")
+
 add_library(mesolucianiplugin MODULE $<TARGET_OBJECTS:meso_luciani_objects>)
 set_target_properties(mesolucianiplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_link_libraries(mesolucianiplugin PRIVATE meso_luciani_objects ${LAMMPS_LIBRARY})

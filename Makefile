@@ -72,12 +72,15 @@ lammps-2024:
 # (`make plugin-lammps LAMMPS_SOURCE_DIR=/path/to/lammps/src`), else 29Aug2024.
 PLUGIN_TREE_SRC = $(if $(LAMMPS_SOURCE_DIR),$(abspath $(LAMMPS_SOURCE_DIR)),$$(cat $(LAMMPS_2024_FILE)))
 
-# A LAMMPS built from that tree with PLUGIN and LAMMPS's style testers (cached outside the
-# clone, 6-10 minutes the first time), and the plugin built against it with the README's
-# generic command: the tree, the library and the defines, nothing else.
+# A LAMMPS built from that tree with PLUGIN, KOKKOS and OPENMP (PLUGIN_ACCELERATORS=no: without
+# the two) and LAMMPS's style testers, cached outside the clone (about 20 minutes the first
+# time, with KOKKOS), and the plugin built against it with the README's generic command: the
+# tree, the library and the defines, nothing else.
 PLUGIN_LAMMPS_FILE := $(BUILD)/plugin-lammps-dir
+PLUGIN_ACCELERATORS ?= yes
 plugin-lammps: setup lammps-2024
-	@LAMMPS_SOURCE_DIR=$(PLUGIN_TREE_SRC) bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
+	@MESO_INTREE_ACCELERATORS=$(PLUGIN_ACCELERATORS) LAMMPS_SOURCE_DIR=$(PLUGIN_TREE_SRC) \
+	  bash cmake/build-lammps.sh | tail -n 1 > $(PLUGIN_LAMMPS_FILE)
 	@cmake -S . -B $(BUILD)/plugin-lammps -DLAMMPS_SOURCE_DIR=$(PLUGIN_TREE_SRC) \
 	  -DLAMMPS_LIBRARY=$$(cat $(PLUGIN_LAMMPS_FILE))/liblammps.so \
 	  "-DLAMMPS_DEFINES=$$(bash cmake/lammps-defines.sh $$(cat $(PLUGIN_LAMMPS_FILE)))" > /dev/null

@@ -2,12 +2,17 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 #
-# The in-tree build: src/MESO-LUCIANI copied into (a copy of) the LAMMPS source tree whose src/
-# folder is LAMMPS_SOURCE_DIR.  LAMMPS's CMake compiles every style source it finds in src/ and
-# registers every PairStyle()/FixStyle() header there.  Minimal packages (GRANULAR, MOLECULE),
-# MPI, exceptions, a shared library for LAMMPS's style testers (cmake/build-style-tester.sh).
-# With MESO_INTREE_ACCELERATORS=yes also KOKKOS (OpenMP and Serial backends) and OPENMP, with
-# this package's variants in src/KOKKOS and src/OPENMP, as LAMMPS installs its own packages'.
+# A LAMMPS built from a cached copy of the source tree whose src/ folder is LAMMPS_SOURCE_DIR.
+# The in-tree build (the default): src/MESO-LUCIANI copied into the copy's src/, where LAMMPS's
+# CMake compiles every style source and registers every PairStyle()/FixStyle() header.  With
+# MESO_INTREE_PACKAGE=no the same LAMMPS without the package: the plugin's host
+# (cmake/build-lammps.sh).  PLUGIN, GRANULAR, MOLECULE, OPT, EXTRA-FIX, MPI, exceptions, images,
+# a shared library for LAMMPS's style testers (cmake/build-style-tester.sh).  With
+# MESO_INTREE_ACCELERATORS=yes also KOKKOS (OpenMP and Serial backends) and OPENMP, with this
+# package's variants in src/KOKKOS and src/OPENMP, as LAMMPS installs its own packages'.
+# The host and the in-tree build of one tree differ only by the package, and compile through
+# ccache (when installed) from copies laid out alike, so the second compiles only the files the
+# package changes (about 20 of LAMMPS's and its own) instead of all of LAMMPS again.
 # Cached outside the clone, keyed by the tree and options; a changed package file only
 # recompiles itself.  Prints the build folder (with its lmp and style-tester/) on its last line.
 set -euo pipefail
@@ -15,19 +20,30 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 : "${LAMMPS_SOURCE_DIR:?build-lammps-intree: set LAMMPS_SOURCE_DIR to the src/ folder of a LAMMPS tree}"
 tree=$(cd "$LAMMPS_SOURCE_DIR/.." && pwd)
-cache=${MESO_CACHE:-/var/cache/meso-luciani}
+# shellcheck source=lammps-common.sh
+source "$here/cmake/lammps-common.sh"
+package=${MESO_INTREE_PACKAGE:-yes}
+case "$package" in
+  yes | no) ;;
+  *) echo "build-lammps-intree: MESO_INTREE_PACKAGE is yes or no, not '$package'" >&2
+     exit 1 ;;
+esac
 options="-DPKG_GRANULAR=on -DPKG_MOLECULE=on -DBUILD_MPI=on -DLAMMPS_EXCEPTIONS=on
- -DBUILD_SHARED_LIBS=on -DCMAKE_BUILD_TYPE=Release -DWITH_JPEG=off -DWITH_PNG=off
- -DWITH_FFMPEG=off -DWITH_GZIP=off"
+ -DBUILD_SHARED_LIBS=on -DCMAKE_BUILD_TYPE=Release -DWITH_FFMPEG=off"
+# PLUGIN for the host; OPT for the benchmarks' lj/cut/opt; EXTRA-FIX for fix viscosity
+# (Muller-Plathe), which examples/fluid-properties measures with; JPEG/PNG for dump image.
+everyday="-DPKG_PLUGIN=on -DPKG_OPT=on -DPKG_EXTRA-FIX=on -DWITH_JPEG=on -DWITH_PNG=on -DWITH_GZIP=on"
 accelerators=${MESO_INTREE_ACCELERATORS:-no}
 case "$accelerators" in
-  no) ;;
+  no) options="$options $everyday" ;;
   yes)
-    options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_OPENMP=on -DKokkos_ENABLE_SERIAL=on
- -DPKG_OPENMP=on -DBUILD_OMP=on" ;;
-  cuda) # bench/gpu/run.sh: KOKKOS on an NVIDIA Hopper GPU (sm_90), nvcc through Kokkos's wrapper
-    options="$options -DPKG_KOKKOS=on -DKokkos_ENABLE_CUDA=on -DKokkos_ENABLE_SERIAL=on
- -DKokkos_ARCH_HOPPER90=on -DCMAKE_CXX_COMPILER=$tree/lib/kokkos/bin/nvcc_wrapper" ;;
+    options="$options $everyday -DPKG_KOKKOS=on -DKokkos_ENABLE_OPENMP=on
+ -DKokkos_ENABLE_SERIAL=on -DPKG_OPENMP=on -DBUILD_OMP=on" ;;
+  cuda) # bench/gpu/run.sh: KOKKOS on an NVIDIA Hopper GPU (sm_90), nvcc through Kokkos's
+    # wrapper, and the fewest packages (no image libraries on that machine)
+    options="$options -DWITH_JPEG=off -DWITH_PNG=off -DWITH_GZIP=off -DPKG_KOKKOS=on
+ -DKokkos_ENABLE_CUDA=on -DKokkos_ENABLE_SERIAL=on -DKokkos_ARCH_HOPPER90=on
+ -DCMAKE_CXX_COMPILER=$tree/lib/kokkos/bin/nvcc_wrapper" ;;
   *) echo "build-lammps-intree: MESO_INTREE_ACCELERATORS is no, yes or cuda, not '$accelerators'" >&2
      exit 1 ;;
 esac
@@ -47,18 +63,27 @@ case "$kokkos_styles" in
   *) echo "build-lammps-intree: MESO_INTREE_KOKKOS_STYLES is used or all, not '$kokkos_styles'" >&2
      exit 1 ;;
 esac
+# (LAMMPS's style testers read in.fourmol, atom_style full: atom_vec_full_kokkos stays.)
 unused_kokkos_styles="pair_lj_charmm_coul_charmm pair_lj_charmm_coul_charmm_implicit pair_table
  pair_buck pair_buck_coul_cut pair_zbl pair_coul_cut pair_coul_debye pair_coul_dsf pair_coul_wolf
- pair_lj_cut_coul_cut pair_soft pair_yukawa pair_morse pair_lj_expand dihedral_harmonic
- dihedral_charmm dihedral_charmmfsw dihedral_opls improper_harmonic angle_harmonic angle_charmm
- angle_cosine bond_fene compute_orientorder_atom compute_coord_atom fix_spring_self fix_efield
- fix_nvt_sllod fix_wall_lj93"
+ pair_lj_cut_coul_cut pair_soft pair_yukawa pair_morse pair_lj_expand pair_lj_cut pair_hybrid
+ pair_hybrid_overlay dihedral_harmonic dihedral_charmm dihedral_charmmfsw dihedral_opls
+ dihedral_hybrid improper_harmonic improper_hybrid angle_harmonic angle_charmm angle_cosine
+ angle_hybrid bond_fene bond_harmonic bond_hybrid atom_vec_angle atom_vec_charge
+ atom_vec_molecular atom_vec_hybrid compute_orientorder_atom compute_coord_atom fix_spring_self
+ fix_efield fix_nvt_sllod fix_wall_lj93 fix_momentum fix_nph fix_npt fix_temp_berendsen
+ fix_temp_rescale fix_dt_reset fix_setforce min_cg"
 # (the key of a build without KOKKOS stays what it was)
 kokkos_key=""
-[ "$accelerators" = no ] || kokkos_key="kokkos styles: $kokkos_styles"
+if [ "$accelerators" != no ]; then
+  kokkos_key="kokkos styles: $kokkos_styles"
+  [ "$kokkos_styles" = all ] || kokkos_key="$kokkos_key, without $unused_kokkos_styles"
+fi
 key=$(printf '%s\n%s\n%s' "$tree" "$options" "$kokkos_key" | md5sum | cut -c1-12)
-copy="$cache/lammps-intree-$key/tree"
-build="$cache/lammps-intree-$key/build"
+folder="$cache/lammps-intree-$key"
+[ "$package" = yes ] || folder="$cache/lammps-host-$key"
+copy="$folder/tree"
+build="$folder/build"
 if [ ! -d "$copy/src" ]; then
   mkdir -p "$copy"
   cp -a "$tree/cmake" "$tree/src" "$tree/unittest" "$copy/"
@@ -86,16 +111,18 @@ install_files() { # <destination> <files...>
     cmp -s "$f" "$to/$(basename "$f")" || cp "$f" "$to/"
   done
 }
-install_files "$copy/src" "$here"/src/MESO-LUCIANI/*.cpp "$here"/src/MESO-LUCIANI/*.h
-if [ "$accelerators" != no ]; then
+if [ "$package" = yes ]; then
+  install_files "$copy/src" "$here"/src/MESO-LUCIANI/*.cpp "$here"/src/MESO-LUCIANI/*.h
+fi
+if [ "$package" = yes ] && [ "$accelerators" != no ]; then
   install_files "$copy/src/KOKKOS" "$here"/src/KOKKOS/*.cpp "$here"/src/KOKKOS/*.h
   install_files "$copy/src/OPENMP" "$here"/src/OPENMP/*.cpp "$here"/src/OPENMP/*.h
 fi
 if [ ! -f "$build/CMakeCache.txt" ] || [ "$new_file" = yes ]; then
-  echo "build-lammps-intree: configuring LAMMPS from $tree with MESO-LUCIANI in-tree in $build" >&2
+  echo "build-lammps-intree: configuring LAMMPS from $tree in $build (package in-tree: $package)" >&2
   mkdir -p "$build"
   # shellcheck disable=SC2086
-  cmake -S "$copy/cmake" -B "$build" $options >"$build/configure.log" 2>&1 ||
+  cmake -S "$copy/cmake" -B "$build" $options $(ccache_options) >"$build/configure.log" 2>&1 ||
     { tail -n 30 "$build/configure.log" >&2; exit 1; }
 fi
 cmake --build "$build" -j "$(nproc)" >"$build/build.log" 2>&1 ||

@@ -1,13 +1,15 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-# Sourced by the LAMMPS build scripts: the cache folder and the offline googletest that
-# LAMMPS's unittest/ CMake would otherwise download (a tarball of Debian's /usr/src/googletest).
+# Sourced by the LAMMPS build scripts: the cache folder, and ccache for the compilers.
+# CCACHE_BASEDIR makes the paths ccache hashes relative to the cache folder, so that two copies
+# of one tree laid out alike (<folder>/tree, <folder>/build) share every object they compile
+# alike: the plugin's host and the in-tree build of 29Aug2024 (cmake/build-lammps-intree.sh).
 cache=${MESO_CACHE:-/var/cache/meso-luciani}
 mkdir -p "$cache"
-gtest_version=$(dpkg-query -W -f='${Version}' googletest)
-gtest_tarball="$cache/googletest-$gtest_version.tar.gz"
-if [ ! -f "$gtest_tarball" ]; then
-  tar -C /usr/src -czf "$gtest_tarball.tmp" googletest
-  mv "$gtest_tarball.tmp" "$gtest_tarball"
-fi
-gtest_options="-DGTEST_URL=file://$gtest_tarball -DGTEST_MD5=$(md5sum "$gtest_tarball" | cut -c1-32)"
+ccache_options() {
+  command -v ccache >/dev/null || return 0
+  echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
+}
+export CCACHE_DIR=${CCACHE_DIR:-$cache/ccache} CCACHE_BASEDIR=${CCACHE_BASEDIR:-$cache}
+# The two 29Aug2024 builds with KOKKOS take about 1.5 GB.
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}

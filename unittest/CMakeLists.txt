@@ -26,17 +26,20 @@ gtest_discover_tests(test_plugin_init)
 # oversubscribed threads: there the flood test once saw no rejection.
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 # With the 29Aug2024 plugin lane (below), the model's measurements (conftest.py) run once, in
-# a test of their own there, and both suite lanes leave them out.
+# a test of their own there, and both suite lanes leave them out; the version-independent
+# modules (conftest.py) run once, in the plugin lane, and the Debian lane leaves them out.
 set(MESO_PLUGIN_LAMMPS_DIR "" CACHE PATH "build folder of a LAMMPS with the PLUGIN package")
 set(MESO_PLUGIN_LAMMPS_SRC "" CACHE PATH "src/ folder of the tree that LAMMPS was built from")
 set(PLUGIN_LANE OFF)
 set(SUITE_SELECTION "")
+set(DEBIAN_SELECTION "")
 if(MESO_PLUGIN_LAMMPS_DIR AND EXISTS "${MESO_PLUGIN_LAMMPS_DIR}/liblammps.so")
   set(PLUGIN_LANE ON)
   set(SUITE_SELECTION -m "not measurement")
+  set(DEBIAN_SELECTION -m "not measurement and not version_independent")
 endif()
 add_test(NAME pytest
-         COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${SUITE_SELECTION}
+         COMMAND ${DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider ${DEBIAN_SELECTION}
                  ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;MESO_LUCIANI_BUILD=${CMAKE_BINARY_DIR};MESO_LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"

@@ -22,6 +22,11 @@
 #include "fix_meso_nve.h"
 #include "pair_meso_visco_elastic.h"
 
+#ifdef MESO_PLUGIN_OPENMP
+#include "fix_meso_ground_omp.h"
+#include "pair_meso_visco_elastic_omp.h"
+#endif
+
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -94,6 +99,13 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
   add("fix", "MESO_BOND_STATE", "internal: per-bond state of bond_style meso/visco-elastic");
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<ComputeMesoContacts, Compute>;
   add("compute", "meso/contacts", "per-atom elastic contacts and viscous links of the Luciani law");
+#ifdef MESO_PLUGIN_OPENMP
+  // Only where the LAMMPS built against has the OPENMP package (CMakeLists.txt).
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_plain<PairMesoViscoElasticOMP, Pair>;
+  add("pair", "meso/visco-elastic/omp", "meso/visco-elastic on the OPENMP package's threads");
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoGroundOMP, Fix>;
+  add("fix", "meso/ground/omp", "meso/ground on the OPENMP package's threads");
+#endif
 }
 
 void lammpsplugin_init(void *lmp, void *handle, void *regfunc)

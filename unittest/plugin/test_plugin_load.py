@@ -167,3 +167,72 @@ print "FORCE $(fx[2])"
               if line.startswith("FORCE")]
     assert forces == pytest.approx([4.0, 5.0])
     assert result.stdout.count("Loaded 1 plugins from") == 2
+
+
+# ---------------------------------------------------------------------------
+# The /omp variants in the plugin: built in where the LAMMPS it is built for has the OPENMP
+# package (CMakeLists.txt, MESO_PLUGIN_OPENMP), left out where it has not.
+
+OMP_PILE = """
+units lj
+dimension 2
+atom_style atomic
+atom_modify map array
+comm_modify vel yes
+lattice sq 1.0
+region box block 0 16 -2 14 -0.5 0.5
+create_box 1 box
+region slab block 0 16 0 8 -0.5 0.5
+create_atoms 1 region slab
+mass 1 1.0
+velocity all create 0.05 4928459 loop geom
+pair_style meso/visco-elastic
+pair_coeff 1 1 100 1.2 2 1.5
+fix floor all meso/ground y -0.6 0.5 100 2 0 0
+fix fall all gravity 1.0 vector 0 -1 0
+fix move all nve
+fix flat all enforce2d
+thermo_style custom step pe ke press f_floor
+thermo_modify format float %.15g
+run 100
+info fixes out log
+"""
+
+
+def pile_after_100_steps(tmp_path, name, flags):
+    log = tmp_path / f"log.{name}"
+    instance = lammps(cmdargs=["-log", str(log), "-screen", "none", "-nocite", *flags])
+    try:
+        instance.command(f"plugin load {PLUGIN}")
+        instance.commands_string(OMP_PILE)
+        forces = list(instance.gather_atoms("f", 1, 3))
+    finally:
+        instance.close()    # which flushes the log
+    return forces, log.read_text()
+
+
+def test_the_omp_variants_come_with_the_plugin_where_lammps_has_openmp(tmp_path):
+    """Where LAMMPS has OPENMP, `-sf omp -pk omp 2` runs the plugin's pair and ground /omp
+    variants (the neighbour list LAMMPS reports is theirs) and every force and thermo value
+    equals the plain styles' within 1e-10 relative.  Where it has not, the plugin (without
+    them) still loads and `-sf omp` is not accepted.  Fails if the plugin were built without
+    the variants for a LAMMPS with OPENMP, or with them for one without (it would not load)."""
+    probe = open_lammps()
+    try:
+        has_openmp = "OPENMP" in probe.installed_packages
+        probe.command(f"plugin load {PLUGIN}")
+        assert probe.has_style("pair", "meso/visco-elastic/omp") == has_openmp
+        assert probe.has_style("fix", "meso/ground/omp") == has_openmp
+    finally:
+        probe.close()
+    if not has_openmp:
+        return
+    plain, plain_log = pile_after_100_steps(tmp_path, "plain", [])
+    threaded, omp_log = pile_after_100_steps(tmp_path, "omp", ["-sf", "omp", "-pk", "omp", "2"])
+    assert "pair meso/visco-elastic/omp" in omp_log, omp_log[-2000:]
+    assert "style = meso/ground/omp" in omp_log, omp_log[-2000:]
+    assert "set 2 OpenMP thread(s) per MPI task" in omp_log, omp_log[-2000:]
+    assert threaded == pytest.approx(plain, rel=1e-10, abs=1e-12)
+    rows = [[float(word) for word in line.split()] for log in (plain_log, omp_log)
+            for line in log.splitlines() if line.split()[:1] == ["100"]]
+    assert len(rows) == 2 and rows[1] == pytest.approx(rows[0], rel=1e-10), rows

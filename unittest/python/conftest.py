@@ -37,11 +37,17 @@ debian_only = pytest.mark.skipif(TARGET != "debian",
 # 29Aug2024 plugin lane, the release users run, and `-m "not measurement"` in both suite
 # lanes (unittest/CMakeLists.txt).  A plain `pytest` runs everything.
 measurement = pytest.mark.measurement
+# A module whose every assertion no LAMMPS version changes either (what the model does in a
+# scene, the analysis of its output, the repository itself) runs once too: in the plugin lane
+# (`-m "not measurement"`), left out of the Debian lane.
+version_independent = pytest.mark.version_independent
 
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "measurement: a measurement of the model, run once by "
                                        "make test (in the 29Aug2024 plugin lane)")
+    config.addinivalue_line("markers", "version_independent: asserts nothing a LAMMPS version "
+                                       "changes, run once by make test (in the plugin lane)")
 
 
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",

@@ -6,6 +6,9 @@ import numpy as np
 import pytest
 
 from meso_luciani.analysis import contact_force_statistics, heap_shape, lane_of, pile_slope
+from conftest import version_independent
+
+pytestmark = version_independent
 
 
 def triangle(height, half_width, spacing=0.25):

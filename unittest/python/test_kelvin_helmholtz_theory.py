@@ -9,7 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from conftest import lammps_command, measurement, study_module
+from conftest import lammps_command, measurement, study_module, version_independent
+
+pytestmark = version_independent
 
 STUDY = study_module("kelvin-helmholtz")
 

@@ -8,7 +8,10 @@ fixed damping ratio.  These assert the three facts."""
 
 import pytest
 
-from conftest import ROOT, measurement, open_lammps, run_lmp_meso, study_module
+from conftest import (ROOT, measurement, open_lammps, run_lmp_meso, study_module,
+                      version_independent)
+
+pytestmark = version_independent
 
 study = study_module("material-map")
 

@@ -8,6 +8,9 @@ import math
 import pytest
 
 from meso_luciani.stability import fastest_mode, growth_rate
+from conftest import version_independent
+
+pytestmark = version_independent
 
 
 def test_inviscid_fastest_mode_is_michalke_s():

@@ -12,7 +12,9 @@ import subprocess
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, version_independent
+
+pytestmark = version_independent
 
 PACKAGE = ROOT / "src" / "MESO-LUCIANI"
 SPDX = "SPDX-License-Identifier: GPL-2.0-only"

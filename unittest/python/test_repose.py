@@ -16,7 +16,9 @@ import pytest
 from meso_luciani import repose
 from meso_luciani.analysis import confidence_interval, repose_angle
 
-from conftest import measurement, open_lammps
+from conftest import measurement, open_lammps, version_independent
+
+pytestmark = version_independent
 
 SHORT = {"dim": 2, "grains": 150, "pour_time": 75}
 SEEDS = (4767, 5113, 6271)

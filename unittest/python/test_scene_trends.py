@@ -14,8 +14,10 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, measurement, run_lmp_meso
+from conftest import ROOT, measurement, run_lmp_meso, version_independent
 from meso_luciani.analysis import lane_observables, read_dump
+
+pytestmark = version_independent
 
 
 def run_example(name, workdir, script=None, **variables):

@@ -11,10 +11,12 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_lmp_meso
+from conftest import ROOT, run_lmp_meso, version_independent
 
 sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
 import analyse  # noqa: E402
+
+pytestmark = version_independent
 
 SCENE = (ROOT / "examples" / "silo-3d" / "in.silo-3d").read_text()
 

@@ -8,6 +8,9 @@ import numpy as np
 
 from meso_luciani.analysis import fragments, heap_shape, read_dump, read_local_frames
 from test_scene_trends import run_example
+from conftest import version_independent
+
+pytestmark = version_independent
 
 
 def test_solid_impact_elastic_block_bounces_whole_brittle_block_fractures(tmp_path):

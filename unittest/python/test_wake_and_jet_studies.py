@@ -10,7 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from conftest import TARGET, lammps_command, study_module
+from conftest import TARGET, lammps_command, study_module, version_independent
+
+pytestmark = version_independent
 
 KARMAN = study_module("von-karman")
 JET = study_module("jet-into-medium")
