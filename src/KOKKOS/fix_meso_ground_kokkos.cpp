@@ -99,7 +99,7 @@ template <class DeviceType> void FixMesoGroundKokkos<DeviceType>::post_force(int
     return;
   }
   // prepare_step() scans the velocities under crossing resolved, on the host
-  if (crossing_resolved) atomKK->sync(Host, V_MASK | MASK_MASK);
+  if (setting.crossing_resolved) atomKK->sync(Host, V_MASK | MASK_MASK);
   begin_step(vflag);
   atomKK->sync(execution_space, datamask_read);
 

@@ -219,8 +219,9 @@ template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::upload_
 // to date on the steps that run them (at list rebuilds, and when the network is checked).
 template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::sync_for_host_checks()
 {
-  const bool network = dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
-      (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0));
+  const bool network = setting.dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
+      (update->setupflag ||
+       (setting.dtcheck.every > 0 && update->ntimestep % setting.dtcheck.every == 0));
   if (neighbor->ago == 0 || network)
     atomKK->sync(Host, X_MASK | V_MASK | TYPE_MASK | TAG_MASK | RADIUS_MASK | RMASS_MASK);
 }
@@ -307,7 +308,7 @@ template <int NEIGHFLAG, int NEWTON_PAIR, int EVFLAG>
 EV_FLOAT PairMesoViscoElasticKokkos<DeviceType>::launch_effects()
 {
   using namespace MesoLuciani;
-  const int sized = size_by_radius ? SIZED : 0;
+  const int sized = setting.size_by_radius ? SIZED : 0;
   switch (effects | sized) {
     case ELASTIC:
       return launch<NEIGHFLAG, NEWTON_PAIR, EVFLAG, ELASTIC>();

@@ -43,7 +43,8 @@ static const char *const STATE_ID = "MESO_BOND_STATE";
 
 BondMesoViscoElastic::BondMesoViscoElastic(LAMMPS *lmp) :
     Bond(lmp), k(nullptr), d0(nullptr), z(nullptr), coeffs(new Coeffs()), any_breakable(false),
-    any_plastic(false), any_viscous(false), state(nullptr), broken_at_special_build(0)
+    any_plastic(false), any_viscous(false), state(nullptr),
+    setting(STYLE, MesoSettings::DTCHECK | MesoSettings::CROSSING), broken_at_special_build(0)
 {
   writedata = 1;
   reinitflag = 1;
@@ -126,19 +127,16 @@ void BondMesoViscoElastic::refresh_flags()
   }
 }
 
-// bond_style meso/visco-elastic [dtcheck POLICY [WARN ERROR]]: the time-step advice of the
-// pair style, for the links.
+// bond_style meso/visco-elastic [dtcheck POLICY [WARN ERROR]] [crossing off|resolved]: the
+// time-step advice of the pair style, for the links.
 void BondMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "dtcheck") == 0) {
-      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
-    } else if (strcmp(arg[iarg], "crossing") == 0) {
-      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
-    } else {
+    const int next = setting.parse(lmp, narg, arg, iarg);
+    if (next == iarg)
       error->all(FLERR, "{}: unknown keyword '{}', expected dtcheck or crossing", STYLE, arg[iarg]);
-    }
+    iarg = next;
   }
 }
 
@@ -161,8 +159,9 @@ void BondMesoViscoElastic::report_timestep()
                            i, c.K, c.Z, mu);
     }
   }
-  dtcheck.report(lmp, STYLE, dt_critical, origin,
-                 std::isfinite(mu) ? "no stiffness or viscosity" : "no atoms yet to give a mass");
+  setting.dtcheck.report(lmp, STYLE, dt_critical, origin,
+                         std::isfinite(mu) ? "no stiffness or viscosity"
+                                           : "no atoms yet to give a mass");
 }
 
 void BondMesoViscoElastic::init_style()
@@ -260,7 +259,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (!state) error->all(FLERR, "{}: compute() before init", STYLE);
-  if (dtcheck.atoms_changed(lmp)) report_timestep();
+  if (setting.dtcheck.atoms_changed(lmp)) report_timestep();
 
   double **x = atom->x;
   double **v = atom->v;
@@ -293,7 +292,7 @@ void BondMesoViscoElastic::compute(int eflag, int vflag)
     const double r = contact.r;
     // crossing resolved: a bond that reaches Dbreak within the step acts for the part of the
     // step before (its mean force over the swept lengths below Dbreak), then breaks
-    const bool sweep_break = crossing_resolved && c.breakable();
+    const bool sweep_break = setting.crossing_resolved && c.breakable();
     if (r > c.Dbreak && !sweep_break) {
       break_bond(i1, i2);
       bondlist[n][2] = 0;
@@ -399,18 +398,15 @@ void BondMesoViscoElastic::write_restart(FILE *fp)
     const BondCoeff c = coeff_in_force(i);
     record.insert(record.end(), {c.K, c.D0, c.Z, c.Dbreak, c.Dyield, c.rate});
   }
-  // the dtcheck settings, as the pair style keeps them
-  record.insert(record.end(),
-                {double(dtcheck.policy), dtcheck.warn_fraction, dtcheck.error_fraction,
-                 crossing_resolved ? 1.0 : 0.0});
   fwrite(record.data(), sizeof(double), record.size(), fp);
+  setting.write_restart(fp);
 }
 
 void BondMesoViscoElastic::read_restart(FILE *fp)
 {
   allocate();
   const int n = atom->nbondtypes;
-  std::vector<double> record(size_t(RECORD) * n + 4);
+  std::vector<double> record(size_t(RECORD) * n);
   if (comm->me == 0)
     utils::sfread(FLERR, record.data(), sizeof(double), record.size(), fp, nullptr, error);
   MPI_Bcast(record.data(), int(record.size()), MPI_DOUBLE, 0, world);
@@ -425,11 +421,9 @@ void BondMesoViscoElastic::read_restart(FILE *fp)
     c.rate = q[5];
     setflag[i] = 1;
   }
-  const double *settings = &record[size_t(RECORD) * n];
-  dtcheck.policy = int(settings[0]);
-  dtcheck.warn_fraction = settings[1];
-  dtcheck.error_fraction = settings[2];
-  crossing_resolved = settings[3] != 0.0;
+  setting.read_restart(lmp, fp, MesoSettings::BOND_BEFORE_VERSIONS);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{}: settings from the restart file: {}\n", STYLE, setting.describe());
   refresh_flags();
   // The state fix is made in init_style: made now, it would miss its restart data, which
   // LAMMPS reads after the force fields.

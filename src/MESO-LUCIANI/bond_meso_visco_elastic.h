@@ -18,7 +18,7 @@ BondStyle(meso/visco-elastic,BondMesoViscoElastic);
 #define LMP_BOND_MESO_VISCO_ELASTIC_H
 
 #include "bond.h"
-#include "meso_timestep_check.h"
+#include "meso_settings.h"
 
 #include <memory>
 
@@ -50,8 +50,8 @@ class BondMesoViscoElastic : public Bond {
   std::unique_ptr<Coeffs> coeffs;
   bool any_breakable, any_plastic, any_viscous;
   class FixMesoBondState *state;
-  MesoTimestepCheck dtcheck;
-  bool crossing_resolved = false;    // "crossing resolved": a bond breaks within its step
+  // dtcheck and crossing ("crossing resolved": a bond breaks within its step)
+  MesoSettings setting;
   void report_timestep();
   bigint broken_at_special_build;
 

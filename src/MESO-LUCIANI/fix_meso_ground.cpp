@@ -40,11 +40,12 @@ struct FixMesoGround::Law {
 
 FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), dir_b(-1), hex(false), region(nullptr), ground(new Law()), cut(0.0),
-    ilevel_respa(0), energy_local(0.0), dissipated_local(0.0), dissipated_total(0.0),
-    sums_current(false), ground_force(nullptr)
+    ilevel_respa(0),
+    // Two floors are two fixes: every message says which one speaks.
+    label(fmt::format("fix meso/ground {}", id)),
+    setting(label, MesoSettings::DTCHECK | MesoSettings::CROSSING), energy_local(0.0),
+    dissipated_local(0.0), dissipated_total(0.0), sums_current(false), ground_force(nullptr)
 {
-  // Two floors are two fixes: every message says which one speaks.
-  label = fmt::format("fix meso/ground {}", id);
   const char *const STYLE = label.c_str();
   if (narg < 7)
     error->all(FLERR,
@@ -108,10 +109,8 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[0] = number(iarg + 1, "velocity VA");
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
-    } else if (word == "crossing") {
-      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
-    } else if (word == "dtcheck") {
-      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg);
+    } else if (word == "crossing" || word == "dtcheck") {
+      iarg = setting.parse(lmp, narg, arg, iarg);
     } else if (word == "region") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
       region_id = arg[iarg + 1];
@@ -242,12 +241,13 @@ void FixMesoGround::advise_timestep()
   double k, z;
   MesoLuciani::stiffest(ground->law, k, z);
   const double mass = MesoTimestepCheck::smallest_mass(lmp, groupbit);
-  dtcheck.report(lmp, label.c_str(), MesoLuciani::critical_timestep(k, z, mass),
-                 fmt::format("one contact: K = {:.6g}, Z = {:.6g}, lightest atom of group {}: "
-                             "m = {:.6g}",
-                             k, z, group->names[igroup], mass),
-                 std::isfinite(mass) ? "no stiffness or viscosity" : "its group has no atoms yet");
-  if (!law_checked && dtcheck.policy != MesoTimestepCheck::NO)
+  setting.dtcheck.report(
+      lmp, label.c_str(), MesoLuciani::critical_timestep(k, z, mass),
+      fmt::format("one contact: K = {:.6g}, Z = {:.6g}, lightest atom of group {}: "
+                  "m = {:.6g}",
+                  k, z, group->names[igroup], mass),
+      std::isfinite(mass) ? "no stiffness or viscosity" : "its group has no atoms yet");
+  if (!law_checked && setting.dtcheck.policy != MesoTimestepCheck::NO)
     MesoTimestepCheck::warn_about_energy(lmp, label.c_str(), "the atom-ground law", ground->law);
   law_checked = true;
 }
@@ -289,7 +289,7 @@ void FixMesoGround::post_force(int vflag)
 
 void FixMesoGround::begin_step(int vflag)
 {
-  if (dtcheck.atoms_changed(lmp)) advise_timestep();
+  if (setting.dtcheck.atoms_changed(lmp)) advise_timestep();
   v_init(vflag);
   energy_local = 0.0;
   force_local[0] = force_local[1] = force_local[2] = force_local[3] = 0.0;
@@ -337,14 +337,14 @@ void FixMesoGround::prepare_step()
   walk.ground_velocity[1] = ground_velocity[1];
   walk.cut = cut;
   walk.dt = update->dt;
-  walk.crossing_resolved = crossing_resolved;
+  walk.crossing_resolved = setting.crossing_resolved;
   walk.virial = evflag != 0;
   // The reach this rank's atoms scan: the cutoff, and under "crossing resolved" the sweep of
   // the fastest one against the ground (visit_contacts).  The guard below bounds that reach,
   // not the cutoff: one blown-up atom would otherwise scan millions of points a step without a
   // word.  Each rank scans only its own atoms, so no collective is needed.
   double scanned = cut;
-  if (crossing_resolved) {
+  if (setting.crossing_resolved) {
     double fastest = 0.0;
     for (int i = 0; i < atom->nlocal; i++)
       if (atom->mask[i] & groupbit)

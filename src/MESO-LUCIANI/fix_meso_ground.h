@@ -18,7 +18,7 @@ FixStyle(meso/ground,FixMesoGround);
 #define LMP_FIX_MESO_GROUND_H
 
 #include "fix.h"
-#include "meso_timestep_check.h"
+#include "meso_settings.h"
 
 #include <memory>
 #include <string>
@@ -63,10 +63,10 @@ class FixMesoGround : public Fix {
   struct Law;
   std::unique_ptr<Law> ground;
   double cut;
-  bool crossing_resolved = false;    // "crossing resolved": pieces averaged over each step's sweep
   int ilevel_respa;
   std::string label;    // "fix meso/ground ID", the start of every message
-  MesoTimestepCheck dtcheck;
+  // dtcheck and crossing ("crossing resolved": pieces averaged over each step's sweep)
+  MesoSettings setting;
   void advise_timestep();
   void warn_about_fixed_faces();
   bool faces_checked = false;

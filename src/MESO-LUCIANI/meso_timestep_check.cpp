@@ -39,60 +39,6 @@ static std::string repeated_collisions()
                      GAS_LIMIT);
 }
 
-int MesoTimestepCheck::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
-                             bool allow_every)
-{
-  Error *error = lmp->error;
-  if (iarg + 1 >= narg) error->all(FLERR, "{}: 'dtcheck' needs warn, error or no", style);
-  const std::string word = arg[iarg + 1];
-  if (word == "no")
-    policy = NO;
-  else if (word == "warn")
-    policy = WARN;
-  else if (word == "error")
-    policy = ERROR;
-  else
-    error->all(FLERR, "{}: unknown dtcheck policy '{}', expected warn, error or no", style, word);
-  iarg += 2;
-  if (iarg < narg && MesoLuciani::looks_numeric(arg[iarg])) {
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "{}: dtcheck thresholds come in pairs: WARN ERROR, got only '{}'", style,
-                 arg[iarg]);
-    if (!MesoLuciani::parse_number(arg[iarg], warn_fraction) ||
-        !MesoLuciani::parse_number(arg[iarg + 1], error_fraction))
-      error->all(FLERR,
-                 "{}: dtcheck thresholds WARN ERROR must be finite decimal numbers, got "
-                 "'{}' '{}'",
-                 style, arg[iarg], arg[iarg + 1]);
-    if (!(warn_fraction > 0.0) || !(error_fraction >= warn_fraction))
-      error->all(FLERR, "{}: dtcheck needs 0 < WARN <= ERROR, got {} {}", style, arg[iarg],
-                 arg[iarg + 1]);
-    iarg += 2;
-  }
-  if (iarg < narg && strcmp(arg[iarg], "every") == 0) {
-    if (!allow_every)
-      error->all(FLERR, "{}: 'dtcheck ... every N' is a setting of the pair style", style);
-    double steps = 0.0;
-    if (iarg + 1 >= narg || !MesoLuciani::parse_number(arg[iarg + 1], steps) ||
-        !(steps >= 1.0 && steps <= 1.0e9) || steps != std::floor(steps))
-      error->all(FLERR, "{}: 'dtcheck ... every' needs a whole number of steps >= 1, got '{}'",
-                 style, iarg + 1 < narg ? arg[iarg + 1] : "");
-    every = int(steps);
-    iarg += 2;
-  }
-  return iarg;
-}
-
-int MesoTimestepCheck::parse_crossing(LAMMPS *lmp, const char *style, int narg, char **arg,
-                                      int iarg, bool &resolved)
-{
-  const std::string setting = iarg + 1 < narg ? arg[iarg + 1] : "";
-  if (setting != "off" && setting != "resolved")
-    lmp->error->all(FLERR, "{}: 'crossing' needs off or resolved, got '{}'", style, setting);
-  resolved = setting == "resolved";
-  return iarg + 2;
-}
-
 void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critical,
                                const std::string &origin, const std::string &unlimited, Limit limit)
 {

@@ -4,8 +4,10 @@
 ------------------------------------------------------------------------- */
 
 /* -------------------------------------------------------------------------
-   MESO-LUCIANI: the time-step advice shared by the pair style and the ground
-   fix: "dtcheck warn|error|no [WARN ERROR]" and the report at setup.
+   MESO-LUCIANI: the time-step advice shared by the pair style, the bond style
+   and the ground fix: the report of dt against the critical step under the
+   "dtcheck" policy (MesoSettings parses it), and the warning about laws that
+   no step integrates faithfully.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_MESO_TIMESTEP_CHECK_H
@@ -30,11 +32,7 @@ class MesoTimestepCheck {
   double error_fraction = 1.0;    // the run is unstable above this fraction of dt_c
 
   int every = 0;    // "every N": the pair style checks its contact network every N steps too
-
-  // Reads "dtcheck POLICY [WARN ERROR] [every N]" starting at arg[iarg] (which is "dtcheck");
-  // returns the index after it.  `every` only where allow_every.
-  int parse(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
-            bool allow_every = false);
+  // (MesoSettings parses these four, and writes and reads them in restart files.)
 
   // The limits a style reports, each said when it is news: the two-body one from the
   // coefficients, and the contact network's from the contacts in force (pair style).
@@ -46,11 +44,6 @@ class MesoTimestepCheck {
   // `unlimited` says why there is no limit when dt_critical is infinite.
   void report(class LAMMPS *lmp, const char *style, double dt_critical, const std::string &origin,
               const std::string &unlimited = "no stiffness or viscosity", Limit limit = TWO_BODY);
-
-  // Reads "crossing off|resolved" at arg[iarg] (which is "crossing") into `resolved`; returns
-  // the index after it.  The pair style, the ground fix and the bond style take it alike.
-  static int parse_crossing(class LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
-                            bool &resolved);
 
   // Warns (rank 0) where `law` (of `what`: "pair 1 2", "the ground") is one that no time step
   // integrates faithfully: a net negative stiffness, or a force that jumps at a threshold.

@@ -64,9 +64,12 @@ struct PairMesoViscoElastic::Laws {
 static const char *const STYLE = "pair_style meso/visco-elastic";
 
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
-    Pair(lmp), laws(new Laws()), table_stale(true), K(nullptr), Z(nullptr), De(nullptr),
-    Dv(nullptr), effects(ALL_EFFECTS), general_kernel(false), crossing_resolved(false),
-    crossing_margin(0.0), crossing_warned(false), size_by_radius(false)
+    Pair(lmp), laws(new Laws()), table_stale(true),
+    setting(STYLE,
+            MesoSettings::DTCHECK | MesoSettings::EVERY | MesoSettings::CROSSING |
+                MesoSettings::KERNEL | MesoSettings::SIZE),
+    K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr), effects(ALL_EFFECTS), crossing_margin(0.0),
+    crossing_warned(false)
 {
   comm_reverse = NETWORK_VALUES;    // the contact network's rows (advise_network)
   writedata = 1;
@@ -135,35 +138,15 @@ size_t PairMesoViscoElastic::index(int i, int j) const
 }
 
 // "KEYWORD FIRST|SECOND" at arg[iarg]: whether the value is SECOND; anything else is an error.
-bool PairMesoViscoElastic::second_choice(int narg, char **arg, int iarg, const char *first,
-                                         const char *second)
-{
-  const std::string value = iarg + 1 < narg ? arg[iarg + 1] : "";
-  if (value != first && value != second)
-    error->all(FLERR, "{}: '{}' needs {} or {}, got '{}'", STYLE, arg[iarg], first, second, value);
-  return value == second;
-}
-
 void PairMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "dtcheck") == 0) {
-      iarg = dtcheck.parse(lmp, STYLE, narg, arg, iarg, true);
-    } else if (strcmp(arg[iarg], "kernel") == 0) {
-      general_kernel = second_choice(narg, arg, iarg, "auto", "general");
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "crossing") == 0) {
-      iarg = MesoTimestepCheck::parse_crossing(lmp, STYLE, narg, arg, iarg, crossing_resolved);
-    } else if (strcmp(arg[iarg], "size") == 0) {
-      size_by_radius = second_choice(narg, arg, iarg, "type", "radius");
-      iarg += 2;
-    } else {
-      error->all(FLERR,
-                 "{}: unknown keyword '{}' (settings are 'dtcheck', 'kernel', 'crossing' and "
-                 "'size'; coefficients go in pair_coeff)",
-                 STYLE, arg[iarg]);
-    }
+    const int next = setting.parse(lmp, narg, arg, iarg);
+    if (next == iarg)
+      error->all(FLERR, "{}: unknown keyword '{}' (settings are {}; coefficients go in pair_coeff)",
+                 STYLE, arg[iarg], setting.accepted_keywords());
+    iarg = next;
   }
   table_stale = true;
 }
@@ -308,13 +291,13 @@ void PairMesoViscoElastic::init_style()
 {
   if (!atom->tag_enable)
     error->all(FLERR, "{} needs atom IDs (atom_modify id yes) to treat coincident atoms", STYLE);
-  if (size_by_radius && !atom->radius_flag)
+  if (setting.size_by_radius && !atom->radius_flag)
     error->all(FLERR,
                "{}: 'size radius' needs per-atom radii (atom_style sphere, or hybrid with "
                "sphere); with this atom style use 'size type' and a type per size",
                STYLE);
   MesoCompat::request_half_list(neighbor, this, instance_me);
-  if (size_by_radius) find_largest_radii();
+  if (setting.size_by_radius) find_largest_radii();
   zero_radius_warned = false;
   crossing_margin = 0.5 * neighbor->skin;
   crossing_warned = false;
@@ -368,13 +351,13 @@ double PairMesoViscoElastic::init_one(int i, int j)
   // Under "size radius" the thresholds are ratios of the largest contact distance the pair
   // can have.
   if (!law.interacts()) return 0.0;
-  const double scale = size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
-  return law.cutoff() * scale + (crossing_resolved ? crossing_margin : 0.0);
+  const double scale = setting.size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
+  return law.cutoff() * scale + (setting.crossing_resolved ? crossing_margin : 0.0);
 }
 
 double PairMesoViscoElastic::threshold_scale(int i, int j) const
 {
-  return size_by_radius ? atom->radius[i] + atom->radius[j] : 1.0;
+  return setting.size_by_radius ? atom->radius[i] + atom->radius[j] : 1.0;
 }
 
 // As LAMMPS's granular pair styles do: the atoms there now, and the largest radius fix pour
@@ -448,7 +431,7 @@ void PairMesoViscoElastic::reinit()
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
       const PairLaw &law = laws->active_law[index(i, j)];
-      const double scale = size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
+      const double scale = setting.size_by_radius ? largest_radius[i] + largest_radius[j] : 1.0;
       const double cut = law.interacts() ? law.cutoff() * scale : 0.0;
       if (cut * cut > cutsq[i][j] * (1.0 + 1.0e-12))
         error->all(FLERR,
@@ -501,8 +484,9 @@ void PairMesoViscoElastic::advise_timestep(bool masses_changed)
                              mi, mj, mu);
       }
     }
-  dtcheck.report(lmp, STYLE, dt_critical, origin,
-                 any_stiffness ? "no atoms yet to give a mass" : "no stiffness or viscosity");
+  setting.dtcheck.report(lmp, STYLE, dt_critical, origin,
+                         any_stiffness ? "no atoms yet to give a mass"
+                                       : "no stiffness or viscosity");
   laws->warned_law = laws->active_law;
 }
 
@@ -558,10 +542,10 @@ void PairMesoViscoElastic::advise_network()
     details[2] = atom->rmass_flag ? atom->rmass[at] : atom->mass[type[at]];
   }
   MPI_Bcast(details, 3, MPI_DOUBLE, global.rank, world);
-  dtcheck.report(lmp, STYLE, global.dt,
-                 fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}", details[0],
-                             details[1], details[2]),
-                 "no contacts now", MesoTimestepCheck::NETWORK);
+  setting.dtcheck.report(lmp, STYLE, global.dt,
+                         fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}",
+                                     details[0], details[1], details[2]),
+                         "no contacts now", MesoTimestepCheck::NETWORK);
 }
 
 PairMesoViscoElastic::HostList PairMesoViscoElastic::host_list()
@@ -628,7 +612,7 @@ void PairMesoViscoElastic::unpack_reverse_comm(int n, int *list, double *buf)
 // Laws that no time step integrates faithfully: said once for each law in force.
 void PairMesoViscoElastic::warn_about_energy(int i, int j, const PairLaw &law)
 {
-  if (dtcheck.policy == MesoTimestepCheck::NO) return;
+  if (setting.dtcheck.policy == MesoTimestepCheck::NO) return;
   if (index(i, j) < laws->warned_law.size() && laws->warned_law[index(i, j)].same_pieces(law))
     return;
   MesoTimestepCheck::warn_about_energy(lmp, STYLE, fmt::format("pair {} {}", i, j), law);
@@ -636,43 +620,26 @@ void PairMesoViscoElastic::warn_about_energy(int i, int j, const PairLaw &law)
 
 void PairMesoViscoElastic::write_restart_settings(FILE *fp)
 {
-  fwrite(&dtcheck.policy, sizeof(int), 1, fp);
-  fwrite(&dtcheck.warn_fraction, sizeof(double), 1, fp);
-  fwrite(&dtcheck.error_fraction, sizeof(double), 1, fp);
-  const int crossing = crossing_resolved ? 1 : 0;
-  fwrite(&crossing, sizeof(int), 1, fp);
-  const int sized = size_by_radius ? 1 : 0;
-  fwrite(&sized, sizeof(int), 1, fp);
+  setting.write_restart(fp);
 }
 
 void PairMesoViscoElastic::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &dtcheck.policy, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &dtcheck.warn_fraction, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &dtcheck.error_fraction, sizeof(double), 1, fp, nullptr, error);
-  }
-  int crossing = 0, sized = 0;
-  if (comm->me == 0) utils::sfread(FLERR, &crossing, sizeof(int), 1, fp, nullptr, error);
-  if (comm->me == 0) utils::sfread(FLERR, &sized, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&dtcheck.policy, 1, MPI_INT, 0, world);
-  MPI_Bcast(&dtcheck.warn_fraction, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&dtcheck.error_fraction, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&crossing, 1, MPI_INT, 0, world);
-  MPI_Bcast(&sized, 1, MPI_INT, 0, world);
-  crossing_resolved = crossing != 0;
-  size_by_radius = sized != 0;
+  setting.read_restart(lmp, fp, MesoSettings::PAIR_BEFORE_VERSIONS);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{}: settings from the restart file: {}\n", STYLE, setting.describe());
 }
 
 void PairMesoViscoElastic::refresh_table()
 {
-  laws->table.build(atom->ntypes, laws->active_law, crossing_resolved ? crossing_margin : 0.0);
+  laws->table.build(atom->ntypes, laws->active_law,
+                    setting.crossing_resolved ? crossing_margin : 0.0);
   table_stale = false;
   ++table_version;
   effects = (laws->table.any_elastic ? ELASTIC : 0) | (laws->table.any_viscous ? VISCOUS : 0) |
       (laws->table.all_four_parameter ? 0 : PIECEWISE);
-  if (general_kernel) effects = ALL_EFFECTS;
-  if (crossing_resolved && effects) effects = ALL_EFFECTS | CROSSING;
+  if (setting.general_kernel) effects = ALL_EFFECTS;
+  if (setting.crossing_resolved && effects) effects = ALL_EFFECTS | CROSSING;
 }
 
 void PairMesoViscoElastic::require_ghost_velocities()
@@ -682,7 +649,7 @@ void PairMesoViscoElastic::require_ghost_velocities()
                "{}: viscous pieces (Z > 0) need the velocities of ghost atoms; add "
                "'comm_modify vel yes' to the input",
                STYLE);
-  if (crossing_resolved && !comm->ghost_velocity)
+  if (setting.crossing_resolved && !comm->ghost_velocity)
     error->all(FLERR,
                "{}: 'crossing resolved' needs the velocities of ghost atoms (the distance a pair "
                "sweeps in a step); add 'comm_modify vel yes' to the input",
@@ -761,14 +728,15 @@ void PairMesoViscoElastic::compute(int eflag, int vflag)
 void PairMesoViscoElastic::prepare_compute()
 {
   if (table_stale) refresh_table();
-  if (dtcheck.atoms_changed(lmp)) advise_timestep(true);
+  if (setting.dtcheck.atoms_changed(lmp)) advise_timestep(true);
   // Checked here rather than in init_style(): pair_write and single() need no velocities.
   require_ghost_velocities();
-  if (crossing_resolved && neighbor->ago == 0) check_crossing_margin();
+  if (setting.crossing_resolved && neighbor->ago == 0) check_crossing_margin();
   if (neighbor->ago == 0) check_neighbor_settings();
-  if (size_by_radius && neighbor->ago == 0) check_radii();
-  if (dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
-      (update->setupflag || (dtcheck.every > 0 && update->ntimestep % dtcheck.every == 0)))
+  if (setting.size_by_radius && neighbor->ago == 0) check_radii();
+  if (setting.dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
+      (update->setupflag ||
+       (setting.dtcheck.every > 0 && update->ntimestep % setting.dtcheck.every == 0)))
     advise_network();
 }
 
@@ -790,7 +758,7 @@ double PairMesoViscoElastic::single(int i, int j, int itype, int jtype, double r
   fforce = 0.0;
   // pair_write asks for atoms 0 and 1, whichever they are: under "size radius" the law is one of
   // ratios, and the answer is for their radii (doc/pair_meso_visco_elastic.rst).
-  if (size_by_radius && std::max(i, j) >= atom->nlocal + atom->nghost)
+  if (setting.size_by_radius && std::max(i, j) >= atom->nlocal + atom->nghost)
     MesoCompat::error_one(lmp, FLERR,
                           fmt::format("{}: size radius: single() or pair_write needs atoms {} and "
                                       "{} for their radii, and this rank has {}; create two "

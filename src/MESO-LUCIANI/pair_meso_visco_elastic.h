@@ -17,7 +17,7 @@ PairStyle(meso/visco-elastic,PairMesoViscoElastic);
 #ifndef LMP_PAIR_MESO_VISCO_ELASTIC_H
 #define LMP_PAIR_MESO_VISCO_ELASTIC_H
 
-#include "meso_timestep_check.h"
+#include "meso_settings.h"
 #include "pair.h"
 
 #include <memory>
@@ -80,14 +80,14 @@ class PairMesoViscoElastic : public Pair {
   bool table_stale;
   int table_version = 0;    // counts the rebuilds of the packed table (KOKKOS uploads each)
   const MesoLuciani::PackedTable &packed_table();
-  MesoTimestepCheck dtcheck;
+  // dtcheck, kernel, crossing and size: parsed, said and kept in restart files by one owner
+  MesoSettings setting;
 
   // Four-parameter values per type pair, exposed through extract() so that
   // fix adapt can ramp them.  NaN marks a piecewise pair, which adapt cannot ramp.
   double **K, **Z, **De, **Dv;
 
   void allocate();
-  bool second_choice(int narg, char **arg, int iarg, const char *first, const char *second);
   size_t index(int i, int j) const;
   MesoLuciani::PairLaw current_law(int i, int j);
   void store_coeff(int i, int j, const MesoLuciani::PairLaw &law);
@@ -109,14 +109,11 @@ class PairMesoViscoElastic : public Pair {
   // The effects the kernel is compiled with (MesoLuciani::EffectFlag); init picks the fewest
   // the coefficients need.
   int effects;
-  bool general_kernel;       // "kernel general": always all effects (for tests and benchmarks)
-  bool crossing_resolved;    // "crossing resolved"
   double crossing_margin;    // how much the cutoff is widened for it: half the neighbour skin
   bool crossing_warned;      // an atom moved more than the margin in one step (said once)
   void check_crossing_margin();
   bool neighbor_warned = false;    // the lists may miss contacts at these speeds (said once)
   void check_neighbor_settings();
-  bool size_by_radius;    // "size radius": an atom's radius sets its apparent size
   // Under "size radius", the largest radius of each type the neighbour lists were built for:
   // of the atoms at init and of what fix pour and fix deposit will insert.
   std::vector<double> largest_radius;

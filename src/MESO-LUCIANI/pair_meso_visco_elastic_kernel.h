@@ -40,7 +40,7 @@ struct PairMesoViscoElastic::SerialTally {
 template <class Tally>
 void PairMesoViscoElastic::run_kernel(int iifrom, int iito, double *f, const Tally &tally)
 {
-  if (size_by_radius) {
+  if (setting.size_by_radius) {
     if (evflag)
       force->newton_pair ? eval_dispatch<1, 1, MesoLuciani::SIZED>(iifrom, iito, f, tally)
                          : eval_dispatch<1, 0, MesoLuciani::SIZED>(iifrom, iito, f, tally);

@@ -296,9 +296,30 @@ def test_websocket_framing_hello_replies_and_frames(server):
     assert statuses[-1]["params"]["gravity"] == 2.0               # the running scene took it
 
 
+@pytest.mark.parametrize("options,message", [
+    (["--page-rate", "0"], "--page-rate must be 0.5-1000 messages a second"),
+    (["--page-rate", "nan"], "--page-rate must be 0.5-1000 messages a second"),
+    (["--heartbeat", "0"], "--heartbeat and --header-timeout must be > 0"),
+    (["--port", "70000"], "--port must be 0-65535"),
+])
+def test_bad_options_stop_before_anything_starts(capsys, options, message):
+    from meso_luciani.explorer.__main__ import main
+    with pytest.raises(SystemExit) as stopped:
+        main(options)
+    assert stopped.value.code == 2 and message in capsys.readouterr().err
+
+
+@pytest.fixture
+def slow_page_server(tmp_path):
+    """A server that takes 2 messages a second from a page (bursts of 4): a flood of 300 is over
+    that rate however slowly a loaded machine lets the server read it, where against the
+    default 40 a server starved of CPU could read them no faster than it refills."""
+    yield from start_server(tmp_path, "--run-unwatched", "--page-rate", "2")
+
+
 @debian_only
-def test_a_flood_and_an_oversized_message_leave_the_server_serving(server):
-    url, _, _ = server
+def test_a_flood_and_an_oversized_message_leave_the_server_serving(slow_page_server):
+    url, _, _ = slow_page_server
     flood = [json.dumps({"cmd": "colour", "value": "type"})] * 300
     texts, _ = asyncio.run(talk(url, flood, read_for=1.0))
     rejected = [t for t in texts if t.get("message") == "too many messages: slow down"]

@@ -267,6 +267,35 @@ def test_bad_input_stops_with_a_clear_error(tmp_path, name, script, expected, np
     assert any(expected in line for line in errors), errors
 
 
+# A restart file is input too: the settings record (MesoSettings) read from a damaged one.
+SETTINGS_DAMAGE = {
+    # (byte offset after the record's tag, value written there, the ERROR text)
+    "a record of a newer version": (8, 2, "pair_style meso/visco-elastic: the restart file's "
+                                          "settings record is of version 2, written by a newer "
+                                          "MESO-LUCIANI; this one reads versions 1 to 1"),
+    "a policy that is none": (12, 9, "pair_style meso/visco-elastic: the restart file has a "
+                                     "corrupt settings record"),
+}
+
+
+@pytest.mark.parametrize("nprocs", RANKS)
+@pytest.mark.parametrize("damage", SETTINGS_DAMAGE)
+def test_a_damaged_settings_record_stops_read_restart_cleanly(tmp_path, damage, nprocs):
+    offset, value, expected = SETTINGS_DAMAGE[damage]
+    written = run_lmp_meso(grains()[0] + "write_restart state.restart\n", tmp_path,
+                           timeout=TIME_BOUND)
+    assert written.returncode == 0, written.stdout[-2000:]
+    data = bytearray((tmp_path / "state.restart").read_bytes())
+    tag = data.index(b"MESOSET\0")
+    data[tag + offset:tag + offset + 4] = value.to_bytes(4, "little")
+    (tmp_path / "damaged.restart").write_bytes(bytes(data))
+    result = run_lmp_meso("read_restart ../damaged.restart\n", tmp_path / "read", nprocs=nprocs,
+                          timeout=TIME_BOUND)
+    errors = error_lines(result, tmp_path / "read")
+    assert result.returncode != 0 and errors, (result.stdout + result.stderr)[-2000:]
+    assert any(expected in line for line in errors), errors
+
+
 # ---------------------------------------------------------------------------
 # Inputs that are right and must give the right answer.
 

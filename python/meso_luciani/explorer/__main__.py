@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """python3 -m meso_luciani.explorer [--port N] [--scene NAME] [--particles N] [--workdir DIR]
-[--time-scale T] [--run-unwatched] [--heartbeat S] [--header-timeout S]"""
+[--time-scale T] [--run-unwatched] [--heartbeat S] [--header-timeout S] [--page-rate R]"""
 
 import argparse
 import asyncio
 import sys
 
 from .scenes import SCENES
-from .server import HEADER_TIMEOUT, HEARTBEAT, serve
+from .server import HEADER_TIMEOUT, HEARTBEAT, PAGE_RATE, serve
 
 
 def main(argv=None):
@@ -32,9 +32,14 @@ def main(argv=None):
     parser.add_argument("--header-timeout", type=float, default=HEADER_TIMEOUT,
                         help="seconds a connection has to send its first request (default "
                              f"{HEADER_TIMEOUT:g})")
+    parser.add_argument("--page-rate", type=float, default=PAGE_RATE,
+                        help="messages a second one page may send, in bursts of twice as many "
+                             f"(default {PAGE_RATE:g}); more are told to slow down")
     args = parser.parse_args(argv)
     if not (args.heartbeat > 0 and args.header_timeout > 0):
         parser.error("--heartbeat and --header-timeout must be > 0")
+    if not 0.5 <= args.page_rate <= 1000:
+        parser.error("--page-rate must be 0.5-1000 messages a second")
     if not 0 <= args.port <= 65535:
         parser.error("--port must be 0-65535")
 
@@ -44,7 +49,7 @@ def main(argv=None):
     try:
         asyncio.run(serve(args.port, args.scene, args.particles, args.workdir, ready,
                           max(0.0, args.time_scale), args.run_unwatched, args.heartbeat,
-                          args.header_timeout))
+                          args.header_timeout, args.page_rate))
     except KeyboardInterrupt:
         pass
     return 0

@@ -50,6 +50,7 @@ MAP_PNG = pathlib.Path(examples_dir()) / "behaviour-map" / "behaviour-map.png"
 HOST = "127.0.0.1"
 MAX_CLIENTS = 8                     # websockets at once
 GLOBAL_RATE = (120.0, 240)          # messages per second and burst, all clients together
+PAGE_RATE = 40.0                     # messages per second one page may send (bursts of twice)
 RESTART_INTERVAL = 1.0              # seconds between two worker restarts, at least
 KEPT_LOGS = 5                       # worker logs kept (older ones are removed)
 RECORDING_QUOTA = 200 * 1024 * 1024 # bytes under workdir/recordings, all recordings together
@@ -230,8 +231,9 @@ class MaskedOnlyWebSocket(web.WebSocketResponse):
 class Explorer:
     def __init__(self, scene="granular-column", particles=None, workdir=None, frame_rate=30.0,
                  time_scale=10.0, run_unwatched=False, heartbeat=HEARTBEAT,
-                 header_timeout=HEADER_TIMEOUT):
+                 header_timeout=HEADER_TIMEOUT, page_rate=PAGE_RATE):
         self.run_unwatched = run_unwatched   # keep simulating with no page (benchmarks)
+        self.page_rate = page_rate
         self.heartbeat = heartbeat
         self.connections = ConnectionGuard(*descriptor_budget(), header_timeout)
         self.recording_check = None          # the recording quota being counted, if any
@@ -451,7 +453,7 @@ class Explorer:
             connection.websocket = True
         self.clients[ws] = {"busy": False, "busy_since": 0.0, "transport": request.transport}
         self.tell_worker_if_watched()
-        limit = protocol.RateLimit()
+        limit = protocol.RateLimit(self.page_rate, max(1, int(2 * self.page_rate)))
         hard = protocol.RateLimit(*HARD_RATE)
         await ws.send_str(json.dumps({"type": "hello", "scenes": scene_list(),
                                       "parameters": protocol.PARAMETERS,
@@ -730,14 +732,14 @@ def last_error(log_path):
 
 async def serve(port=0, scene="granular-column", particles=None, workdir=None, ready=None,
                 time_scale=10.0, run_unwatched=False, heartbeat=HEARTBEAT,
-                header_timeout=HEADER_TIMEOUT):
+                header_timeout=HEADER_TIMEOUT, page_rate=PAGE_RATE):
     """Run the explorer until cancelled; `ready(url)` is called once it listens."""
     unusable = check_aiohttp()
     if unusable:
         raise SystemExit(f"meso_luciani explorer: {unusable}; refusing to start")
     explorer = Explorer(scene, particles, workdir, time_scale=time_scale,
                         run_unwatched=run_unwatched, heartbeat=heartbeat,
-                        header_timeout=header_timeout)
+                        header_timeout=header_timeout, page_rate=page_rate)
     explorer.loop = asyncio.get_running_loop()
     explorer.loop.set_exception_handler(QuietAboutDescriptors())
     runner = web.AppRunner(explorer.app(), keepalive_timeout=KEEPALIVE_TIMEOUT)
