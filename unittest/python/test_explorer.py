@@ -793,37 +793,46 @@ async def half_open_connections(url, port, report):
 
 async def flood(url, port, report, make_message, ping=False):
     """One websocket sending as fast as it can for the attack's time, reconnecting when
-    closed (at most 20 times); reports the close codes the server gave."""
-    codes, sent, end = [], 0, time.monotonic() + ATTACK_SECONDS
+    closed (at most 20 times); reports the close codes the server gave.  A connection whose
+    sends or close block (a loaded machine, a server that stopped reading it) is given up 10 s
+    after the attack's end ("stalled"): the attacker's own wait is not the server's, and the
+    second client's latencies say whether the server stalled for others."""
+    codes, end = [], time.monotonic() + ATTACK_SECONDS
+    sent = [0]
     async with aiohttp.ClientSession() as session:
+        async def one_connection():
+            async with session.ws_connect(endpoint(url, "ws"), autoping=False) as ws:
+                async def read_until_closed():
+                    async for _ in ws:      # frames and replies; ends at the server's close
+                        pass
+                reader = asyncio.ensure_future(read_until_closed())
+                try:
+                    while time.monotonic() < end and not reader.done():
+                        if ping:
+                            await ws.ping()
+                        else:
+                            await ws.send_str(make_message(sent[0]))
+                        sent[0] += 1
+                        if sent[0] % 20 == 0:
+                            await asyncio.sleep(0)
+                except (ConnectionResetError, RuntimeError):
+                    pass                    # closed under us: the close frame tells why
+                try:
+                    await asyncio.wait_for(reader, 3.0)
+                except asyncio.TimeoutError:
+                    reader.cancel()
+                codes.append(ws.close_code)
+
         for _ in range(20):
             if time.monotonic() >= end:
                 break
             try:
-                async with session.ws_connect(endpoint(url, "ws"), autoping=False) as ws:
-                    async def read_until_closed():
-                        async for _ in ws:      # frames and replies; ends at the server's close
-                            pass
-                    reader = asyncio.ensure_future(read_until_closed())
-                    try:
-                        while time.monotonic() < end and not reader.done():
-                            if ping:
-                                await ws.ping()
-                            else:
-                                await ws.send_str(make_message(sent))
-                            sent += 1
-                            if sent % 20 == 0:
-                                await asyncio.sleep(0)
-                    except (ConnectionResetError, RuntimeError):
-                        pass                    # closed under us: the close frame tells why
-                    try:
-                        await asyncio.wait_for(reader, 3.0)
-                    except asyncio.TimeoutError:
-                        reader.cancel()
-                    codes.append(ws.close_code)
+                await asyncio.wait_for(one_connection(), end - time.monotonic() + 10.0)
+            except asyncio.TimeoutError:
+                codes.append("stalled")
             except (aiohttp.ClientError, ConnectionResetError):
                 codes.append(None)
-    report["codes"], report["sent"] = codes, sent
+    report["codes"], report["sent"] = codes, sent[0]
 
 
 async def pages_that_never_read(url, port, report):
