@@ -90,6 +90,11 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   origin[0] = origin[1] = 0.0;
   ground_velocity[0] = ground_velocity[1] = 0.0;
   while (iarg < narg) {
+    const int after_setting = setting.parse(lmp, narg, arg, iarg);    // dtcheck, crossing
+    if (after_setting != iarg) {
+      iarg = after_setting;
+      continue;
+    }
     const std::string word = arg[iarg];
     if (word == "lattice") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'lattice' needs square or hex", STYLE);
@@ -109,8 +114,6 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[0] = number(iarg + 1, "velocity VA");
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
-    } else if (word == "crossing" || word == "dtcheck") {
-      iarg = setting.parse(lmp, narg, arg, iarg);
     } else if (word == "region") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
       region_id = arg[iarg + 1];

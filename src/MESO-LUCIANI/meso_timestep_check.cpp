@@ -21,7 +21,6 @@
 #include "meso_law.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 using namespace LAMMPS_NS;
