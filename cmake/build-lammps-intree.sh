@@ -53,14 +53,16 @@ if [ "${MESO_INTREE_MPI:-yes}" = no ]; then
   options=${options/-DBUILD_MPI=on/-DBUILD_MPI=off}
   MESO_INTREE_TESTERS=no
 fi
-# LAMMPS's CMake compiles the KOKKOS variant of every style in src/, and those take most of the
-# build (about 30 s a file on this machine).  Unless MESO_INTREE_KOKKOS_STYLES=all, the copy
-# leaves out the variants of styles that nothing here runs (charged, molecular force fields,
-# tabulated and short-range pair styles): under `-sf kk` LAMMPS then runs the plain style.
-kokkos_styles=${MESO_INTREE_KOKKOS_STYLES:-used}
-case "$kokkos_styles" in
+# LAMMPS's CMake compiles every style of an installed package, and the KOKKOS and OPENMP
+# variant of every installed style; the KOKKOS ones take most of the build (up to 30 s a file
+# on this machine).  Unless MESO_INTREE_STYLES=all, the copy leaves out what nothing here
+# runs: the KOKKOS and OPENMP variants of charged, molecular, tabulated and short-range styles
+# (under -sf kk or -sf omp LAMMPS then runs the plain style), and the MOLECULE and EXTRA-FIX
+# styles but the atom and bond styles and fix viscosity (which examples/fluid-properties uses).
+styles=${MESO_INTREE_STYLES:-used}
+case "$styles" in
   used | all) ;;
-  *) echo "build-lammps-intree: MESO_INTREE_KOKKOS_STYLES is used or all, not '$kokkos_styles'" >&2
+  *) echo "build-lammps-intree: MESO_INTREE_STYLES is used or all, not '$styles'" >&2
      exit 1 ;;
 esac
 # (LAMMPS's style testers read in.fourmol, atom_style full: atom_vec_full_kokkos stays.)
@@ -72,14 +74,30 @@ unused_kokkos_styles="pair_lj_charmm_coul_charmm pair_lj_charmm_coul_charmm_impl
  angle_hybrid bond_fene bond_harmonic bond_hybrid atom_vec_angle atom_vec_charge
  atom_vec_molecular atom_vec_hybrid compute_orientorder_atom compute_coord_atom fix_spring_self
  fix_efield fix_nvt_sllod fix_wall_lj93 fix_momentum fix_nph fix_npt fix_temp_berendsen
- fix_temp_rescale fix_dt_reset fix_setforce min_cg"
-# (the key of a build without KOKKOS stays what it was)
-kokkos_key=""
-if [ "$accelerators" != no ]; then
-  kokkos_key="kokkos styles: $kokkos_styles"
-  [ "$kokkos_styles" = all ] || kokkos_key="$kokkos_key, without $unused_kokkos_styles"
+ fix_temp_rescale fix_dt_reset fix_setforce min_cg fix_nvt compute_erotate_sphere"
+# Globs relative to the copy's src/.  OPENMP's fix_nh_omp and fix_nh_sphere_omp, which its
+# CMake lists by name, and its granular pair styles stay; so do what LAMMPS's style testers
+# use: angle_style harmonic (test_fix_timestep) and fix numdiff (the testers' numdiff stage).
+unused_sources="OPENMP/pair_[!g]*_omp.* OPENMP/angle_*_omp.* OPENMP/bond_*_omp.*
+ OPENMP/dihedral_*_omp.* OPENMP/improper_*_omp.* OPENMP/fix_nph*_omp.* OPENMP/fix_npt*_omp.*
+ OPENMP/fix_nvt*_omp.* MOLECULE/angle_[!h]* MOLECULE/dihedral_* MOLECULE/improper_*
+ MOLECULE/pair_* MOLECULE/fix_cmap.* EXTRA-FIX/fix_[!nv]* EXTRA-FIX/fix_n[!u]*
+ EXTRA-FIX/fix_viscous_*"
+prune_copy() { # <src folder of the copy>
+  local style
+  for style in $unused_kokkos_styles; do
+    rm -f "$1/KOKKOS/${style}_kokkos.cpp" "$1/KOKKOS/${style}_kokkos.h"
+  done
+  # shellcheck disable=SC2086 # the globs expand here
+  (cd "$1" && rm -f $unused_sources)
+}
+# (the key of a build without KOKKOS and with every style stays what it was)
+styles_key=""
+if [ "$styles" = used ]; then
+  styles_key="styles used, without $unused_sources"
+  [ "$accelerators" = no ] || styles_key="$styles_key and the kokkos variants of $unused_kokkos_styles"
 fi
-key=$(printf '%s\n%s\n%s' "$tree" "$options" "$kokkos_key" | md5sum | cut -c1-12)
+key=$(printf '%s\n%s\n%s' "$tree" "$options" "$styles_key" | md5sum | cut -c1-12)
 folder="$cache/lammps-intree-$key"
 [ "$package" = yes ] || folder="$cache/lammps-host-$key"
 copy="$folder/tree"
@@ -87,15 +105,11 @@ build="$folder/build"
 if [ ! -d "$copy/src" ]; then
   mkdir -p "$copy"
   cp -a "$tree/cmake" "$tree/src" "$tree/unittest" "$copy/"
+  [ "$styles" = all ] || prune_copy "$copy/src"
 fi
 if [ "$accelerators" != no ] && [ ! -d "$copy/lib/kokkos" ]; then
   mkdir -p "$copy/lib"
   cp -a "$tree/lib/kokkos" "$copy/lib/"
-  if [ "$kokkos_styles" = used ]; then
-    for style in $unused_kokkos_styles; do
-      rm -f "$copy/src/KOKKOS/${style}_kokkos.cpp" "$copy/src/KOKKOS/${style}_kokkos.h"
-    done
-  fi
 fi
 # The package, as `make yes-meso-luciani` would place it.  Only files whose content differs are
 # copied, so the others keep their timestamps and the incremental build recompiles just those.
