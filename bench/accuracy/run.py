@@ -26,7 +26,8 @@ from lammps import lammps
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import meso_luciani
-from meso_luciani.analysis import critical_timestep, pile_slope
+from meso_luciani.granular import pile_slope
+from meso_luciani.timestep import critical_timestep
 
 FRACTIONS = [0.8, 0.5, 0.25, 0.125, 1 / 16, 1 / 32, 1 / 64]
 REFERENCE = 1 / 256

@@ -23,7 +23,7 @@ from lammps import lammps
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python"))
 import meso_luciani
-from meso_luciani.analysis import pile_slope
+from meso_luciani.granular import pile_slope
 
 
 def open_lammps():

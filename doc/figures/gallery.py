@@ -21,13 +21,16 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import (avalanches, contact_force_statistics, count_eddies,  # noqa
-                                   fold_count, growth_rate, interface_height, lane_observables,
-                                   effective_viscosity, marker_mixing, maxwell_ks, mode_amplitude,
-                                   fragments, heap_shape, jet_front, read_chunk_profile,
-                                   read_dump, read_local_dump, read_local_frames, rotational_area,
-                                   shear_layer_fluctuation, shedding_spectrum, spreading_rate,
-                                   thread_gaps, velocity_field, vorticity)
+from meso_luciani.clusters import fragments  # noqa: E402
+from meso_luciani.flow import (count_eddies, exponential_growth_rate, interface_height,  # noqa: E402
+                               jet_front, marker_mixing, maxwell_ks, mode_amplitude,
+                               rotational_area, shear_layer_fluctuation, shedding_spectrum,
+                               velocity_field, vorticity)
+from meso_luciani.fluid import effective_viscosity  # noqa: E402
+from meso_luciani.granular import (avalanches, contact_force_statistics, fold_count, heap_shape,  # noqa: E402
+                                   lane_observables, spreading_rate, thread_gaps)
+from meso_luciani.readers import (read_chunk_profile, read_dump, read_local_dump,  # noqa: E402
+                                  read_local_frames)
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 # the 3D silo measures itself (examples/silo-3d/analyse.py, also run alone)
@@ -132,7 +135,7 @@ def kelvin_helmholtz(tmp, figures):
         omega = vorticity(u, v, Lx, Ly)
         times, amp = np.array(times), np.array(amp)
         early = (times > 0) & (times <= 0.5 * times[-1])
-        rows.append((label, mix[-1], amp[-1], growth_rate(times[early], amp[early]),
+        rows.append((label, mix[-1], amp[-1], exponential_growth_rate(times[early], amp[early]),
                      count_eddies(omega, 0.6, 5)))
         fields[law] = last
         series[law] = (times, mix, amp, label)
@@ -688,7 +691,7 @@ def main():
            "their grains are coloured by elastic contacts (`compute meso/contacts`): blue none,",
            "orange 3, red 6 or more.  The short versions of the same scripts are the trend tests",
            "of `unittest/python/test_scene_trends.py`.", "",
-           "Observables (`meso_luciani.analysis.lane_observables`): *aspect* = height / base width",
+           "Observables (`meso_luciani.granular.lane_observables`): *aspect* = height / base width",
            "of the heap (`heap_shape`), *slope* = rise over run of its flanks (`pile_slope`),",
            "*contacts* and *links* = mean elastic contacts and viscous links per grain.", ""]
     with tempfile.TemporaryDirectory() as tmp:

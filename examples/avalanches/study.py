@@ -34,7 +34,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import confidence_interval, read_dump, rigid_clusters  # noqa: E402
+from meso_luciani.clusters import rigid_clusters  # noqa: E402
+from meso_luciani.readers import read_dump  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 SEEDS = (4767, 5113, 6271)
@@ -82,7 +84,7 @@ def events(series, feed_start):
 
 
 def subpiles(point, seed, workdir):
-    """Blocks of grains moving as one (analysis.rigid_clusters) in the frames of a fed heap,
+    """Blocks of grains moving as one (meso_luciani.clusters.rigid_clusters) in the frames of a fed heap,
     SUBPILE_EVERY apart, over the avalanche frames (MOVING_FRAME grains moving or more):
     (row of statistics, the frame pair with the largest block)."""
     params, _, wall = run(point, seed, workdir, feed_time=SUBPILE_FEED, dump_every=SUBPILE_EVERY)
@@ -265,7 +267,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
         f"{SUBPILE_EVERY} time units over {SUBPILE_FEED} of feed, the frames where "
         f"{MOVING_FRAME} grains or more move are avalanches; in each, the moving grains "
         "(displaced more than 0.05) that keep their separations from touching neighbours to "
-        "within 0.02 form blocks (`meso_luciani.analysis.rigid_clusters`, connected components "
+        "within 0.02 form blocks (`meso_luciani.clusters.rigid_clusters`, connected components "
         "of scipy.sparse.csgraph).", "",
         "![sub-piles](../examples/avalanches/subpiles.png)", "",
         "| point | avalanche frames | largest block / moving grains (mean) | largest block | "

@@ -7,7 +7,7 @@
 Runs in.behaviour-map at six Rs from 1 to 4 (each run holds six K lanes, 30 to 30000), in
 parallel over the cores, and writes behaviour-map.csv (every observable of every cell) and
 behaviour-map.png (the classified map) to DIR (default: this folder).  The classification
-and its thresholds are meso_luciani.analysis.classify / THRESHOLDS.  --short runs the small,
+and its thresholds are meso_luciani.granular.classify / THRESHOLDS.  --short runs the small,
 short columns of the tests.
 """
 
@@ -26,8 +26,9 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import (ZONES, classify, compression, hexatic_order, lane_of,  # noqa
-                                   lane_observables, read_dump)
+from meso_luciani.granular import (classify, compression, hexatic_order, lane_observables,  # noqa: E402
+                                   lane_of, ZONES)
+from meso_luciani.readers import read_dump  # noqa: E402
 
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 RS = np.geomspace(1.0, 4.0, 6)

@@ -36,7 +36,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import read_dump, thermal_temperature  # noqa: E402
+from meso_luciani.flow import thermal_temperature  # noqa: E402
+from meso_luciani.readers import read_dump  # noqa: E402
 from meso_luciani.docs import (publish, run_time, section, study_arguments,  # noqa: E402
                                study_module)
 

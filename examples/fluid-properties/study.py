@@ -41,7 +41,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import confidence_interval  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
                                study_arguments, write_rows)
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa: E402

@@ -45,8 +45,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import (confidence_interval, last_block, read_dump,  # noqa: E402
-                                   thermal_temperature)
+from meso_luciani.flow import thermal_temperature  # noqa: E402
+from meso_luciani.readers import last_block, read_dump  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
                                study_arguments, study_module, write_rows)
 

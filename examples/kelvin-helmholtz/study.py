@@ -46,9 +46,10 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import (blocks, confidence_interval, interface_height,  # noqa: E402
-                                   marker_mixing, mode_amplitude, read_chunk_profile,
-                                   read_dump, thermal_temperature)
+from meso_luciani.flow import (interface_height, marker_mixing, mode_amplitude,
+                               thermal_temperature)  # noqa: E402
+from meso_luciani.readers import blocks, read_chunk_profile, read_dump  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
                                study_arguments, study_module, write_rows)
 from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402

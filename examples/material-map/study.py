@@ -52,7 +52,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
-from meso_luciani.analysis import confidence_interval  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 K_VALUES = [float(f"{k:.4g}") for k in np.geomspace(30, 30000, 8)]

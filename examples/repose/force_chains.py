@@ -6,7 +6,7 @@ Pours the repose study's 2d base pile (size dispersity 0.2) and its monodisperse
 the study's first seed, lets them come to rest (meso_luciani.repose), takes every grain-grain
 contact force from LAMMPS (compute pair/local through the pair style's single()), draws the
 piles with each contact as a segment whose width and colour grow with its force, and measures
-the distribution of f/<f> (meso_luciani.analysis.contact_force_statistics: an exponential tail,
+the distribution of f/<f> (meso_luciani.granular.contact_force_statistics: an exponential tail,
 decay 1, is the signature of force chains).  About 20 s.
 
   PYTHONPATH=python /usr/bin/python3 examples/repose/force_chains.py
@@ -26,7 +26,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
-from meso_luciani.analysis import contact_force_statistics  # noqa: E402
+from meso_luciani.granular import contact_force_statistics  # noqa: E402
 from meso_luciani.docs import publish, section  # noqa: E402
 
 PILES = {"dispersity 0.2 (the study's base)": {"dim": 2, "dispersity": 0.2, "seed": 4767},

@@ -30,7 +30,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani import repose  # noqa: E402
-from meso_luciani.analysis import confidence_interval  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval  # noqa: E402
 from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)

@@ -22,7 +22,7 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.analysis import read_dump  # noqa: E402
+from meso_luciani.readers import read_dump  # noqa: E402
 from meso_luciani.docs import publish, section  # noqa: E402
 from meso_luciani.ground import ground_points  # noqa: E402
 

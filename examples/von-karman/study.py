@@ -56,8 +56,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.analysis import (read_dump, shedding_spectrum,  # noqa: E402
-                                   thermal_temperature, velocity_field, vorticity)
+from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)  # noqa: E402
+from meso_luciani.readers import read_dump  # noqa: E402
 from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
                                study_arguments, study_module, write_rows)
 

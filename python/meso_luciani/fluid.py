@@ -29,7 +29,7 @@ import math
 import numpy as np
 from scipy import integrate, stats
 
-from .analysis import last_block, read_chunk_profile
+from .readers import last_block, read_chunk_profile
 
 
 def muller_plathe_viscosity(flux_path, profile_path, Lx, Ly):
@@ -77,3 +77,17 @@ def isothermal_sound_speed(rho, pressure, at=1.0, points=3):
     nearest = np.argsort(np.abs(rho - at))[:points]
     slope = stats.linregress(rho[nearest], pressure[nearest]).slope
     return (math.sqrt(slope) if slope > 0 else math.nan), float(slope)
+
+
+def effective_viscosity(stress_path, profile_path, Lx, H, after=0.5):
+    """The viscosity the model's matter shows in examples/viscometer (plane Couette flow):
+    eta = -<F_x on the top wall> / Lx / (dvx/dy), the force averaged over the part of the run
+    after `after` of its length, the shear rate a straight fit to vx(y) over the middle half of
+    the gap (away from the walls).  Returns (eta, shear rate, shear stress)."""
+    series = np.loadtxt(stress_path)
+    times, drag = series[:, 1], series[:, 2]
+    stress = -float(drag[times >= after * times[-1]].mean()) / Lx
+    y, count, vx = read_chunk_profile(profile_path)
+    middle = (count > 0) & (y > 0.25 * H) & (y < 0.75 * H)
+    rate = float(np.polyfit(y[middle], vx[middle], 1)[0])
+    return stress / rate, rate, stress

@@ -8,7 +8,7 @@ and no grain moves more than REST_MOVE d.  Its angle comes from the free surface
 of the highest grain top in columns one diameter wide (2d), or in rings one diameter wide about
 the pour axis (3d), fitted by a straight line on each flank between 20% and 80% of the apex
 height (the apex rounds off and the toe spreads: neither is the slope); the angle is that of
-the mean of the flanks' slopes, in degrees (analysis.repose_angle).
+the mean of the flanks' slopes, in degrees (meso_luciani.granular.repose_angle).
 
 run_pile() runs one pile through the LAMMPS Python module; the study (examples/repose/study.py)
 runs many, over seeds, and reports each point with a confidence interval (confidence_interval).
@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from . import examples_dir
-from .analysis import repose_angle
+from .granular import repose_angle
 
 REST_ENERGY = 1e-6     # kinetic energy per grain, m g d
 REST_MOVE = 0.01       # largest displacement over the stretch, d

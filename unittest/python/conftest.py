@@ -212,8 +212,8 @@ def run_failing(script, workdir):
 
 def read_dump(path):
     """{timestep: array of rows sorted by id, columns in dump order} from a 'dump custom' text
-    file (meso_luciani.analysis.read_dump, as rows)."""
-    from meso_luciani.analysis import read_dump as read_columns
+    file (meso_luciani.readers.read_dump, as rows)."""
+    from meso_luciani.readers import read_dump as read_columns
     return {step: np.column_stack(list(columns.values()))
             for step, columns in read_columns(path).items()}
 

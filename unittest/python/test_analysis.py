@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""meso_luciani.analysis on inputs whose answers are known in closed form."""
+"""The measurements (meso_luciani.readers, granular, flow, clusters, uncertainty, timestep and
+fluid.effective_viscosity) on inputs whose answers are known in closed form."""
 
 import numpy as np
 import pytest
 
-from meso_luciani.analysis import contact_force_statistics, heap_shape, lane_of, pile_slope
+from meso_luciani.granular import contact_force_statistics, heap_shape, lane_of, pile_slope
 from conftest import version_independent
 
 pytestmark = version_independent
@@ -62,7 +63,7 @@ def test_contact_force_statistics_tell_exponential_from_narrow():
 
 
 def test_fold_count_counts_reversals_beyond_the_amplitude():
-    from meso_luciani.analysis import fold_count, thread_gaps
+    from meso_luciani.granular import fold_count, thread_gaps
     t = np.linspace(0, 6 * np.pi, 600)
     assert fold_count(np.arange(600), 5 * np.sin(t)) == 6          # 3 periods: 6 turning points
     assert fold_count(np.arange(600)[::-1], 5 * np.sin(t)[::-1]) == 6   # ID order, not file order
@@ -74,7 +75,7 @@ def test_fold_count_counts_reversals_beyond_the_amplitude():
 
 
 def test_avalanches_finds_bursts_over_a_noisy_baseline():
-    from meso_luciani.analysis import avalanches
+    from meso_luciani.granular import avalanches
     rng = np.random.default_rng(5)
     t = np.arange(2000) * 0.5
     flux = 20 + 0.1 * t / 10 + rng.normal(0, 1.0, t.size)      # slow drift and noise
@@ -90,7 +91,7 @@ def test_avalanches_finds_bursts_over_a_noisy_baseline():
 
 
 def test_spreading_rate_of_a_widening_layer():
-    from meso_luciani.analysis import spreading_rate
+    from meso_luciani.granular import spreading_rate
     frames = {}
     for t in (0.0, 1.0, 2.0, 3.0):
         half = 5.0 + 1.5 * t                       # half-width grows at 1.5 per unit time
@@ -103,7 +104,7 @@ def test_spreading_rate_of_a_widening_layer():
 
 
 def test_hexatic_order_of_a_triangular_and_a_random_packing():
-    from meso_luciani.analysis import hexatic_order
+    from meso_luciani.granular import hexatic_order
     rows = [(i + 0.5 * (j % 2), j * np.sqrt(3) / 2) for i in range(20) for j in range(20)]
     x, y = np.array(rows).T
     assert hexatic_order(x, y, 1.0) > 0.95
@@ -115,8 +116,8 @@ def test_hexatic_order_of_a_triangular_and_a_random_packing():
 
 
 def test_flow_fields_of_known_flows():
-    from meso_luciani.analysis import (count_eddies, growth_rate, interface_height, marker_mixing,
-                                       mode_amplitude, velocity_field, vorticity)
+    from meso_luciani.flow import (count_eddies, exponential_growth_rate, interface_height,
+                                   marker_mixing, mode_amplitude, velocity_field, vorticity)
     Lx, Ly = 40.0, 20.0
     gx, gy = np.meshgrid(np.arange(0, Lx, 0.25) + 0.125, np.arange(0, Ly, 0.25) + 0.125)
     x, y = gx.ravel(), gy.ravel()
@@ -130,7 +131,7 @@ def test_flow_fields_of_known_flows():
     _, wave, _ = velocity_field(x, y, 0 * x, 0.2 * np.sin(2 * np.pi * 3 * x / Lx), Lx, Ly, cell=1.0)
     assert mode_amplitude(wave, 3) == pytest.approx(0.2, rel=0.02)
     assert mode_amplitude(wave, 2) < 0.01
-    assert growth_rate([0, 1, 2, 3], 0.1 * np.exp(0.4 * np.arange(4))) == pytest.approx(0.4)
+    assert exponential_growth_rate([0, 1, 2, 3], 0.1 * np.exp(0.4 * np.arange(4))) == pytest.approx(0.4)
     # a marker band: no mixing while sharp; a wavy interface of amplitude 2 at mode 2
     types = np.where(band, 2, 1)
     assert marker_mixing(types, y, Ly) == pytest.approx(0.0, abs=1e-12)
@@ -147,8 +148,8 @@ def test_flow_fields_of_known_flows():
 
 
 def test_channel_measures_of_known_flows(tmp_path):
-    from meso_luciani.analysis import (jet_front, read_chunk_profile, rotational_area,
-                                       shear_layer_fluctuation)
+    from meso_luciani.flow import jet_front, rotational_area, shear_layer_fluctuation
+    from meso_luciani.readers import read_chunk_profile
     # a jet whose centreline speed falls linearly from 3 at x = 0 to 0 at x = 60 (of 100):
     # it keeps a third of its speed up to x = 40, 30 beyond an inlet at 10
     x = (np.arange(25) + 0.5) * 4.0
@@ -181,7 +182,7 @@ def test_channel_measures_of_known_flows(tmp_path):
 
 
 def test_rigid_clusters_find_a_sliding_block_among_scattered_grains():
-    from meso_luciani.analysis import rigid_clusters
+    from meso_luciani.clusters import rigid_clusters
     block = [[i, 0.0] for i in range(10)] + [[i + 0.5, 0.87] for i in range(9)]
     scattered = [[20.0 + 1.0 * i, 0.0] for i in range(6)]
     before = np.array(block + scattered)
@@ -196,7 +197,7 @@ def test_rigid_clusters_find_a_sliding_block_among_scattered_grains():
 
 
 def test_confidence_interval_is_students_t():
-    from meso_luciani.analysis import confidence_interval
+    from meso_luciani.uncertainty import confidence_interval
     mean, half = confidence_interval([1.0, 2.0, 3.0, float("nan")])
     assert mean == pytest.approx(2.0)
     assert half == pytest.approx(4.302653 / np.sqrt(3.0), rel=1e-6)   # t(0.975, 2) sem

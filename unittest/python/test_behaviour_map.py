@@ -9,7 +9,7 @@ import subprocess
 import sys
 
 from conftest import ROOT, debian_only
-from meso_luciani.analysis import ZONES
+from meso_luciani.granular import ZONES
 
 
 @debian_only      # the map drives build/lmp-meso itself

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from conftest import box, gathered, open_lammps, run_lmp_meso, thermo_blocks
-from meso_luciani.analysis import critical_timestep
+from meso_luciani.timestep import critical_timestep
 
 PHASES = (0.0, 0.25, 0.5, 0.75)
 DIVISORS = (4, 8, 16, 32)

@@ -131,7 +131,7 @@ def test_sound_speed_of_the_dense_laws_is_their_springs():
 def test_thermal_temperature_of_a_moving_gas():
     """A uniform stream (1.5, -0.5) carrying thermal velocities at T 0.3: the stream is not
     heat, and the cells' means do not bias the estimate (16 particles a cell)."""
-    from meso_luciani.analysis import thermal_temperature
+    from meso_luciani.flow import thermal_temperature
     rng = np.random.default_rng(3)
     n, Lx, Ly, T = 5000, 100.0, 50.0, 0.3
     x, y = rng.uniform(0, Lx, n), rng.uniform(0, Ly, n)

@@ -234,7 +234,7 @@ def collapse(spacing, steps=40000):
     """The column-collapse scene (examples/demo) with 10 x 20 grains on an IP1 ground with
     De = 0.5, K scaled with SPACING so that the ground's stiffness per length is fixed."""
     import meso_luciani
-    from meso_luciani.analysis import pile_slope
+    from meso_luciani.granular import pile_slope
     lmp = open_lammps()
     meso_luciani.run_scene(lmp, "column-collapse", columns=10, rows=20, width=100,
                            ground_spacing=spacing, ground_K=2000 * spacing / 0.5,

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import box, run_lmp_meso
-from meso_luciani.analysis import critical_timestep
+from meso_luciani.timestep import critical_timestep
 
 K = 2000.0
 Z_DAMPED = 0.3 * 2.0 * np.sqrt(K * 0.5)      # a two-body damping ratio of 0.3

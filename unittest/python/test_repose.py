@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from meso_luciani import repose
-from meso_luciani.analysis import confidence_interval, repose_angle
+from meso_luciani.granular import repose_angle
+from meso_luciani.uncertainty import confidence_interval
 
 from conftest import measurement, open_lammps, version_independent
 

@@ -3,7 +3,7 @@
 """The paper's trends, measured on the shipped scenes in short mode (fixed seeds).
 
 Each scene runs its parameter sets side by side in lanes (examples/lanes/in.lanes); the
-observables come from meso_luciani.analysis.  The rough-against-smooth ground trend (a heap
+observables come from meso_luciani.granular and flow.  The rough-against-smooth ground trend (a heap
 stands on a coarse ground and spreads on a smooth one) is test_ground.py's
 test_coarse_ground_holds_a_heap_smooth_ground_spreads_it.
 """
@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, measurement, run_lmp_meso, version_independent
-from meso_luciani.analysis import lane_observables, read_dump
+from meso_luciani.granular import lane_observables
+from meso_luciani.readers import read_dump
 
 pytestmark = version_independent
 
@@ -96,7 +97,7 @@ def test_granular_column_runout_rises_with_the_aspect_ratio(tmp_path):
 
 
 def test_paste_thread_holds_together_and_folds(tmp_path):
-    from meso_luciani.analysis import fold_count, thread_gaps
+    from meso_luciani.granular import fold_count, thread_gaps
     gaps, folds = {}, {}
     for Rs in (1.0, 4.0):
         work = tmp_path / f"Rs{Rs}"
@@ -146,7 +147,7 @@ def test_scenes_run_in_3d(tmp_path, scene, grains):
 
 
 def kelvin_helmholtz(tmp_path, law):
-    from meso_luciani.analysis import interface_height, marker_mixing, mode_amplitude
+    from meso_luciani.flow import interface_height, marker_mixing, mode_amplitude
     work = tmp_path / law
     run_example("kelvin-helmholtz", work, law=law)
     frames = read_dump(work / "kelvin-helmholtz.dump")
@@ -177,7 +178,7 @@ def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
     """The warm liquid's viscosity, each law averaged over three seeds (the single runs scatter
     by about 15%).  Dv stays below the particle spacing: beyond it the matter is linked into a
     solid that slides as a plug (see examples/viscometer/README.md)."""
-    from meso_luciani.analysis import effective_viscosity
+    from meso_luciani.fluid import effective_viscosity
     eta = {}
     for Z, Dv in ((0.3, 0.8), (3.0, 0.8), (0.3, 0.85)):
         values = []
@@ -195,7 +196,7 @@ def test_viscometer_viscosity_grows_with_Z_and_Dv(tmp_path):
 
 
 def test_gas_jets_thermalise_and_the_closed_box_keeps_its_energy(tmp_path):
-    from meso_luciani.analysis import maxwell_ks
+    from meso_luciani.flow import maxwell_ks
     run_example("gas-jets", tmp_path)
     frames = read_dump(tmp_path / "gas-jets.dump")
     steps = sorted(s for s in frames if len(frames[s]["x"]) >= 20)
@@ -231,7 +232,7 @@ def closed_energy_drift(workdir):
 
 @measurement
 def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
-    from meso_luciani.analysis import shedding_spectrum
+    from meso_luciani.flow import shedding_spectrum
     spectra = {}
     for d in (6, 0):
         work = tmp_path / f"d{d}"
@@ -253,7 +254,7 @@ def test_von_karman_wake_oscillates_above_the_no_obstacle_noise(tmp_path):
 def jet_into_medium_vorticity(workdir, **variables):
     """Per frame of a short jet-into-medium run: the coarse vorticity inside the channel (the
     wall rows and the inlet zone at both ends left out) and the jet's centreline speed."""
-    from meso_luciani.analysis import velocity_field, vorticity
+    from meso_luciani.flow import velocity_field, vorticity
     run_example("jet-into-medium", workdir, **variables)
     Lx, Ly, inlet, cell = 100.0, 50.0, 12.0, 4.0
     fields = []
@@ -270,7 +271,7 @@ def test_jet_into_medium_turns_a_growing_region_of_the_medium(tmp_path):
     """Figure 7 bottom: turbulence propagates from the jet into the resting medium.  Measured
     as the area where the flow turns (|omega| above 3 times the rms vorticity of the same
     medium without the jet), which grows as the jet goes in."""
-    from meso_luciani.analysis import rotational_area
+    from meso_luciani.flow import rotational_area
     jet = jet_into_medium_vorticity(tmp_path / "jet")
     control = jet_into_medium_vorticity(tmp_path / "control", U=0)
     assert jet.shape == control.shape and len(jet) == 9
@@ -291,7 +292,7 @@ def test_opposite_jets_in_a_channel_wave_with_collisions_not_with_ip2(tmp_path):
     """The paper's own set-up for Figure 7 top (two opposite jets, here in an enclosed channel)
     gives the same answer as the periodic layer: with IP2 the shear layer barely waves; with
     collisions (IP4) its transverse fluctuations are several times larger."""
-    from meso_luciani.analysis import shear_layer_fluctuation
+    from meso_luciani.flow import shear_layer_fluctuation
     layer = {}
     for law in ("ip2", "ip4"):
         work = tmp_path / law

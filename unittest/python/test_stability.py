@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import run_lmp_meso, thermo_blocks
-from meso_luciani.analysis import critical_timestep
+from meso_luciani.timestep import critical_timestep
 
 RANKS = [1, 2]
 

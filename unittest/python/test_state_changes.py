@@ -2,11 +2,13 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The state-change scenes with bonds (issue 9), in short mode: a solid bounces or breaks,
 a solid melts through heap and puddle into paste, a heated puddle evaporates.  Every
-observable comes from meso_luciani.analysis on the scene's own output files."""
+observable comes from meso_luciani.granular and clusters on the scene's own output files."""
 
 import numpy as np
 
-from meso_luciani.analysis import fragments, heap_shape, read_dump, read_local_frames
+from meso_luciani.clusters import fragments
+from meso_luciani.granular import heap_shape
+from meso_luciani.readers import read_dump, read_local_frames
 from test_scene_trends import run_example
 from conftest import version_independent
 

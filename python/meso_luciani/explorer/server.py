@@ -40,7 +40,7 @@ from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
 from .. import examples_dir
-from ..analysis import ZONE_MEANINGS
+from ..granular import ZONE_MEANINGS
 from . import protocol, worker
 from .scenes import SCENES
 

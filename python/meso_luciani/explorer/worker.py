@@ -28,8 +28,8 @@ COLOURS = ("type", "speed", "contacts")
 
 
 def critical_timestep(K, Z, mu):
-    """Two-body velocity-Verlet limit (meso_luciani.analysis.critical_timestep)."""
-    from ..analysis import critical_timestep as limit
+    """Two-body velocity-Verlet limit (meso_luciani.timestep.critical_timestep)."""
+    from ..timestep import critical_timestep as limit
     if K <= 0 and Z <= 0:
         return math.inf
     return float(limit(K, Z, mu))
@@ -129,7 +129,7 @@ class Simulation:
         return None
 
     def heap(self, x):
-        from ..analysis import heap_shape
+        from ..granular import heap_shape
         if len(x) < 3:
             return None
         return heap_shape(x[:, 0], x[:, 1])
