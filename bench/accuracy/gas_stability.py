@@ -34,17 +34,14 @@ Writes OUTDIR/gas_stability.csv and gas_stability.md (default build/bench/accura
 import argparse
 import csv
 import math
-import os
 import pathlib
 import subprocess
-import sys
 
 import numpy as np
 from scipy import stats
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.timestep import critical_timestep  # noqa: E402
+from meso_luciani.timestep import critical_timestep
 
 FRACTIONS = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 DOUBLING = math.log(2.0) / 100.0   # the criterion: energy doubled in 100 collisions an atom

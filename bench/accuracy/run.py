@@ -24,7 +24,6 @@ import time
 import numpy as np
 from lammps import lammps
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import meso_luciani
 from meso_luciani.granular import pile_slope
 from meso_luciani.timestep import critical_timestep

@@ -15,13 +15,10 @@ Run:  PYTHONPATH=python /usr/bin/python3 bench/ground/friction.py  (about a minu
 Prints Markdown tables; doc/fix_meso_ground.rst quotes them.
 """
 
-import os
-import sys
 
 import numpy as np
 from lammps import lammps
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python"))
 import meso_luciani
 from meso_luciani.granular import pile_slope
 

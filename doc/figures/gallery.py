@@ -19,34 +19,31 @@ import tempfile
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.clusters import fragments  # noqa: E402
-from meso_luciani.flow import (count_eddies, exponential_growth_rate, interface_height,  # noqa: E402
-                               jet_front, marker_mixing, maxwell_ks, mode_amplitude,
-                               rotational_area, shear_layer_fluctuation, shedding_spectrum,
-                               velocity_field, vorticity)
-from meso_luciani.fluid import effective_viscosity  # noqa: E402
-from meso_luciani.granular import (avalanches, contact_force_statistics, fold_count, heap_shape,  # noqa: E402
+from meso_luciani.clusters import fragments
+from meso_luciani.flow import (count_eddies, exponential_growth_rate, interface_height, jet_front,
+                               marker_mixing, maxwell_ks, mode_amplitude, rotational_area,
+                               shear_layer_fluctuation, shedding_spectrum, velocity_field,
+                               vorticity)
+from meso_luciani.fluid import effective_viscosity
+from meso_luciani.granular import (avalanches, contact_force_statistics, fold_count, heap_shape,
                                    lane_observables, spreading_rate, thread_gaps)
-from meso_luciani.readers import (read_chunk_profile, read_dump, read_local_dump,  # noqa: E402
-                                  read_local_frames)
-
-BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
-# the 3D silo measures itself (examples/silo-3d/analyse.py, also run alone)
-sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
-import analyse as silo_3d  # noqa: E402
-from meso_luciani.docs import study_module  # noqa: E402
-
-
+from meso_luciani.readers import read_chunk_profile, read_dump, read_local_dump, read_local_frames
 # The long studies (repose, avalanches, material-map, fluid-properties, kelvin-helmholtz, the
 # flow numbers, the Strouhal sweep, the jet's spreading: 5-45 minutes each) keep their sections
-# from their committed CSVs here; their own commands rerun them.  force_chains.py reruns (20 s).
-repose_study, avalanche_study = study_module("repose"), study_module("avalanches")
-map_study = study_module("material-map")
-fluid_study, kh_study = study_module("fluid-properties"), study_module("kelvin-helmholtz")
-flow_numbers = study_module("fluid-properties", "flow_numbers.py")
-strouhal_study, jet_study = study_module("von-karman"), study_module("jet-into-medium")
+# from their committed CSVs here; their own commands rerun them.  force-chains reruns (20 s),
+# and the 3D silo measures itself (also run alone).
+from meso_luciani.studies import avalanches as avalanche_study
+from meso_luciani.studies import flow_numbers
+from meso_luciani.studies import fluid_properties as fluid_study
+from meso_luciani.studies import jet_into_medium as jet_study
+from meso_luciani.studies import kelvin_helmholtz as kh_study
+from meso_luciani.studies import material_map as map_study
+from meso_luciani.studies import repose as repose_study
+from meso_luciani.studies import silo_3d
+from meso_luciani.studies import von_karman as strouhal_study
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
@@ -807,7 +804,7 @@ def main():
         zone = {(float(c["K"]), float(c["Rs"])): c["zone"] for c in cells}
         out += ["## behaviour-map", "",
                 "Paper: section 5.1.8, Figure 13 (the plane (K, Rs) at medium viscosity).  Made by "
-                "`examples/behaviour-map/run.py` (not by this page's command; see its README).", "",
+                "`python/meso_luciani/studies/behaviour_map.py` (not by this page's command; see its README).", "",
                 "![behaviour map](../examples/behaviour-map/behaviour-map.png)", "",
                 "| Rs \\ K | " + " | ".join(f"{k:.0f}" for k in K_values) + " |",
                 "|---" * (len(K_values) + 1) + "|"]
@@ -870,8 +867,8 @@ def main():
 
 
 def force_chains_section():
-    """examples/repose/force_chains.py, run: its picture and its section's lines."""
-    result = subprocess.run([sys.executable, str(ROOT / "examples" / "repose" / "force_chains.py"),
+    """The force-chains study, run: its picture and its section's lines."""
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "force-chains",
                              "--gallery", ""], capture_output=True, text=True, check=True,
                             env=dict(os.environ, PYTHONPATH=str(ROOT / "python")))
     text = result.stdout

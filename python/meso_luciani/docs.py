@@ -65,21 +65,6 @@ def publish(lines, gallery, name):
         replace_section(pathlib.Path(gallery), name, lines)
 
 
-def study_module(folder, script="study.py"):
-    """examples/<folder>/<script> imported under a name of its own (every study is a study.py,
-    and one process may import several: a study that uses another's measurements, pytest)."""
-    import importlib.util
-    import pathlib
-    import sys
-    name = f"{folder.replace('-', '_')}_{script[:-3]}"
-    if name not in sys.modules:
-        path = pathlib.Path(__file__).resolve().parents[2] / "examples" / folder / script
-        spec = importlib.util.spec_from_file_location(name, path)
-        sys.modules[name] = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(sys.modules[name])
-    return sys.modules[name]
-
-
 def write_rows(path, columns, rows):
     """A study's CSV: `columns` of each row (a dict), in that order."""
     import csv

@@ -10,7 +10,7 @@ the pour axis (3d), fitted by a straight line on each flank between 20% and 80% 
 height (the apex rounds off and the toe spreads: neither is the slope); the angle is that of
 the mean of the flanks' slopes, in degrees (meso_luciani.granular.repose_angle).
 
-run_pile() runs one pile through the LAMMPS Python module; the study (examples/repose/study.py)
+run_pile() runs one pile through the LAMMPS Python module; the study (python/meso_luciani/studies/repose.py)
 runs many, over seeds, and reports each point with a confidence interval (confidence_interval).
 """
 

@@ -29,6 +29,8 @@ BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 LMP_MESO = BUILD / "lmp-meso"
 TARGET = os.environ.get("MESO_LUCIANI_TARGET", "debian")
 assert TARGET in ("debian", "plugin"), f"MESO_LUCIANI_TARGET={TARGET}: expected debian or plugin"
+# The studies launch the LAMMPS of this lane too (meso_luciani.studies.lammps reads it).
+os.environ["MESO_LUCIANI_TARGET"] = TARGET
 PLUGIN_LMP = os.environ.get("MESO_LUCIANI_LMP", "")
 debian_only = pytest.mark.skipif(TARGET != "debian",
                                  reason="about build/lmp-meso, the launcher for Debian's LAMMPS")
@@ -91,12 +93,6 @@ region box block {bounds}
 create_box {ntypes} box{box_extra}
 {"" if atom_style.startswith("sphere") else "mass * 1.0"}
 """
-
-
-def study_module(folder, script="study.py"):
-    """examples/<folder>/<script> under a name of its own (meso_luciani.docs.study_module)."""
-    from meso_luciani.docs import study_module as load
-    return load(folder, script)
 
 
 def restart_round_trip(script, path, steps=100):
@@ -180,10 +176,8 @@ def lammps_command():
     """(command, environment) that start a LAMMPS with this package from a script file (the
     studies' runners take them): build/lmp-meso, or the target's lmp, which loads the plugin
     from LAMMPS_PLUGIN_PATH."""
-    if TARGET == "plugin":
-        return [str(PLUGIN_LMP)], dict(MPI_ENV, LAMMPS_PLUGIN_PATH=str(
-            pathlib.Path(meso_luciani.plugin_path()).parent))
-    return [str(LMP_MESO)], dict(MPI_ENV)
+    from meso_luciani.studies import lammps
+    return lammps(TARGET)
 
 
 def run_failing(script, workdir):

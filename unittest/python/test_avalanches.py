@@ -1,15 +1,15 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """Avalanches on a slowly fed heap (examples/avalanches, issue 17), on short seeded runs: 150
-grains, 30 fed.  The study (examples/avalanches/study.py, doc/gallery.md) measured where the
+grains, 30 fed.  The study (python/meso_luciani/studies/avalanches.py, doc/gallery.md) measured where the
 surface flows in bursts and where it flows most of the time; these assert both facts."""
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, measurement, run_lmp_meso, study_module
+from conftest import ROOT, measurement, run_lmp_meso
 
-study = study_module("avalanches")
+from meso_luciani.studies import avalanches as study
 
 SEEDS = (4767, 5113)
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""The behaviour map (examples/behaviour-map/run.py) in short mode: it runs, classifies every
+"""The behaviour map (python/meso_luciani/studies/behaviour_map.py) in short mode: it runs, classifies every
 cell, and shows the structure of the paper's Figure 13."""
 
 import csv
@@ -14,8 +14,7 @@ from meso_luciani.granular import ZONES
 
 @debian_only      # the map drives build/lmp-meso itself
 def test_short_map_has_the_zones_where_the_paper_puts_them(tmp_path):
-    result = subprocess.run([sys.executable, str(ROOT / "examples" / "behaviour-map" / "run.py"),
-                             "--short", "--out", str(tmp_path)], capture_output=True, text=True,
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "behaviour-map", "--short", "--out", str(tmp_path)], capture_output=True, text=True,
                             env=dict(os.environ), timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "6/6 rows done" in result.stdout

@@ -9,12 +9,12 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, lammps_command, measurement, run_lmp_meso, study_module
+from conftest import ROOT, lammps_command, measurement, run_lmp_meso
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity, isothermal_sound_speed,
                                 muller_plathe_viscosity)
 
 SCENE = ROOT / "examples" / "fluid-properties" / "in.fluid-properties"
-STUDY = study_module("fluid-properties")
+from meso_luciani.studies import fluid_properties as STUDY
 
 
 def run(tmp_path, name, **variables):
@@ -143,7 +143,7 @@ def test_the_flow_scenes_numbers():
     """The committed flow-numbers run: IP2's scenes end hypersonic (Mach above 10), and every
     flow scene as shipped runs above Ma 0.3 (they predate the measured sound speed); a scene
     inside the measured temperatures gets a finite Reynolds number."""
-    flows = study_module("fluid-properties", "flow_numbers.py")
+    from meso_luciani.studies import flow_numbers as flows
     rows, fluid_rows = flows.read_csv(), STUDY.read_csv()
     for row in rows:
         nu, c, re, ma, outside = flows.numbers(row, fluid_rows)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""examples/kelvin-helmholtz/study.py (issue 18, part 3): the growth-rate fit on a series of
+"""python/meso_luciani/studies/kelvin_helmholtz.py (issue 18, part 3): the growth-rate fit on a series of
 known rate, the held base flow of in.kelvin-helmholtz-linear in a short run, and what the
 committed study measured."""
 
@@ -9,11 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from conftest import lammps_command, measurement, study_module, version_independent
+from conftest import lammps_command, measurement, version_independent
 
 pytestmark = version_independent
 
-STUDY = study_module("kelvin-helmholtz")
+from meso_luciani.studies import kelvin_helmholtz as STUDY
 
 
 def test_growth_fit_on_a_known_exponential(tmp_path):

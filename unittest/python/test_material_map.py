@@ -8,12 +8,11 @@ fixed damping ratio.  These assert the three facts."""
 
 import pytest
 
-from conftest import (ROOT, measurement, open_lammps, run_lmp_meso, study_module,
-                      version_independent)
+from conftest import ROOT, measurement, open_lammps, run_lmp_meso, version_independent
 
 pytestmark = version_independent
 
-study = study_module("material-map")
+from meso_luciani.studies import material_map as study
 
 SEEDS = study.SEEDS[:2]
 

@@ -4,7 +4,7 @@
 study measured, on short seeded piles (150 grains in 2d, three seeds a point).
 
 The paper says the material sets a pile's base angle, high K giving sand.  The study
-(examples/repose/study.py, doc/gallery.md) finds that the size dispersity sets it (monodisperse
+(python/meso_luciani/studies/repose.py, doc/gallery.md) finds that the size dispersity sets it (monodisperse
 discs stand on their crystal facets) and that K at a fixed damping ratio does not: these tests
 assert both facts, so a change of the model that moved either would show."""
 

@@ -3,18 +3,16 @@
 """examples/silo-3d in short mode (150 grains of each size), meso and gran/hooke/history:
 the orifice made by a region holds the grains until it opens, the flow through it is steady
 (the drained volume grows linearly), and no grain is lost.  The rates of the two models are
-compared in the full scene, over seeds (examples/silo-3d/analyse.py, doc/gallery.md): a bed
+compared in the full scene, over seeds (python/meso_luciani/studies/silo_3d.py, doc/gallery.md): a bed
 of 300 grains is too shallow for that comparison."""
 
-import sys
 
 import numpy as np
 import pytest
 
 from conftest import ROOT, run_lmp_meso, version_independent
 
-sys.path.insert(0, str(ROOT / "examples" / "silo-3d"))
-import analyse  # noqa: E402
+from meso_luciani.studies import silo_3d as analyse
 
 pytestmark = version_independent
 

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""Issue 18, parts 4 and 5: the von Karman street swept in Re (examples/von-karman/study.py)
+"""Issue 18, parts 4 and 5: the von Karman street swept in Re (python/meso_luciani/studies/von_karman.py)
 and the jet into a medium against the plane-jet similarity laws
-(examples/jet-into-medium/study.py).  Short seeded cases run here; the full studies' committed
+(python/meso_luciani/studies/jet_into_medium.py).  Short seeded cases run here; the full studies' committed
 CSVs are checked for what they established."""
 
 import math
@@ -10,12 +10,12 @@ import math
 import numpy as np
 import pytest
 
-from conftest import TARGET, lammps_command, study_module, version_independent
+from conftest import TARGET, lammps_command, version_independent
 
 pytestmark = version_independent
 
-KARMAN = study_module("von-karman")
-JET = study_module("jet-into-medium")
+from meso_luciani.studies import jet_into_medium as JET
+from meso_luciani.studies import von_karman as KARMAN
 # The studies' inlet thermostat (examples/channel, inlet_T > 0) needs LAMMPS 29Aug2024: in
 # Debian's 29Sep2021 its noise heats the fringe without bound
 needs_2024 = pytest.mark.skipif(TARGET != "plugin", reason="the inlet thermostat needs the "

@@ -2,7 +2,7 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The behaviour map of Luciani 2000, Figure 13: the (K, Rs) plane at medium Z, classified.
 
-    PYTHONPATH=python /usr/bin/python3 examples/behaviour-map/run.py [--short] [--out DIR] [--jobs N]
+    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies behaviour-map [--short] [--out DIR] [--jobs N]
 
 Runs in.behaviour-map at six Rs from 1 to 4 (each run holds six K lanes, 30 to 30000), in
 parallel over the cores, and writes behaviour-map.csv (every observable of every cell) and
@@ -23,14 +23,13 @@ import tempfile
 
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.granular import (classify, compression, hexatic_order, lane_observables,  # noqa: E402
+from meso_luciani.granular import (classify, compression, hexatic_order, lane_observables,
                                    lane_of, ZONES)
-from meso_luciani.readers import read_dump  # noqa: E402
+from meso_luciani.readers import read_dump
+from meso_luciani.studies import examples, lammps, scene_folder
 
-BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+HERE = scene_folder("behaviour-map")
+
 RS = np.geomspace(1.0, 4.0, 6)
 COLOURS = {"A1": "#9ecae1", "A2": "#3182bd", "A3": "#e6550d", "B1": "#c7e9c0", "B2": "#31a354"}
 MEANING = {"A1": "fluid, compressible", "A2": "fluid, incompressible", "A3": "granular",
@@ -39,11 +38,12 @@ MEANING = {"A1": "fluid, compressible", "A2": "fluid, incompressible", "A3": "gr
 
 def run_row(Rs, short, workdir):
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [str(BUILD / "lmp-meso"), "-in", str(HERE / "in.behaviour-map"), "-var", "row_Rs", repr(Rs),
-           "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no",
+    command, env = lammps()
+    cmd = [*command, "-in", str(HERE / "in.behaviour-map"), "-var", "row_Rs", repr(Rs),
+           "-var", "scenes", str(examples()), "-var", "image", "no",
            "-var", "short", "1" if short else "0", "-log", "log.lammps", "-screen", "none",
            "-nocite"]
-    subprocess.run(cmd, cwd=workdir, check=True)
+    subprocess.run(cmd, cwd=workdir, check=True, env=env)
     log = (workdir / "log.lammps").read_text()
     K = [float(k) for k in re.findall(r"^lane \d+: types \d+ \d+, K = (\S+)", log, re.M)]
     frames = read_dump(workdir / "behaviour-map.dump")

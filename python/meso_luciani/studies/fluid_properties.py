@@ -17,8 +17,8 @@ as the Kelvin-Helmholtz scene has them, at density 1 (lj units), in a periodic 2
 Runs in the 29Aug2024 LAMMPS of `make plugin-lammps` (fix viscosity is in EXTRA-FIX, which
 Debian's LAMMPS lacks), with the plugin loaded from LAMMPS_PLUGIN_PATH.
 
-  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py            # ~15 min
-  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py --from-csv # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies fluid-properties            # ~15 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies fluid-properties --from-csv # redraw
 
 Writes examples/fluid-properties/{fluid-properties.csv,fluid-properties.png} and the
 fluid-properties section of doc/gallery.md.
@@ -37,15 +37,15 @@ import time
 import numpy as np
 from scipy import stats
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import (publish, read_rows, run_time, section,
                                study_arguments, write_rows)
-from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,  # noqa: E402
+from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,
                                 isothermal_sound_speed, muller_plathe_viscosity)
+from meso_luciani.studies import gallery_page, lammps, scene_folder
+
+HERE = scene_folder("fluid-properties")
 
 # K, De, Z, Dv of each law, as in examples/kelvin-helmholtz
 LAWS = {"ip1": (5.0, 1.2, 0.0, 0.0), "ip2": (0.0, 0.0, 0.3, 1.5), "ip4": (5.0, 1.2, 0.3, 0.8)}
@@ -65,22 +65,12 @@ AGREE = 0.15
 # the thermostat each method's runs are compared under (Green-Kubo's run at constant energy)
 THERMOSTAT = {"shear": "langevin", "gk": "none", "mp": "langevin"}
 CSV = HERE / "fluid-properties.csv"
-BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
 
 def describe(law):
     K, De, Z, Dv = LAWS[law]
     return ", ".join(f"{name} {value:g}" for name, value in
                      (("K", K), ("De", De), ("Z", Z), ("Dv", Dv)) if value)
-
-
-def lammps():
-    """The plugin LAMMPS and the environment that auto-loads our plugin in it."""
-    folder = pathlib.Path((BUILD / "plugin-lammps-dir").read_text().strip())
-    env = dict(os.environ, LAMMPS_PLUGIN_PATH=str(BUILD / "plugin-lammps"),
-               LD_LIBRARY_PATH=str(folder), OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    return [str(folder / "lmp")], env
 
 
 def measure(law, method, seed, variables, command, env, duration=None):
@@ -333,7 +323,7 @@ def gallery_lines(rows, elapsed=None):
     took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     ip2 = st["ip2"]
     nvt = {r["rate"]: r["eta"] for r in picked(rows, "ip4", "shear", thermostat="nvt")}
-    return section("fluid-properties", "examples/fluid-properties/study.py", [
+    return section("fluid-properties", "python/meso_luciani/studies/fluid_properties.py", [
         "## fluid-properties: viscosity, equation of state and sound speed of the fluid laws", "",
         "Not a figure of the paper: what the Reynolds and Mach numbers of the flow scenes are "
         f"made of.  IP1, IP2 and IP4 as the Kelvin-Helmholtz scene has them, density 1, a "
@@ -351,7 +341,7 @@ def gallery_lines(rows, elapsed=None):
         "viscosity at its own temperature, from a fit of ln eta quadratic in 1/T through the "
         "shear runs.", "",
         "![fluid properties](../examples/fluid-properties/fluid-properties.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/study.py` ({took}).",
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies fluid-properties` ({took}).",
         "", *table, "",
         f"Equation of state at T = {T} (a strong Langevin, damp 0.1, holds even IP2 there; the "
         "temperature reached in brackets):", "", *eos, "",
@@ -378,7 +368,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md", missing=True)
+    parser = study_arguments(__doc__, gallery_page(), missing=True)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

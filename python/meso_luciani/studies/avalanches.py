@@ -12,8 +12,8 @@ A surface that flows continuously has a quiet fraction near 0 and few, long even
 flows in bursts has a large quiet fraction and many events of many sizes (the paper's
 Figure 5d: "growth by chaotic surface avalanches").
 
-  PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py            # run it
-  PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py --from-csv # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies avalanches            # run it
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies avalanches --from-csv # redraw
 
 Writes examples/avalanches/{avalanches.csv,events.csv,avalanches.png} and the avalanches
 section of doc/gallery.md.
@@ -30,14 +30,14 @@ import time
 import numpy as np
 from scipy import ndimage
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.clusters import rigid_clusters  # noqa: E402
-from meso_luciani.readers import read_dump  # noqa: E402
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani.clusters import rigid_clusters
+from meso_luciani.readers import read_dump
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+
+HERE = scene_folder("avalanches")
 
 SEEDS = (4767, 5113, 6271)
 BASE = {"grains": 150, "pour_time": 150, "feed_time": 1500, "feed_every": 10,
@@ -53,20 +53,17 @@ MOVING_FRAME = 10       # frames with at least this many moving grains are avala
 FLUX_EVERY = 0.25
 
 
-def lmp_command():
-    return [str(ROOT / "build" / "lmp-meso")]
-
-
 def run(point, seed, workdir, **extra):
     workdir.mkdir(parents=True, exist_ok=True)
     params = dict(BASE, **point, seed=seed, **extra)
     args = [a for k, v in params.items() for a in ("-var", k, str(v))]
     start = time.time()
-    result = subprocess.run(lmp_command() + ["-in", str(HERE / "in.avalanches"), "-var", "scenes",
-                                             str(ROOT / "examples"), "-var", "out", str(workdir),
-                                             "-log", str(workdir / "log.lammps"), "-screen",
-                                             "none", "-nocite", *args],
-                            capture_output=True, text=True)
+    command, env = lammps()
+    result = subprocess.run(command + ["-in", str(HERE / "in.avalanches"), "-var", "scenes",
+                                       str(examples()), "-var", "out", str(workdir),
+                                       "-log", str(workdir / "log.lammps"), "-screen", "none",
+                                       "-nocite", *args],
+                            capture_output=True, text=True, env=env)
     if result.returncode != 0:
         raise RuntimeError(f"in.avalanches {params}: {result.stdout[-2000:]}{result.stderr[-2000:]}")
     series = np.loadtxt(workdir / "avalanches.flux")
@@ -246,7 +243,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
                          "continuous" if quiet[0] < 0.2 else "mixed", quiet[0], len(sizes)))
     took = run_time(elapsed, sum(r["wall_s"] for r in rows) +
                     sum(r["wall_s"] for r in block_rows))
-    return section("avalanches", "examples/avalanches/study.py", [
+    return section("avalanches", "python/meso_luciani/studies/avalanches.py", [
         "## avalanches: bursts or continuous flow on a fed heap", "",
         f"A 2d heap of {BASE['grains']} grains (`examples/avalanches/in.avalanches`, on "
         f"in.repose's pour, size dispersity d) left at rest, then fed one grain (diameter 1, "
@@ -258,7 +255,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
         "is the flux integrated over it.  The surface is said to flow in bursts when it is "
         "quiet more than half the time, continuously when less than a fifth.", "",
         "![avalanches](../examples/avalanches/avalanches.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 examples/avalanches/study.py` (" + took +
+        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies avalanches` (" + took +
         "; `--from-csv` redraws from `examples/avalanches/avalanches.csv` and `events.csv`).",
         "", *table, "",
         *[f"* {label}: {verdict} (quiet {quiet:.2f}, {n} events over the seeds)"
@@ -278,7 +275,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     parser.add_argument("--subpiles", action="store_true",
                         help="with --from-csv: run the sub-pile runs again (a minute)")
     args = parser.parse_args()

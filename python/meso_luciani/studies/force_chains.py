@@ -9,7 +9,7 @@ piles with each contact as a segment whose width and colour grow with its force,
 the distribution of f/<f> (meso_luciani.granular.contact_force_statistics: an exponential tail,
 decay 1, is the signature of force chains).  About 20 s.
 
-  PYTHONPATH=python /usr/bin/python3 examples/repose/force_chains.py
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies force-chains
 
 Writes examples/repose/force_chains.png and the repose-force-chains section of doc/gallery.md.
 """
@@ -21,13 +21,13 @@ import time
 
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani import repose  # noqa: E402
-from meso_luciani.granular import contact_force_statistics  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
+from meso_luciani import repose
+from meso_luciani.granular import contact_force_statistics
+from meso_luciani.docs import publish, section
+from meso_luciani.studies import gallery_page, scene_folder
+
+HERE = scene_folder("repose")
 
 PILES = {"dispersity 0.2 (the study's base)": {"dim": 2, "dispersity": 0.2, "seed": 4767},
          "monodisperse": {"dim": 2, "dispersity": 0.0, "seed": 4767}}
@@ -35,7 +35,7 @@ PILES = {"dispersity 0.2 (the study's base)": {"dim": 2, "dispersity": 0.2, "see
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"))
+    parser.add_argument("--gallery", default=str(gallery_page()))
     args = parser.parse_args()
     import matplotlib
     matplotlib.use("Agg")
@@ -78,13 +78,13 @@ def main():
              "|---|---|---|---|---|"]
     table += [f"| {title} | {s['contacts']} | {s['width']:.2f} | {s['tail_decay']:.2f} | "
               f"{s['tail_r2']:.3f} |" for title, _, s in rows]
-    lines = section("repose-force-chains", "examples/repose/force_chains.py", [
+    lines = section("repose-force-chains", "python/meso_luciani/studies/force_chains.py", [
         "### Inside the piles at rest: force chains", "",
         "The study's 2d base pile and its monodisperse variant (first seed), at rest; every "
         "grain-grain contact force from LAMMPS's `compute pair/local` (the pair style's "
         "`single()`), drawn as segments between the centres.", "",
         "![force chains](../examples/repose/force_chains.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/repose/force_chains.py` "
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies force-chains` "
         f"({time.time() - start:.0f} s).", "", *table, "",
         *[f"* {title}: the forces above the mean fall off as exp(-{s['tail_decay']:.2f} f/<f>) "
           f"(r^2 {s['tail_r2']:.3f}); " +

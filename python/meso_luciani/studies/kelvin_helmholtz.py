@@ -23,9 +23,9 @@
    pressure is rho T), and how clumped it is (the variance of the particle count in 2 x 2 cells
    over its mean: 1 for an ideal gas).
 
-  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py            # ~40 min
-  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py --growth-only  # ~20 min
-  PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py --from-csv # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz            # ~40 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --growth-only  # ~20 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --from-csv # redraw
 
 Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and the
 kelvin-helmholtz-theory section of doc/gallery.md.
@@ -42,17 +42,18 @@ import time
 import numpy as np
 from scipy import stats
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
 from meso_luciani.flow import (interface_height, marker_mixing, mode_amplitude,
-                               thermal_temperature)  # noqa: E402
-from meso_luciani.readers import blocks, read_chunk_profile, read_dump  # noqa: E402
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
-                               study_arguments, study_module, write_rows)
-from meso_luciani.stability import fastest_mode, growth_rate  # noqa: E402
+                               thermal_temperature)
+from meso_luciani.readers import blocks, read_chunk_profile, read_dump
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import (publish, read_rows, run_time, section,
+                               study_arguments, write_rows)
+from meso_luciani.stability import fastest_mode, growth_rate
+from meso_luciani.studies import gallery_page, lammps, scene_folder
+from meso_luciani.studies import fluid_properties  # its measured nu(T)
+
+HERE = scene_folder("kelvin-helmholtz")
 
 SEEDS = (2024, 2025)
 GROWTH_LAWS = ("ip1", "ip4")
@@ -80,14 +81,8 @@ GROWTH_CSV, IP2_CSV = HERE / "kh-growth.csv", HERE / "kh-ip2.csv"
 MODES = HERE / "kh-growth-modes"          # each growth run's mode series, for the figure
 
 
-def fluid_properties():
-    """examples/fluid-properties/study.py: the viscosities measured there."""
-    return study_module("fluid-properties")
-
-
 def kinematic_viscosity(law, temperature=T):
-    fluid = fluid_properties()
-    eta_at, _ = fluid.viscosity_fit(fluid.read_csv(), law)
+    eta_at, _ = fluid_properties.viscosity_fit(fluid_properties.read_csv(), law)
     return eta_at(temperature) / RHO
 
 
@@ -97,11 +92,6 @@ def plan(law):
     reynolds = U * DELTA / nu
     k, _ = fastest_mode(reynolds)
     return nu, reynolds, k
-
-
-def lammps():
-    """The plugin LAMMPS and the environment that auto-loads our plugin in it."""
-    return fluid_properties().lammps()
 
 
 def run_scene(script, variables, command, env, keep=None):
@@ -432,7 +422,7 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
     # two rows (layers) per growth run
     took = run_time(elapsed, sum(r["wall_s"] for r in growth_rows) / 2 +
                     sum(r["wall_s"] for r in layer_rows))
-    return section("kelvin-helmholtz-theory", "examples/kelvin-helmholtz/study.py", [
+    return section("kelvin-helmholtz-theory", "python/meso_luciani/studies/kelvin_helmholtz.py", [
         "## kelvin-helmholtz-theory: growth against linear theory, and the IP2 question", "",
         f"Shear layers U tanh(y / delta) of the warm fluid laws (IP1 at T {GROWTH_T['ip1']}, "
         f"IP4 at {GROWTH_T['ip4']}; U {U}, delta {DELTA}, density 1, dt {GROWTH_DT}) in "
@@ -453,7 +443,7 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
         "its test), at the Re of the temperature each run had.  Mach number U / c_T: "
         "0.3 (c_T from the fluid-properties section).", "",
         "![growth against theory; IP2 sweep](../examples/kelvin-helmholtz/kh-growth.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/kelvin-helmholtz/study.py` ({took}).",
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz` ({took}).",
         "", *table, "", growth_paragraph(g), "",
         "The IP2 question, in the periodic layer of the kelvin-helmholtz section (U 1, 160 x 80, "
         "perturbed at wavelength 80): IP2 swept in density, starting temperature, Z and Dv, "
@@ -539,7 +529,7 @@ def ip2_paragraph(verdicts, control):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     parser.add_argument("--growth-only", action="store_true",
                         help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
     args = parser.parse_args()

@@ -6,7 +6,7 @@ speed grow and fall with distance, against the laminar and the turbulent similar
 The scene is examples/jet-into-medium/in.jet-into-medium (the channel, its inlet driving a band
 at U and holding the rest at rest) with a medium equilibrated first: `settle` time units at rest
 under a Langevin thermostat at T over all the fluid, then the jet starts and the clock restarts.
-The fluid is IP1 (K 5, De 1.2) at T 0.2, whose nu(T) examples/fluid-properties/study.py
+The fluid is IP1 (K 5, De 1.2) at T 0.2, whose nu(T) python/meso_luciani/studies/fluid_properties.py
 measured; the jet is w = 4 wide at U = 0.75 (Ma 0.5, for the reason the von-karman-strouhal
 section gives); the channel is 60 w long and 48 w wide.  LAMMPS's fix ave/chunk averages vx on
 2 x 2 bins over the second half of the run.  Per station x (4 bins wide) after the inlet: the
@@ -22,8 +22,8 @@ The fits b = a (x - x0)^n and U_c = c (x - x0)^m (x0 shared) give n and m per se
 verdict is which law's pair (2/3, -1/3) or (1, -1/2) the seeds' mean lies nearer, and the
 laminar law's half-width with the measured nu and M is compared with the measured one.
 
-  PYTHONPATH=python /usr/bin/python3 examples/jet-into-medium/study.py             # ~12 min
-  PYTHONPATH=python /usr/bin/python3 examples/jet-into-medium/study.py --from-csv  # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies jet-into-medium             # ~12 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies jet-into-medium --from-csv  # redraw
 
 Writes examples/jet-into-medium/{jet-spreading.csv,jet-spreading.png} and the
 jet-into-medium-spreading section of doc/gallery.md.
@@ -41,15 +41,16 @@ import time
 import numpy as np
 from scipy import optimize
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.flow import thermal_temperature  # noqa: E402
-from meso_luciani.readers import last_block, read_dump  # noqa: E402
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
-                               study_arguments, study_module, write_rows)
+from meso_luciani.flow import thermal_temperature
+from meso_luciani.readers import last_block, read_dump
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import (publish, read_rows, run_time, section,
+                               study_arguments, write_rows)
+from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
+
+HERE = scene_folder("jet-into-medium")
 
 CSV = HERE / "jet-spreading.csv"
 PROFILES = HERE / "jet-spreading-profiles.csv"
@@ -158,8 +159,7 @@ def analyse(seed, folder, time_=TIME, Lx=LX, Ly=LY):
                                          frame["vx"][jet], frame["vy"][jet], Lx, Ly))
     settled = [line.split() for line in (folder / "log.lammps").read_text().splitlines()]
     fit = power_fits(st, Lx)
-    fluid = study_module("fluid-properties")
-    eta_at, span = fluid.viscosity_fit(fluid.read_csv(), "ip1")
+    eta_at, span = fluid_properties.viscosity_fit(fluid_properties.read_csv(), "ip1")
     temperature = float(np.mean(temps))
     nu = eta_at(temperature)
     use = fitted(st, Lx)
@@ -216,7 +216,7 @@ def run(seed, command, env, time_=TIME, Lx=LX, Ly=LY):
     args = [a for k, v in variables(seed, time_, Lx, Ly).items() for a in ("-var", k, str(v))]
     with tempfile.TemporaryDirectory() as tmp:
         result = subprocess.run(command + ["-in", str(HERE / "in.jet-into-medium"), "-var",
-                                           "scenes", str(ROOT / "examples"), *args, "-log",
+                                           "scenes", str(examples()), *args, "-log",
                                            "log.lammps", "-nocite", "-screen", "none"],
                                 cwd=tmp, env=env, capture_output=True, text=True)
         if result.returncode != 0:
@@ -234,7 +234,7 @@ COLUMNS = ["seed", "T", "inside_fit", "nu", "Re", "settle_T", "x0", "n", "m", "b
 
 
 def run_all(workers):
-    command, env = study_module("fluid-properties").lammps()
+    command, env = lammps()
     start = time.time()
     with concurrent.futures.ThreadPoolExecutor(workers) as pool:
         results = list(pool.map(lambda s: run(s, command, env), SEEDS))
@@ -304,7 +304,7 @@ def gallery_lines(rows, elapsed=None):
             ("T", "Re", "b_over_laminar", "uc_over_laminar", "spreading", "settle_T", "M_drift")}
     took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     fmt = (lambda pair, digits=2: f"{pair[0]:.{digits}f} +- {pair[1]:.{digits}f}")
-    return section("jet-into-medium-spreading", "examples/jet-into-medium/study.py", [
+    return section("jet-into-medium-spreading", "python/meso_luciani/studies/jet_into_medium.py", [
         "## jet-into-medium-spreading: the jet against the plane-jet similarity laws", "",
         f"The paper's jet into a medium measured as a plane jet: IP1 (K 5, De 1.2) at T {T}, a "
         f"jet w = {W} wide at U = {U} (Ma 0.5) into a channel {LX} x {LY} of the same matter, "
@@ -314,7 +314,7 @@ def gallery_lines(rows, elapsed=None):
         f"half on {CELL} x {CELL} bins.  Stations {STATION} wide from {FIT_FROM} to {FIT_TO} "
         "after the inlet; a shared virtual origin x0.", "",
         "![jet spreading](../examples/jet-into-medium/jet-spreading.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/jet-into-medium/study.py` ({took}).", "",
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies jet-into-medium` ({took}).", "",
         "| | width exponent n (b ~ x^n) | speed exponent m (U_c ~ x^m) |",
         "|---|---|---|",
         f"| measured (95% interval over seeds) | {fmt(n)} | {fmt(m)} |",
@@ -370,7 +370,7 @@ def budget_paragraph(rows):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:   # the budget again from the committed stations

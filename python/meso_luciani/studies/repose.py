@@ -9,8 +9,8 @@ ambient viscosity (3d with fewer values); beside LAMMPS's gran/hooke/history wit
 friction 0.5 on the same pour, and the frictionless literature value (Peyneau and Roux 2008:
 macroscopic friction 0.1, about 5.7 degrees, for frictionless spheres).
 
-  PYTHONPATH=python /usr/bin/python3 examples/repose/study.py            # run it all (~20 min)
-  PYTHONPATH=python /usr/bin/python3 examples/repose/study.py --from-csv # redraw, no runs
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies repose            # run it all (~20 min)
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies repose --from-csv # redraw, no runs
 
 Writes examples/repose/{repose.csv,repose.png,piles.png} and the repose section of
 doc/gallery.md.  Two runs at a time (--jobs).
@@ -25,13 +25,13 @@ import time
 
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani import repose  # noqa: E402
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani import repose
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.studies import gallery_page, scene_folder
+
+HERE = scene_folder("repose")
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)
 BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacing": 0.5,
@@ -248,7 +248,7 @@ def gallery_lines(rows, elapsed=None):
         f"({gran2[3]}/{gran2[2]} at rest), {gran3[0]:.1f} +- {gran3[1]:.1f} deg in 3d "
         f"({gran3[3]}/{gran3[2]} at rest)."]
     took = run_time(elapsed, sum(r["wall_s"] for r in rows))
-    return section("repose", "examples/repose/study.py", [
+    return section("repose", "python/meso_luciani/studies/repose.py", [
         "## repose: what sets the angle of a pile", "",
         "Piles poured with LAMMPS's `fix pour` (diameters uniform in 1 +- d, `pair_style "
         "meso/visco-elastic size radius`) from a narrow opening onto `fix meso/ground`, run "
@@ -264,7 +264,7 @@ def gallery_lines(rows, elapsed=None):
         "Peyneau and Roux, Phys. Rev. E 78, 011307, 2008).", "",
         "![repose](../examples/repose/repose.png)", "",
         "![piles](../examples/repose/piles.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 examples/repose/study.py` (" + took +
+        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies repose` (" + took +
         "; `--from-csv` redraws this from `examples/repose/repose.csv`).", "",
         *table, "",
         headline, "", "Each variable, from its lowest to its highest mean angle (largest effect "
@@ -272,7 +272,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     parser.add_argument("--missing", action="store_true",
                         help="run only the piles repose.csv lacks, and add them to it")
     parser.add_argument("--dims", default="2,3")

@@ -26,8 +26,8 @@ Zones (THRESHOLDS, the only thresholds; their sensitivity is reported):
   * fluid (A): the rest (yields at once, or flows);
   and compressible (A1, B1) when the squeeze is SQUEEZE or more, incompressible (A2, B2) below.
 
-  PYTHONPATH=python /usr/bin/python3 examples/material-map/study.py            # ~15 min
-  PYTHONPATH=python /usr/bin/python3 examples/material-map/study.py --from-csv # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies material-map            # ~15 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies material-map --from-csv # redraw
 
 Writes examples/material-map/{material-map.csv,material-map.png} and the material-map section of
 doc/gallery.md.
@@ -47,13 +47,13 @@ import numpy as np
 from scipy import stats
 from scipy.spatial import cKDTree
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani import repose  # noqa: E402
-from meso_luciani.uncertainty import confidence_interval  # noqa: E402
-from meso_luciani.docs import publish, run_time, section, study_arguments  # noqa: E402
+from meso_luciani import repose
+from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.studies import gallery_page, lammps, scene_folder
+
+HERE = scene_folder("material-map")
 
 K_VALUES = [float(f"{k:.4g}") for k in np.geomspace(30, 30000, 8)]
 RS_VALUES = [float(f"{r:.3g}") for r in np.linspace(1.0, 1.7, 8)]
@@ -98,13 +98,14 @@ def one_cell(args, open_lammps=None):
             "yield_tilt": tilt["yield"], "grains": pile["grains"], "wall_s": pile["wall_s"]}
 
 
-def bulk_modulus(K, seed, lmp_command=None):
-    """B of in.compression at stiffness K (lmp_command: the LAMMPS to run, a list)."""
-    command = lmp_command or [str(ROOT / "build" / "lmp-meso")]
+def bulk_modulus(K, seed):
+    """B of in.compression at stiffness K."""
+    command, env = lammps()
     with tempfile.TemporaryDirectory() as tmp:
         result = subprocess.run(command + ["-in", str(HERE / "in.compression"), "-var", "K",
                                            str(K), "-var", "seed", str(seed), "-log", "none",
-                                           "-nocite"], cwd=tmp, capture_output=True, text=True)
+                                           "-nocite"], cwd=tmp, capture_output=True, text=True,
+                                env=env)
     modulus = parse_bulk_modulus(result.stdout)
     if result.returncode != 0 or modulus is None:
         raise RuntimeError(f"in.compression K {K}: {result.stdout[-1500:]}{result.stderr[-500:]}")
@@ -279,7 +280,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
          f"cell too, and there are {len(compressible)}" + bulk)]
     verdict = [f"* The paper: {claim}.  Measured: {'holds' if holds else 'does not hold'}; "
                f"{detail}." for claim, holds, detail in claims]
-    return section("material-map", "examples/material-map/study.py", [
+    return section("material-map", "python/meso_luciani/studies/material_map.py", [
         "## material-map: the behaviour map remeasured at a fixed damping ratio", "",
         "The (K, Rs) plane of the paper's Figure 13 with the damping ratio held at 0.3 (Z grows "
         "as sqrt(K); at a fixed Z the stiff cells of `behaviour-map` are nearly undamped).  "
@@ -288,9 +289,9 @@ def gallery_lines(rows, elapsed=None, moduli=()):
         "settled up to 150 time units, then tilted at 0.25 degree per time unit.  Each cell is "
         "classified from what its piles do: at rest or not (`meso_luciani.repose`'s criterion), "
         "the creep rate, the yield tilt and the squeeze under the pile's weight (rules: "
-        "`examples/material-map/study.py`).  The zone is the seeds' majority.", "",
+        "`python/meso_luciani/studies/material_map.py`).  The zone is the seeds' majority.", "",
         "![material map](../examples/material-map/material-map.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/material-map/study.py` ({took}; "
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies material-map` ({took}; "
         "`--from-csv` redraws from `examples/material-map/material-map.csv`).", "",
         *grid, "", "Against the paper's Figure 13 as its text describes it (section 5.1.8), "
         "claim by claim:", "", *verdict, "",
@@ -300,7 +301,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     parser.add_argument("--seeds", type=int, default=len(SEEDS))
     parser.add_argument("--compression", action="store_true",
                         help="with --from-csv: measure the bulk moduli again (a minute)")

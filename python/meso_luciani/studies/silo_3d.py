@@ -4,7 +4,7 @@
 several seeds, measures the discharge rate, and draws the discharge curves and the silo with
 its floors.
 
-    PYTHONPATH=python /usr/bin/python3 examples/silo-3d/analyse.py [--short] [--seeds N]
+    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d [--short] [--seeds N]
 
 Writes examples/silo-3d/{discharge.png,silo.png} and the silo section of doc/gallery.md (also
 made by doc/figures/gallery.py).  Full: 3 seeds x 2 styles, about 2 minutes on 2 cores.
@@ -19,14 +19,13 @@ import tempfile
 
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
-from meso_luciani.readers import read_dump  # noqa: E402
-from meso_luciani.docs import publish, section  # noqa: E402
-from meso_luciani.ground import ground_points  # noqa: E402
+from meso_luciani.readers import read_dump
+from meso_luciani.docs import publish, section
+from meso_luciani.ground import ground_points
+from meso_luciani.studies import gallery_page, lammps, scene_folder
 
-BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+HERE = scene_folder("silo-3d")
+
 WIDTH, PLATE, HOLE = 10.0, 8.0, 1.8          # in.silo-3d's defaults
 SHORT = ["-var", "grains", "150", "-var", "fill", "6000", "-var", "drain", "4000"]
 STYLES = {"meso": "pair_style meso/visco-elastic, fix meso/ground floors (no friction)",
@@ -37,10 +36,11 @@ def run(style, seed, workdir, short=False):
     """One run: (time, grains drained) from its fix print file, and its dump frames."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [str(BUILD / "lmp-meso"), "-in", str(HERE / "in.silo-3d"), "-var", "style", style,
+    command, env = lammps()
+    cmd = [*command, "-in", str(HERE / "in.silo-3d"), "-var", "style", style,
            "-var", "seed", str(seed), "-log", "log.lammps", "-screen", "none", "-nocite",
            *(SHORT if short else [])]
-    subprocess.run(cmd, cwd=workdir, check=True)
+    subprocess.run(cmd, cwd=workdir, check=True, env=env)
     curve = np.loadtxt(workdir / f"discharge.{style}.txt")
     log = (workdir / "log.lammps").read_text()
     return curve, read_dump(workdir / f"silo.{style}.dump"), log
@@ -113,7 +113,7 @@ def main():
     parser.add_argument("--short", action="store_true", help="150 grains of each size, short runs")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per style (3; short: 1)")
     parser.add_argument("--out", default=str(HERE), help="where the pictures go")
-    parser.add_argument("--gallery", default=str(ROOT / "doc" / "gallery.md"),
+    parser.add_argument("--gallery", default=str(gallery_page()),
                         help="the gallery page whose silo section is rewritten ('' for none)")
     args = parser.parse_args()
     lines = silo_section(pathlib.Path(args.out), args.short, args.seeds or (1 if args.short else 3))
@@ -164,7 +164,7 @@ def silo_section(out, short=False, seeds=3):
                     f"{np.mean([p[1] for p in predicted]):.3f} | {expected[style]:.2f} |")
     against = "; ".join(f"{style} {measured[style] / expected[style]:.2f}" for style in STYLES)
     mode = " (short mode)" if short else ""
-    return section("silo-3d", "examples/silo-3d/analyse.py", [
+    return section("silo-3d", "python/meso_luciani/studies/silo_3d.py", [
             "## silo-3d", "",
             "A 3D silo of two grain sizes (De 0.8 and 1.0 in the meso model) poured with "
             "`fix pour` onto a plate with a round orifice (radius 1.8, a `fix meso/ground ... "
@@ -173,7 +173,7 @@ def silo_section(out, short=False, seeds=3):
             "(`meso_luciani.ground.ground_points`): `dump image` cannot show the virtual points.",
             "", "![silo](../examples/silo-3d/silo.png)", "",
             "![discharge](../examples/silo-3d/discharge.png)", "",
-            f"`PYTHONPATH=python /usr/bin/python3 examples/silo-3d/analyse.py`{mode}; "
+            f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d`{mode}; "
             "the scene alone: `build/lmp-meso -in examples/silo-3d/in.silo-3d [-var style gran]`.",
             "",
             "| style | model | seeds | discharge rate (grain volume / time, mean +- 95%) | "

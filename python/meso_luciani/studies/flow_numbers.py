@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """The Reynolds and Mach numbers of every flow scene (issue 18, part 2), from the viscosity and
-the sound speed that study.py measured.
+the sound speed that the fluid-properties study measured.
 
 Each flow scene runs as shipped (full size, LAMMPS 29Aug2024); at its end the thermal
 temperature of its moving particles is measured about the local mean flow (4 x 4 cells), and
@@ -16,8 +16,8 @@ dashpots' pi rho^2 Z Dv^4 / 32, which does not depend on T.  c_T: 1.49 for the l
 springs (their pressure is the springs'; measured at T 0.1), sqrt(T) for IP2 (its pressure is
 rho T).  A temperature outside the fitted range is flagged: its nu is extrapolated.
 
-  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/flow_numbers.py           # ~4 min
-  PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/flow_numbers.py --from-csv
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies flow-numbers           # ~4 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies flow-numbers --from-csv
 
 Writes examples/fluid-properties/flow-numbers.csv and the flow-numbers section of
 doc/gallery.md.
@@ -32,16 +32,15 @@ import sys
 import tempfile
 import time
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.flow import thermal_temperature  # noqa: E402
-from meso_luciani.readers import read_dump  # noqa: E402
-from meso_luciani.docs import (publish, run_time, section, study_arguments,  # noqa: E402
-                               study_module)
+from meso_luciani.flow import thermal_temperature
+from meso_luciani.readers import read_dump
+from meso_luciani.docs import (publish, run_time, section, study_arguments)
+from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
-study = study_module("fluid-properties")   # its measured nu(T) and c_T
+HERE = scene_folder("fluid-properties")
+
 
 CSV = HERE / "flow-numbers.csv"
 # (scene folder, script, -var settings, family ("springs" or "ip2" with its Z, Dv), U, L,
@@ -81,14 +80,14 @@ def moving_temperature(frame, Lx, Ly):
 
 def run_scene(entry, command, env):
     folder, script, variables, family, U, L, meaning, (Lx, Ly) = entry
-    args = ["-var", "scenes", str(ROOT / "examples")]
+    args = ["-var", "scenes", str(examples())]
     for key, value in variables.items():
         args += ["-var", key, str(value)]
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
         # the scene as shipped, then its last state written out
         wrapper = pathlib.Path(tmp) / "in.wrapper"
-        wrapper.write_text(f"include {ROOT / 'examples' / folder / script}\n"
+        wrapper.write_text(f"include {examples() / folder / script}\n"
                            "write_dump all custom final.dump id type x y vx vy modify sort id\n")
         result = subprocess.run(command + ["-in", str(wrapper), *args, "-log", "log.lammps",
                                            "-screen", "none", "-nocite"],
@@ -109,15 +108,15 @@ def numbers(row, fluid_rows):
     the range the viscosity was measured over (a fit is no guide there: colder, the
     matter freezes)."""
     if row["family"] == "ip2":
-        _, _, Z, Dv = study.LAWS["ip2"]
+        _, _, Z, Dv = fluid_properties.LAWS["ip2"]
         nu = math.pi * Z * Dv ** 4 / 32.0
         c = math.sqrt(max(row["T"], 1e-12))
         outside = False
     else:
         law = "ip1" if row["law"] == "ip1" else "ip4"
-        eta_at, span = study.viscosity_fit(fluid_rows, law)
+        eta_at, span = fluid_properties.viscosity_fit(fluid_rows, law)
         nu = eta_at(row["T"])
-        c = study.summary(fluid_rows)[law]["c"]
+        c = fluid_properties.summary(fluid_rows)[law]["c"]
         outside = not span[0] <= row["T"] <= span[1]
         if outside:
             nu = math.nan
@@ -128,7 +127,7 @@ COLUMNS = ["scene", "law", "U", "L", "meaning", "T", "family", "wall_s"]
 
 
 def run_all(workers):
-    command, env = study.lammps()
+    command, env = lammps()
     start = time.time()
     with concurrent.futures.ThreadPoolExecutor(workers) as pool:
         rows = list(pool.map(lambda e: run_scene(e, command, env), SCENES))
@@ -142,12 +141,12 @@ def read_csv():
 
 
 def gallery_lines(rows, elapsed=None):
-    fluid_rows = study.read_csv()
+    fluid_rows = fluid_properties.read_csv()
     table = ["| scene | law | U | L | U, L are | T at the end | nu(T) | c_T | Re = U L / nu | "
              "Ma = U / c_T |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         nu, c, re, ma, outside = numbers(r, fluid_rows)
-        _, span = study.viscosity_fit(fluid_rows, "ip1" if r["law"] == "ip1" else "ip4")
+        _, span = fluid_properties.viscosity_fit(fluid_rows, "ip1" if r["law"] == "ip1" else "ip4")
         viscous = (f"T outside the measured {span[0]:.3f}-{span[1]:.3f} | |" if outside else
                    f"{nu:.3f} | {re:.0f} |")
         table.append(f"| {r['scene']} | {r['law']} | {r['U']:g} | {r['L']:g} | {r['meaning']} | "
@@ -157,7 +156,7 @@ def gallery_lines(rows, elapsed=None):
     subsonic = [r for r in rows if numbers(r, fluid_rows)[3] <= 0.3]
     mach = [numbers(r, fluid_rows)[3] for r in rows]
     took = run_time(elapsed, sum(r["wall_s"] for r in rows))
-    return section("flow-numbers", "examples/fluid-properties/flow_numbers.py", [
+    return section("flow-numbers", "python/meso_luciani/studies/flow_numbers.py", [
         "## flow-numbers: the Reynolds and Mach numbers of the flow scenes", "",
         "Every flow scene run as shipped; its thermal temperature at the end (the moving "
         "particles' velocities about the mean of 4 x 4 cells), its viscosity at that "
@@ -167,7 +166,7 @@ def gallery_lines(rows, elapsed=None):
         "sound speed sqrt(T).  "
         "Not here: gas-jets, a dilute gas whose viscosity and sound speed no study here "
         "measures.", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/fluid-properties/flow_numbers.py` "
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies flow-numbers` "
         f"({took}).", "", *table, "",
         f"{len(subsonic)} of the {len(rows)} flows run at Ma 0.3 or below; their Mach numbers "
         f"are {min(mach):.2f} to {max(mach):.1f}.  The scenes were set up before their sound "
@@ -184,7 +183,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md")
+    parser = study_arguments(__doc__, gallery_page())
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

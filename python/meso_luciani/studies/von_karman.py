@@ -9,7 +9,7 @@ the matter enters at a known temperature.  Geometry in disk diameters d: channel
 5 d wide (blockage d / W = 0.2, reflecting walls: free slip), disk centre 4 d after the inlet;
 a centre probe d/2 wide 2 d behind the disk records vy, two side probes d/2 above and below it
 record vx.  The fluid is IP1 (K 5, De 1.2): the law whose viscosity nu(T) and sound speed
-c_T(T) examples/fluid-properties/study.py measured up to T 0.25.  Re is swept by the inflow
+c_T(T) python/meso_luciani/studies/fluid_properties.py measured up to T 0.25.  Re is swept by the inflow
 temperature (nu falls fivefold from T 0.06 to 0.25) at d 28, and by d (16, 42).
 
   Re = U D / nu(T),  St = f D / U,  Ma = U / c_T(T),  D = d + 1
@@ -35,8 +35,8 @@ drives even a stable wake, so a line is no proof of shedding; the flatness of th
 envelope (envelope_flatness) is: 2 for a noise-driven wake, pi / 2 at a Hopf onset, toward 1
 above it.  Re_c is where a straight line through F(Re) reaches pi / 2 (onset_of).
 
-  PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py             # ~60 min
-  PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py --from-csv  # redraw
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies von-karman             # ~60 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies von-karman --from-csv  # redraw
 
 Writes examples/von-karman/{strouhal.csv,strouhal.png} and the von-karman-strouhal section of
 doc/gallery.md.  Runs in the 29Aug2024 LAMMPS of `make plugin-lammps` (as fluid-properties).
@@ -52,17 +52,17 @@ import time
 import numpy as np
 from scipy import optimize, signal
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
-from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)  # noqa: E402
-from meso_luciani.readers import read_dump  # noqa: E402
-from meso_luciani.docs import (publish, read_rows, run_time, section,  # noqa: E402
-                               study_arguments, study_module, write_rows)
+from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)
+from meso_luciani.readers import read_dump
+from meso_luciani.docs import (publish, read_rows, run_time, section,
+                               study_arguments, write_rows)
+from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
+
+HERE = scene_folder("von-karman")
 
 
-fluid = study_module("fluid-properties")  # its measured nu(T) and c_T(T)
 
 CSV = HERE / "strouhal.csv"
 PROBES = HERE / "strouhal-probes.npz"   # each run's centre vy after the start-up
@@ -220,11 +220,11 @@ def envelope(times, vy, D):
 def numbers(temperature, Z, f, D, fluid_rows=None):
     """What a run's temperature and frequency make, from fluid-properties' measurements
     (IP4's fit for a law with dashpots): nu, Re, Ma, St and whether T is inside the fit."""
-    rows, law = fluid_rows or fluid.read_csv(), "ip4" if Z else "ip1"
-    eta_at, span = fluid.viscosity_fit(rows, law)
+    rows, law = fluid_rows or fluid_properties.read_csv(), "ip4" if Z else "ip1"
+    eta_at, span = fluid_properties.viscosity_fit(rows, law)
     nu = eta_at(temperature)   # rho 1
     return {"T": temperature, "Z": Z, "f": f, "D": D, "nu": nu, "Re": U * D / nu,
-            "Ma": U / fluid.sound_speed(rows, law, temperature), "St": f * D / U,
+            "Ma": U / fluid_properties.sound_speed(rows, law, temperature), "St": f * D / U,
             "inside_fit": span[0] <= temperature <= span[1]}
 
 
@@ -273,7 +273,7 @@ def run(job, command, env):
     args = [a for key, value in variables(*job).items() for a in ("-var", key, str(value))]
     with tempfile.TemporaryDirectory() as tmp:
         result = subprocess.run(command + ["-in", str(HERE / "in.von-karman"), "-var", "scenes",
-                                           str(ROOT / "examples"), *args, "-log", "log.lammps",
+                                           str(examples()), *args, "-log", "log.lammps",
                                            "-nocite", "-screen", "none"],
                                 cwd=tmp, env=env, capture_output=True, text=True)
         if result.returncode != 0:
@@ -305,7 +305,7 @@ def same(a, b):
 def run_all(workers, done=()):
     """Rows and probe records of every job of JOBS, in its order: those in `done` (rows with
     their "probe") kept, the others run."""
-    command, env = fluid.lammps()
+    command, env = lammps()
     start = time.time()
     kept = {k: next(r for r in done if same(key(r), key(job))) for k, job in enumerate(JOBS)
             if any(same(key(r), key(job)) for r in done)}
@@ -606,7 +606,7 @@ def gallery_lines(rows, elapsed=None):
             "acoustic mode's frequency (a lock-in, like Parker's resonance of a plate in a "
             "duct): the wider channel's St leaves that frequency, which fits, but two widths "
             "do not show it.")
-    return section("von-karman-strouhal", "examples/von-karman/study.py", [
+    return section("von-karman-strouhal", "python/meso_luciani/studies/von_karman.py", [
         "## von-karman-strouhal: the Strouhal number against the Reynolds number", "",
         "The paper's von Karman paths measured as a cylinder wake.  The disk of frozen particles "
         f"(diameter d, D = d + 1 where the fluid meets it) sits {UPSTREAM} d after the inlet of "
@@ -623,7 +623,7 @@ def gallery_lines(rows, elapsed=None):
         f"its line stands out {LINE:g} times more than the same probe's largest bin without "
         "the disk.", "",
         "![St against Re](../examples/von-karman/strouhal.png)", "",
-        f"`PYTHONPATH=python /usr/bin/python3 examples/von-karman/study.py` ({took}).", "",
+        f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies von-karman` ({took}).", "",
         *table, "",
         onset_text + "  A street is antisymmetric: the side probes' vx move in opposition "
         "(negative correlation) and their vy together, as they do here.", "",
@@ -648,11 +648,11 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, ROOT / "doc" / "gallery.md", missing=True)
+    parser = study_arguments(__doc__, gallery_page(), missing=True)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:   # nu, Re and Ma again from the current fluid-properties measurements
-        fluid_rows = fluid.read_csv()
+        fluid_rows = fluid_properties.read_csv()
         rows = [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
                  **envelope(r["probe"][:, 0], r["probe"][:, 1], r["D"])}
                 for r in read_with_probes()]
