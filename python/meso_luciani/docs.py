@@ -31,24 +31,6 @@ def replace_section(page, name, lines, closing=CLOSING):
     page.write_text(text)
 
 
-def study_arguments(doc, gallery, missing=False):
-    """The command line every study shares (its own options are added to what this returns):
-    --from-csv redraws from the committed CSVs, --jobs runs so many LAMMPS at once, --gallery
-    names the page the study's section goes in ('' for none); with `missing`, --missing runs
-    only the jobs its CSV does not have yet."""
-    import argparse
-    parser = argparse.ArgumentParser(description=" ".join(doc.split("\n\n")[0].split()))
-    parser.add_argument("--from-csv", action="store_true",
-                        help="redraw from the committed CSVs, no runs")
-    parser.add_argument("--jobs", type=int, default=2, help="LAMMPS runs at a time")
-    parser.add_argument("--gallery", default=str(gallery),
-                        help="the page that gets the study's section ('' for none)")
-    if missing:
-        parser.add_argument("--missing", action="store_true",
-                            help="run only the jobs the CSV does not have yet, and add them")
-    return parser
-
-
 def run_time(elapsed, run_seconds, cores=2):
     """How long a study took, for its section: the wall time of the run that wrote it, or, when
     redrawn from its CSVs, the sum of its runs' own wall times over the cores that ran them."""

@@ -19,7 +19,6 @@ Writes examples/avalanches/{avalanches.csv,events.csv,avalanches.png} and the av
 section of doc/gallery.md.
 """
 
-import concurrent.futures
 import csv
 import pathlib
 import subprocess
@@ -34,8 +33,10 @@ from scipy import ndimage
 from meso_luciani.clusters import rigid_clusters
 from meso_luciani.readers import read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.docs import publish, run_time, section
 from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("avalanches")
 
@@ -115,12 +116,11 @@ def feed_start(params):
 def run_all(jobs):
     rows, event_rows, series_by_point = [], [], {}
     start = time.time()
-    with tempfile.TemporaryDirectory() as tmp, \
-            concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        futures = [pool.submit(run, p, s, pathlib.Path(tmp) / f"{n}-{s}")
-                   for n, p in enumerate(POINTS) for s in SEEDS]
-        for future in futures:
-            params, series, wall = future.result()
+    with tempfile.TemporaryDirectory() as tmp:
+        runs = [(n, p, s) for n, p in enumerate(POINTS) for s in SEEDS]
+        for params, series, wall in run_jobs(
+                lambda job: run(job[1], job[2], pathlib.Path(tmp) / f"{job[0]}-{job[2]}"),
+                runs, jobs):
             quiet, sizes, durations = events(series, feed_start(params))
             label = point_label(params)
             rows.append({"point": label, "seed": params["seed"], "quiet_fraction": quiet,
@@ -132,11 +132,10 @@ def run_all(jobs):
                 series_by_point[label] = series
             print(f"{label} seed {params['seed']}: quiet {quiet:.3f}, {len(sizes)} events",
                   flush=True)
-        futures = [pool.submit(subpiles, p, SEEDS[0], pathlib.Path(tmp) / f"sub{n}")
-                   for n, p in enumerate(POINTS)]
         block_rows, block_frames = [], {}
-        for future in futures:
-            row, frame = future.result()
+        for row, frame in run_jobs(
+                lambda job: subpiles(job[1], SEEDS[0], pathlib.Path(tmp) / f"sub{job[0]}"),
+                list(enumerate(POINTS)), jobs):
             block_rows.append(row)
             block_frames[row["point"]] = frame
             print(f"{row['point']}: sub-piles {row}", flush=True)
@@ -275,7 +274,7 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
+    parser = arguments(__doc__)
     parser.add_argument("--subpiles", action="store_true",
                         help="with --from-csv: run the sub-pile runs again (a minute)")
     args = parser.parse_args()

@@ -12,7 +12,6 @@ short columns of the tests.
 """
 
 import argparse
-import concurrent.futures
 import csv
 import os
 import pathlib
@@ -27,6 +26,8 @@ from meso_luciani.granular import (classify, compression, hexatic_order, lane_ob
                                    lane_of, ZONES)
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import examples, lammps, scene_folder
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("behaviour-map")
 
@@ -97,15 +98,13 @@ def main():
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = []
-    with tempfile.TemporaryDirectory() as tmp, \
-            concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = {pool.submit(run_row, Rs, args.short, pathlib.Path(tmp) / f"rs{n}"): Rs
-                   for n, Rs in enumerate(RS)}
-        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
-            rows += future.result()
-            print(f"behaviour-map: {done}/{len(RS)} rows done (Rs = {futures[future]:.2f})",
-                  flush=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = [row for lane_rows in run_jobs(
+                    lambda job: run_row(job[1], args.short, pathlib.Path(tmp) / f"rs{job[0]}"),
+                    list(enumerate(RS)), args.jobs,
+                    report=lambda done, total, job, _: print(
+                        f"behaviour-map: {done}/{total} rows done (Rs = {job[1]:.2f})", flush=True))
+                for row in lane_rows]
     rows.sort(key=lambda r: (r["Rs"], r["K"]))
     with open(out / "behaviour-map.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))

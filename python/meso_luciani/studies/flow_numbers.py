@@ -23,7 +23,6 @@ Writes examples/fluid-properties/flow-numbers.csv and the flow-numbers section o
 doc/gallery.md.
 """
 
-import concurrent.futures
 import csv
 import math
 import pathlib
@@ -35,9 +34,11 @@ import time
 
 from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import (publish, run_time, section, study_arguments)
+from meso_luciani.docs import publish, run_time, section
 from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("fluid-properties")
 
@@ -129,8 +130,7 @@ COLUMNS = ["scene", "law", "U", "L", "meaning", "T", "family", "wall_s"]
 def run_all(workers):
     command, env = lammps()
     start = time.time()
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        rows = list(pool.map(lambda e: run_scene(e, command, env), SCENES))
+    rows = run_jobs(lambda entry: run_scene(entry, command, env), SCENES, workers)
     return rows, time.time() - start
 
 
@@ -183,7 +183,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
+    parser = arguments(__doc__)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

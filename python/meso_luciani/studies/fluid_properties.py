@@ -24,7 +24,6 @@ Writes examples/fluid-properties/{fluid-properties.csv,fluid-properties.png} and
 fluid-properties section of doc/gallery.md.
 """
 
-import concurrent.futures
 import math
 import os
 import pathlib
@@ -39,11 +38,12 @@ from scipy import stats
 
 
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import (publish, read_rows, run_time, section,
-                               study_arguments, write_rows)
+from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,
                                 isothermal_sound_speed, muller_plathe_viscosity)
 from meso_luciani.studies import gallery_page, lammps, scene_folder
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("fluid-properties")
 
@@ -158,15 +158,10 @@ def run_all(workers, done=()):
     command, env = lammps()
     rows, start = list(done), time.time()
     todo = [job for job in jobs() if not any(same_run(r, *job) for r in done)]
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        futures = [pool.submit(measure, *job, command, env) for job in todo]
-        try:
-            for future in futures:
-                rows.append(future.result())
-                print(f"{len(rows)}: {rows[-1]}", flush=True)
-        except Exception:
-            pool.shutdown(cancel_futures=True)  # a failed run: say so now, not at the end
-            raise
+
+    def report(count, total, job, row):
+        print(f"{len(done) + count}: {row}", flush=True)
+    rows += run_jobs(lambda job: measure(*job, command, env), todo, workers, report=report)
     return rows, time.time() - start
 
 
@@ -368,7 +363,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page(), missing=True)
+    parser = arguments(__doc__, missing=True)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:

@@ -29,7 +29,6 @@ Writes examples/jet-into-medium/{jet-spreading.csv,jet-spreading.png} and the
 jet-into-medium-spreading section of doc/gallery.md.
 """
 
-import concurrent.futures
 import csv
 import math
 import pathlib
@@ -45,10 +44,11 @@ from scipy import optimize
 from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import last_block, read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import (publish, read_rows, run_time, section,
-                               study_arguments, write_rows)
+from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("jet-into-medium")
 
@@ -236,8 +236,7 @@ COLUMNS = ["seed", "T", "inside_fit", "nu", "Re", "settle_T", "x0", "n", "m", "b
 def run_all(workers):
     command, env = lammps()
     start = time.time()
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        results = list(pool.map(lambda s: run(s, command, env), SEEDS))
+    results = run_jobs(lambda seed: run(seed, command, env), SEEDS, workers)
     rows = [r for r, _ in results]
     write_rows(CSV, COLUMNS, rows)
     with open(PROFILES, "w", newline="") as f:
@@ -370,7 +369,7 @@ def budget_paragraph(rows):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
+    parser = arguments(__doc__)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:   # the budget again from the committed stations

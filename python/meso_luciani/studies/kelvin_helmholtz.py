@@ -31,7 +31,6 @@ Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and th
 kelvin-helmholtz-theory section of doc/gallery.md.
 """
 
-import concurrent.futures
 import math
 import pathlib
 import subprocess
@@ -47,11 +46,12 @@ from meso_luciani.flow import (interface_height, marker_mixing, mode_amplitude,
                                thermal_temperature)
 from meso_luciani.readers import blocks, read_chunk_profile, read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import (publish, read_rows, run_time, section,
-                               study_arguments, write_rows)
+from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.stability import fastest_mode, growth_rate
 from meso_luciani.studies import gallery_page, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T)
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("kelvin-helmholtz")
 
@@ -281,15 +281,13 @@ def run_all(workers, growth_only=False):
     """Every run of the study; with growth_only, the IP2 sweep is the committed one."""
     command, env = lammps()
     start = time.time()
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        growth = [pool.submit(growth_run, law, seed, command, env) for law in GROWTH_LAWS
-                  for seed in GROWTH_SEEDS]
-        layers = [] if growth_only else [pool.submit(layer_run, "ip2", *point, command, env)
-                                         for point in IP2_SWEEP]
-        layers += [] if growth_only else [pool.submit(layer_run, "ip1", rho, 0.01, 0, 0,
-                                                      command, env) for rho in (1.0, 2.0)]
-        growth_rows = [row for future in growth for row in future.result()]
-        layer_rows = read(IP2_CSV) if growth_only else [future.result() for future in layers]
+    growth = [(growth_run, (law, seed)) for law in GROWTH_LAWS for seed in GROWTH_SEEDS]
+    layers = [] if growth_only else (
+        [(layer_run, ("ip2", *point)) for point in IP2_SWEEP] +
+        [(layer_run, ("ip1", rho, 0.01, 0, 0)) for rho in (1.0, 2.0)])
+    results = run_jobs(lambda job: job[0](*job[1], command, env), growth + layers, workers)
+    growth_rows = [row for rows in results[:len(growth)] for row in rows]
+    layer_rows = read(IP2_CSV) if growth_only else results[len(growth):]
     return growth_rows, layer_rows, time.time() - start
 
 
@@ -529,7 +527,7 @@ def ip2_paragraph(verdicts, control):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
+    parser = arguments(__doc__)
     parser.add_argument("--growth-only", action="store_true",
                         help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
     args = parser.parse_args()

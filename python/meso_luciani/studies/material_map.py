@@ -33,7 +33,6 @@ Writes examples/material-map/{material-map.csv,material-map.png} and the materia
 doc/gallery.md.
 """
 
-import concurrent.futures
 import csv
 import math
 import pathlib
@@ -50,8 +49,10 @@ from scipy.spatial import cKDTree
 
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.docs import publish, run_time, section
 from meso_luciani.studies import gallery_page, lammps, scene_folder
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("material-map")
 
@@ -120,8 +121,7 @@ def parse_bulk_modulus(output):
 
 def compression_rows(seeds, jobs):
     runs = [(K, s) for K in K_VALUES for s in seeds]
-    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        moduli = list(pool.map(lambda ks: bulk_modulus(*ks), runs))
+    moduli = run_jobs(lambda run: bulk_modulus(*run), runs, jobs)
     return [{"K": K, "seed": s, "bulk_modulus": B} for (K, s), B in zip(runs, moduli)]
 
 
@@ -163,13 +163,13 @@ def sensitivity(rows):
 
 def run_all(seeds, jobs):
     cells = [(K, Rs, s) for K in K_VALUES for Rs in RS_VALUES for s in seeds]
-    rows, start = [], time.time()
-    with concurrent.futures.ProcessPoolExecutor(jobs) as pool:
-        for row in pool.map(one_cell, cells):
-            rows.append(row)
-            print(f"{len(rows)}/{len(cells)} K {row['K']:g} Rs {row['Rs']:g} seed {row['seed']}: "
-                  f"{classify(row)} (rest {row['at_rest']}, angle {row['angle']:.1f}, yield "
-                  f"{row['yield_tilt']:.1f}, squeeze {row['squeeze']:.3f})", flush=True)
+    start = time.time()
+
+    def report(done, total, cell, row):
+        print(f"{done}/{total} K {row['K']:g} Rs {row['Rs']:g} seed {row['seed']}: "
+              f"{classify(row)} (rest {row['at_rest']}, angle {row['angle']:.1f}, yield "
+              f"{row['yield_tilt']:.1f}, squeeze {row['squeeze']:.3f})", flush=True)
+    rows = run_jobs(one_cell, cells, jobs, processes=True, report=report)
     return rows, time.time() - start
 
 
@@ -301,8 +301,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
-    parser.add_argument("--seeds", type=int, default=len(SEEDS))
+    parser = arguments(__doc__, seeds=len(SEEDS))
     parser.add_argument("--compression", action="store_true",
                         help="with --from-csv: measure the bulk moduli again (a minute)")
     args = parser.parse_args()

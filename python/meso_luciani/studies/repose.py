@@ -16,7 +16,6 @@ Writes examples/repose/{repose.csv,repose.png,piles.png} and the repose section 
 doc/gallery.md.  Two runs at a time (--jobs).
 """
 
-import concurrent.futures
 import csv
 import math
 import pathlib
@@ -28,8 +27,10 @@ import numpy as np
 
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section, study_arguments
+from meso_luciani.docs import publish, run_time, section
 from meso_luciani.studies import gallery_page, scene_folder
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("repose")
 
@@ -77,17 +78,17 @@ def run_all(dims, seeds, jobs, done=()):
     """Every point of the sweeps over the seeds, except the (point, seed) pairs in `done`."""
     skip = {(key(r), int(r["seed"])) for r in done}
     runs = [dict(p, seed=s) for p in points(dims) for s in seeds if (key(p), s) not in skip]
-    rows, shapes = [], {}
+    shapes = {}
     start = time.time()
-    with concurrent.futures.ProcessPoolExecutor(jobs) as pool:
-        for row, shape in pool.map(one_run, runs):
-            rows.append(row)
-            if row["seed"] == seeds[0]:
-                shapes[key(row)] = shape
-            print(f"{len(rows)}/{len(runs)} {row['dim']}d {row['style']} disp {row['dispersity']} "
-                  f"spacing {row['spacing']} K {row['K']} Rs {row['Rs']} ambient {row['ambient']} "
-                  f"seed {row['seed']}: {row['angle']:.2f} deg, at rest {row['at_rest']}",
-                  flush=True)
+
+    def report(done, total, run, result):
+        row, shape = result
+        if row["seed"] == seeds[0]:
+            shapes[key(row)] = shape
+        print(f"{done}/{total} {row['dim']}d {row['style']} disp {row['dispersity']} "
+              f"spacing {row['spacing']} K {row['K']} Rs {row['Rs']} ambient {row['ambient']} "
+              f"seed {row['seed']}: {row['angle']:.2f} deg, at rest {row['at_rest']}", flush=True)
+    rows = [row for row, _ in run_jobs(one_run, runs, jobs, processes=True, report=report)]
     return rows, shapes, time.time() - start
 
 
@@ -272,11 +273,8 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page())
-    parser.add_argument("--missing", action="store_true",
-                        help="run only the piles repose.csv lacks, and add them to it")
+    parser = arguments(__doc__, missing=True, seeds=len(SEEDS))
     parser.add_argument("--dims", default="2,3")
-    parser.add_argument("--seeds", type=int, default=len(SEEDS))
     args = parser.parse_args()
     elapsed, shapes = None, {}
     if args.from_csv:   # the table and the plot again; piles.png needs the runs

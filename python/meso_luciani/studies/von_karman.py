@@ -42,7 +42,6 @@ Writes examples/von-karman/{strouhal.csv,strouhal.png} and the von-karman-strouh
 doc/gallery.md.  Runs in the 29Aug2024 LAMMPS of `make plugin-lammps` (as fluid-properties).
 """
 
-import concurrent.futures
 import pathlib
 import subprocess
 import sys
@@ -55,10 +54,11 @@ from scipy import optimize, signal
 
 from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import (publish, read_rows, run_time, section,
-                               study_arguments, write_rows)
+from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
+
+from meso_luciani.studies.runner import arguments, run_jobs
 
 HERE = scene_folder("von-karman")
 
@@ -311,13 +311,13 @@ def run_all(workers, done=()):
             if any(same(key(r), key(job)) for r in done)}
     todo = sorted((k for k in range(len(JOBS)) if k not in kept),
                   key=lambda k: -JOBS[k][2] ** 3 * JOBS[k][6] * JOBS[k][7] / JOBS[k][5])
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        futures = {k: pool.submit(run, JOBS[k], command, env) for k in todo}
-        rows = []
-        for k in range(len(JOBS)):
-            rows.append(kept[k] if k in kept else futures[k].result())
-            print(f"{JOBS[k]}: {dict((n, v) for n, v in rows[-1].items() if n != 'probe')}",
-                  flush=True)
+
+    def report(count, total, k, row):
+        print(f"{count}/{total} {JOBS[k]}: {dict((n, v) for n, v in row.items() if n != 'probe')}",
+              flush=True)
+    ran = dict(zip(todo, run_jobs(lambda k: run(JOBS[k], command, env), todo, workers,
+                                  report=report)))
+    rows = [kept[k] if k in kept else ran[k] for k in range(len(JOBS))]
     save_probes([r.pop("probe") for r in rows])
     return rows, time.time() - start
 
@@ -648,7 +648,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 def main():
-    parser = study_arguments(__doc__, gallery_page(), missing=True)
+    parser = arguments(__doc__, missing=True)
     args = parser.parse_args()
     elapsed = None
     if args.from_csv:   # nu, Re and Ma again from the current fluid-properties measurements

@@ -1,0 +1,95 @@
+# SPDX-License-Identifier: GPL-2.0-only
+# MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
+"""meso_luciani.studies: the registry, `python -m meso_luciani.studies`, and the runner every
+study's jobs go through (run_jobs), on jobs whose results are known."""
+
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from conftest import ROOT, version_independent
+from meso_luciani import studies
+from meso_luciani.studies.runner import arguments, run_jobs
+
+pytestmark = version_independent
+
+
+def square(x):
+    """A job for the process pool (a module-level function: it is pickled)."""
+    return os.getpid(), x * x
+
+
+def test_results_come_back_in_the_jobs_order_whatever_order_they_finish_in():
+    """The later jobs finish first here; run_jobs still returns job order and reports each in
+    that order.  Fails if results were collected as completed."""
+    reported = []
+    results = run_jobs(lambda d: (time.sleep(d), d)[1], [0.3, 0.2, 0.1, 0.0], 4,
+                       report=lambda done, total, job, result: reported.append((done, total, job)))
+    assert results == [0.3, 0.2, 0.1, 0.0]
+    assert reported == [(1, 4, 0.3), (2, 4, 0.2), (3, 4, 0.1), (4, 4, 0.0)]
+
+
+def test_workers_bound_the_jobs_running_at_once():
+    """Never more than `workers` jobs at a time (each LAMMPS takes a core)."""
+    running, peak, lock = [0], [0], threading.Lock()
+
+    def job(_):
+        with lock:
+            running[0] += 1
+            peak[0] = max(peak[0], running[0])
+        time.sleep(0.05)
+        with lock:
+            running[0] -= 1
+    run_jobs(job, range(8), 2)
+    assert peak[0] == 2
+
+
+def test_a_failed_job_raises_and_the_jobs_not_started_are_cancelled():
+    """The first failure surfaces at once: with one worker, at most the job the worker took
+    while the failure came back runs after it, not the remaining ones.  Fails if run_jobs
+    waited for every job before raising."""
+    ran = []
+
+    def job(n):
+        ran.append(n)
+        time.sleep(0.05)   # a run takes time: the failure comes back before the rest ran
+        if n == 1:
+            raise RuntimeError("run 1 failed")
+        return n
+    with pytest.raises(RuntimeError, match="run 1 failed"):
+        run_jobs(job, range(20), 1)
+    assert ran[:2] == [0, 1] and len(ran) <= 3, ran
+
+
+def test_processes_run_jobs_in_other_processes():
+    """processes=True: each job in a worker process (LAMMPS's Python module holds one LAMMPS
+    per process), not in this one."""
+    results = run_jobs(square, [1, 2, 3], 2, processes=True)
+    assert [r for _, r in results] == [1, 4, 9]
+    assert all(pid != os.getpid() for pid, _ in results)
+
+
+def test_every_registered_study_imports_and_runs_from_the_command_line():
+    """Each registry entry names a module with a main() and an examples/ folder that exists;
+    `python -m meso_luciani.studies` lists them all and NAME --help reaches the study's own
+    options."""
+    for name, (module_name, scene, _) in studies.REGISTRY.items():
+        assert callable(studies.module(name).main), name
+        assert studies.scene_folder(scene).is_dir(), scene
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
+    listing = subprocess.run([sys.executable, "-m", "meso_luciani.studies"], env=env,
+                             capture_output=True, text=True, check=True).stdout
+    assert all(f"  {name} " in listing for name in studies.REGISTRY)
+    helped = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "repose", "--help"],
+                            env=env, capture_output=True, text=True, check=True).stdout
+    assert "--from-csv" in helped and "--dims" in helped and "--seeds" in helped
+
+
+def test_the_shared_options_are_the_runners():
+    parsed = arguments("A study.", missing=True, seeds=5).parse_args(["--missing", "--seeds", "2"])
+    assert parsed.missing and parsed.seeds == 2 and parsed.jobs == 2 and not parsed.from_csv
+    assert not hasattr(arguments("A study.").parse_args([]), "seeds")
