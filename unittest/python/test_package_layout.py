@@ -30,9 +30,9 @@ def tracked_files():
 
 # What the repository's root may hold: the build, the docs' entry points and one folder per kind
 # of thing (doc/testing.md says which change goes where).
-ROOT_ENTRIES = {".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "LICENSE", "Makefile",
-                "README.md", "bench", "cmake", "doc", "examples", "python", "src", "tools",
-                "unittest"}
+ROOT_ENTRIES = {".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "CONTRIBUTING.md",
+                "LICENSE", "Makefile", "README.md", "bench", "cmake", "doc", "examples", "python",
+                "src", "tools", "unittest"}
 
 
 def test_the_root_holds_only_its_allowlist():
