@@ -14,7 +14,6 @@ import pathlib
 import re
 import shutil
 import subprocess
-import sys
 import tempfile
 
 import numpy as np
@@ -28,36 +27,142 @@ from meso_luciani.fluid import effective_viscosity
 from meso_luciani.granular import (avalanches, contact_force_statistics, fold_count, heap_shape,
                                    lane_observables, spreading_rate, thread_gaps)
 from meso_luciani.readers import read_chunk_profile, read_dump, read_local_dump, read_local_frames
-# The long studies (repose, avalanches, material-map, fluid-properties, kelvin-helmholtz, the
-# flow numbers, the Strouhal sweep, the jet's spreading: 5-45 minutes each) keep their sections
-# from their committed CSVs here; their own commands rerun them.  force-chains reruns (20 s),
-# and the 3D silo measures itself (also run alone).
-from meso_luciani.studies import avalanches as avalanche_study
+from meso_luciani import studies
 from meso_luciani.studies import flow_numbers
 from meso_luciani.studies import fluid_properties as fluid_study
-from meso_luciani.studies import jet_into_medium as jet_study
-from meso_luciani.studies import kelvin_helmholtz as kh_study
-from meso_luciani.studies import material_map as map_study
-from meso_luciani.studies import repose as repose_study
-from meso_luciani.studies import silo_3d
-from meso_luciani.studies import von_karman as strouhal_study
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
+
+def verdict_fluid_to_granular(scene, work, tmp, lanes, obs, frame):
+    """Aspect ratio against K."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    lines.append(f"Aspect ratio rises with K: {trend(aspect, True)}.")
+    return lines
+
+
+def verdict_dry_to_moist(scene, work, tmp, lanes, obs, frame):
+    """Slope, width and contacts from dry to moist."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    contacts = np.array([obs[k]["elastic_contacts"] for k in sorted(obs)])
+    lines.append(f"Slope falls from dry to moist: {trend(slope, False)}.  "
+                 f"Base width rises (spreading): {trend(width, True)}.  "
+                 f"Contacts per grain rise (closer packing of the softer grains, so part "
+                 f"of a lower heap is compaction): {trend(contacts, True)}.")
+    return lines
+
+
+def verdict_granular_to_creamy(scene, work, tmp, lanes, obs, frame):
+    """Aspect ratio against Rs."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    lines.append(f"Aspect ratio rises with Rs (the cream keeps its shape): "
+                 f"{trend(aspect, True)}.")
+    return lines
+
+
+def verdict_granular_column(scene, work, tmp, lanes, obs, frame):
+    """Run-out against the aspect ratio, beside experiments."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    half = 4.0    # L0: the columns are 8 grains wide
+    a = np.array([float(lane[6]) for lane in lanes]) / half
+    runout = np.array([obs[k]["width"] / 2 - half for k in sorted(obs)]) / half
+    p = np.polyfit(np.log(a), np.log(runout), 1)[0]
+    lines += ["| a = H0/L0 | " + " | ".join(f"{v:.2f}" for v in a) + " |",
+              "|---" * (len(a) + 1) + "|",
+              "| run-out dL/L0 | " + " | ".join(f"{v:.2f}" for v in runout) + " |", "",
+              f"Run-out rises with a: {trend(runout, True)}; a power-law fit gives "
+              f"dL/L0 ~ a^{p:.2f}.  Experiments on 2d collapses of real (frictional) "
+              f"grains find dL/L0 close to proportional to a below a of about 3 and "
+              f"growing as a^(2/3) above (Lube et al. 2005; Lajeunesse et al. 2005; "
+              f"Balmforth and Kerswell 2005), with dL/L0 near 1 at a = 1.  These "
+              f"grains have no tangential friction: at the smallest a they run out "
+              f"{runout[0]:.2f} L0 ({'further' if runout[0] > 1.2 else 'about as far'}), "
+              f"and the growth with a is "
+              f"{'weaker' if p < 0.6 else 'comparable'} (exponent {p:.2f} against "
+              f"2/3 to 1)."]
+    return lines
+
+
+def verdict_paste_on_ground(scene, work, tmp, lanes, obs, frame):
+    """Folds and gaps of the thread, beside an Rs = 1 contrast run."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    contrast = pathlib.Path(tmp) / "paste-rs1"
+    _, _, thin = run(scene, contrast, "-var", "Rs_first", "1", "-var", "Rs_last", "1",
+                     "-var", "image", "no")
+    thin_frame = thin.pop("frame")
+    thin.pop("frames")
+    for label, f in (("Rs = 4 (the scene)", frame), ("Rs = 1 (same K, Z)", thin_frame)):
+        gaps = thread_gaps(f["id"], f["x"], f["y"])
+        lines.append(f"* {label}: {fold_count(f['id'], f['x'])} folds (reversals of the "
+                     f"thread by more than 2 along its extrusion order, `fold_count`); "
+                     f"neighbours in extrusion order are {np.median(gaps):.2f} apart "
+                     f"(median), {np.percentile(gaps, 90):.2f} (90th percentile) "
+                     f"(`thread_gaps`: about 1 for a coherent thread).")
+    lines.append("")
+    lines.append("A fold count means something only for a coherent thread: at Rs = 1 "
+                 "the stream breaks apart and its ID order jumps about.")
+    return lines
+
+
+def verdict_granular_pile(scene, work, tmp, lanes, obs, frame):
+    """Contact-force statistics and the surface flux's bursts."""
+    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
+                            for name in ("aspect", "slope", "width"))
+    lines = []
+    stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
+    lines.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "
+                 f"`compute pair/local`): normalised width {stats['width']:.2f} "
+                 f"(0 for a uniform load, 1 for an exponential distribution); the tail "
+                 f"P(f > x) over 1 < f/<f> < 3 decays as exp(-{stats['tail_decay']:.2f} x) "
+                 f"(straightness r^2 = {stats['tail_r2']:.3f}; an exponential tail, "
+                 f"as in granular force chains, gives 1).")
+    series = np.loadtxt(work / f"{scene}.flux")
+    count, sizes, _ = avalanches(series[:, 1], series[:, 2])
+    flowing = series[:, 2]
+    lines.append("")
+    lines.append(f"Surface flux (grains flowing faster than 0.2 away from the jet, "
+                 f"`{scene}.flux`): median {np.median(flowing):.0f} grains, "
+                 f"{count} bursts above its running median (`avalanches`)" +
+                 (f", sizes {np.min(sizes):.0f} to {np.max(sizes):.0f} grain-time "
+                  f"units (median {np.median(sizes):.0f})" if count else "") +
+                 "." + (("  A tenth of the pile or more is flowing at any time "
+                         "(no tangential friction): these are bursts on a continuous "
+                         "surface flow rather than the separate avalanches of a "
+                         "frictional pile.") if np.median(flowing) > 0.1 * obs[1]["grains"]
+                        else ""))
+    return lines
+
+
 SCENES = [
     ("granular-pile", "section 5.1.2 (piles, avalanches, heterogeneous inner constraints)",
-     "Two sizes of dry grains (IP1) from a jet build a pile on a rough ground."),
+     "Two sizes of dry grains (IP1) from a jet build a pile on a rough ground.",
+     verdict_granular_pile),
     ("granular-column", "the classic granular column collapse (section 5.1.2's collapses)",
-     "Dry columns (IP1) 8 grains wide and 4 to 32 high collapse on a rough ground."),
+     "Dry columns (IP1) 8 grains wide and 4 to 32 high collapse on a rough ground.",
+     verdict_granular_column),
     ("fluid-to-granular", "section 5.1.5, Figures 8-9 (fluid spreading to granular piling)",
-     "IP3 columns (De = Dv) collapse; K rises lane by lane, Z with sqrt(K) (same damping ratio)."),
+     "IP3 columns (De = Dv) collapse; K rises lane by lane, Z with sqrt(K) (same damping ratio).",
+     verdict_fluid_to_granular),
     ("dry-to-moist", "section 5.1.3, Figure 6 (dry to moist granular matter)",
-     "The pour of granular-pile in four lanes: K falls from 3000 to 100 while Z rises from 0 to 3."),
+     "The pour of granular-pile in four lanes: K falls from 3000 to 100 while Z rises from 0 to 3.",
+     verdict_dry_to_moist),
     ("granular-to-creamy", "section 5.1.7, Figure 12 (granular to creamy)",
-     "Columns at granular K and Z; Rs = Dv/De rises from 1 to 4."),
+     "Columns at granular K and Z; Rs = Dv/De rises from 1 to 4.",
+     verdict_granular_to_creamy),
     ("paste-on-ground", "section 5.1.6, Figure 11 (pastes: twist-and-turn oozing, folds)",
-     "An IP5 paste (Rs = 4, K = 3000, Z = 30) extruded from a nozzle onto the ground."),
+     "An IP5 paste (Rs = 4, K = 3000, Z = 30) extruded from a nozzle onto the ground.",
+     verdict_paste_on_ground),
 ]
 
 
@@ -676,6 +781,24 @@ def von_karman(tmp, figures):
             "to 150 at Ma 0.5 and compares St with cylinder data.", ""]
 
 
+
+def study_section(name):
+    """A registered study's section (meso_luciani.studies: its gallery_section), as one of
+    this page's."""
+    return lambda tmp, figures: studies.module(name).gallery_section() + [""]
+
+
+# The page after the lane scenes, in order: the scenes that draw their own figures (each a
+# function of a scratch folder and the figures' folder, above) and the studies' sections.
+# The long studies (5-45 minutes each) give theirs from their committed CSVs; their own
+# commands rerun them.  force-chains reruns (20 s), and the 3D silo measures itself.
+PAGE = [study_section("behaviour-map"), gas_jets, kelvin_helmholtz, kelvin_helmholtz_jets,
+        von_karman, jet_into_medium, viscometer, solid_impact, melting, evaporation,
+        *map(study_section, ["silo-3d", "repose", "force-chains", "avalanches", "material-map",
+                             "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",
+                             "jet-into-medium"])]
+
+
 def main():
     figures = ROOT / "doc" / "figures" / "gallery"
     figures.mkdir(parents=True, exist_ok=True)
@@ -692,7 +815,7 @@ def main():
            "of the heap (`heap_shape`), *slope* = rise over run of its flanks (`pile_slope`),",
            "*contacts* and *links* = mean elastic contacts and viscous links per grain.", ""]
     with tempfile.TemporaryDirectory() as tmp:
-        for scene, paper, what in SCENES:
+        for scene, paper, what, verdict in SCENES:
             work = pathlib.Path(tmp) / scene
             log, lanes, obs = run(scene, work, "-var", "dump_count", "20")
             image = work / f"{scene}.png"
@@ -716,77 +839,9 @@ def main():
             out += ["", "Spreading rate over the second half of the run (growth of the half-width "
                         "per unit time, `spreading_rate`), lane by lane: " +
                     ", ".join(f"{r:.3f}" for r in rates) + "."]
-            aspect = np.array([obs[k]["aspect"] for k in sorted(obs)])
-            slope = np.array([obs[k]["slope"] for k in sorted(obs)])
-            width = np.array([obs[k]["width"] for k in sorted(obs)])
             out.append("")
-            if scene == "fluid-to-granular":
-                out.append(f"Aspect ratio rises with K: {trend(aspect, True)}.")
-            elif scene == "dry-to-moist":
-                contacts = np.array([obs[k]["elastic_contacts"] for k in sorted(obs)])
-                out.append(f"Slope falls from dry to moist: {trend(slope, False)}.  "
-                           f"Base width rises (spreading): {trend(width, True)}.  "
-                           f"Contacts per grain rise (closer packing of the softer grains, so part "
-                           f"of a lower heap is compaction): {trend(contacts, True)}.")
-            elif scene == "granular-to-creamy":
-                out.append(f"Aspect ratio rises with Rs (the cream keeps its shape): "
-                           f"{trend(aspect, True)}.")
-            elif scene == "granular-column":
-                half = 4.0    # L0: the columns are 8 grains wide
-                a = np.array([float(lane[6]) for lane in lanes]) / half
-                runout = np.array([obs[k]["width"] / 2 - half for k in sorted(obs)]) / half
-                p = np.polyfit(np.log(a), np.log(runout), 1)[0]
-                out += ["| a = H0/L0 | " + " | ".join(f"{v:.2f}" for v in a) + " |",
-                        "|---" * (len(a) + 1) + "|",
-                        "| run-out dL/L0 | " + " | ".join(f"{v:.2f}" for v in runout) + " |", "",
-                        f"Run-out rises with a: {trend(runout, True)}; a power-law fit gives "
-                        f"dL/L0 ~ a^{p:.2f}.  Experiments on 2d collapses of real (frictional) "
-                        f"grains find dL/L0 close to proportional to a below a of about 3 and "
-                        f"growing as a^(2/3) above (Lube et al. 2005; Lajeunesse et al. 2005; "
-                        f"Balmforth and Kerswell 2005), with dL/L0 near 1 at a = 1.  These "
-                        f"grains have no tangential friction: at the smallest a they run out "
-                        f"{runout[0]:.2f} L0 ({'further' if runout[0] > 1.2 else 'about as far'}), "
-                        f"and the growth with a is "
-                        f"{'weaker' if p < 0.6 else 'comparable'} (exponent {p:.2f} against "
-                        f"2/3 to 1)."]
-            elif scene == "paste-on-ground":
-                contrast = pathlib.Path(tmp) / "paste-rs1"
-                _, _, thin = run(scene, contrast, "-var", "Rs_first", "1", "-var", "Rs_last", "1",
-                                 "-var", "image", "no")
-                thin_frame = thin.pop("frame")
-                thin.pop("frames")
-                for label, f in (("Rs = 4 (the scene)", frame), ("Rs = 1 (same K, Z)", thin_frame)):
-                    gaps = thread_gaps(f["id"], f["x"], f["y"])
-                    out.append(f"* {label}: {fold_count(f['id'], f['x'])} folds (reversals of the "
-                               f"thread by more than 2 along its extrusion order, `fold_count`); "
-                               f"neighbours in extrusion order are {np.median(gaps):.2f} apart "
-                               f"(median), {np.percentile(gaps, 90):.2f} (90th percentile) "
-                               f"(`thread_gaps`: about 1 for a coherent thread).")
-                out.append("")
-                out.append("A fold count means something only for a coherent thread: at Rs = 1 "
-                           "the stream breaks apart and its ID order jumps about.")
-            elif scene == "granular-pile":
-                stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
-                out.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "
-                           f"`compute pair/local`): normalised width {stats['width']:.2f} "
-                           f"(0 for a uniform load, 1 for an exponential distribution); the tail "
-                           f"P(f > x) over 1 < f/<f> < 3 decays as exp(-{stats['tail_decay']:.2f} x) "
-                           f"(straightness r^2 = {stats['tail_r2']:.3f}; an exponential tail, "
-                           f"as in granular force chains, gives 1).")
-                series = np.loadtxt(work / f"{scene}.flux")
-                count, sizes, _ = avalanches(series[:, 1], series[:, 2])
-                flowing = series[:, 2]
-                out.append("")
-                out.append(f"Surface flux (grains flowing faster than 0.2 away from the jet, "
-                           f"`{scene}.flux`): median {np.median(flowing):.0f} grains, "
-                           f"{count} bursts above its running median (`avalanches`)" +
-                           (f", sizes {np.min(sizes):.0f} to {np.max(sizes):.0f} grain-time "
-                            f"units (median {np.median(sizes):.0f})" if count else "") +
-                           "." + (("  A tenth of the pile or more is flowing at any time "
-                                   "(no tangential friction): these are bursts on a continuous "
-                                   "surface flow rather than the separate avalanches of a "
-                                   "frictional pile.") if np.median(flowing) > 0.1 * obs[1]["grains"]
-                                  else ""))
+            if verdict:
+                out += verdict(scene, work, tmp, lanes, obs, frame)
             out.append("")
         # The same collapse at one small Z for every K: the reason the scene scales Z.
         work = pathlib.Path(tmp) / "fixed-z"
@@ -795,56 +850,9 @@ def main():
         fixed.pop("frame")
         fixed.pop("frames")
         fixed_aspect = [fixed[k]["aspect"] for k in sorted(fixed)]
-    bmap = ROOT / "examples" / "behaviour-map" / "behaviour-map.csv"
-    if bmap.exists():
-        import csv
-        cells = list(csv.DictReader(open(bmap)))
-        Rs_values = sorted({float(c["Rs"]) for c in cells})
-        K_values = sorted({float(c["K"]) for c in cells})
-        zone = {(float(c["K"]), float(c["Rs"])): c["zone"] for c in cells}
-        out += ["## behaviour-map", "",
-                "Paper: section 5.1.8, Figure 13 (the plane (K, Rs) at medium viscosity).  Made by "
-                "`python/meso_luciani/studies/behaviour_map.py` (not by this page's command; see its README).", "",
-                "![behaviour map](../examples/behaviour-map/behaviour-map.png)", "",
-                "| Rs \\ K | " + " | ".join(f"{k:.0f}" for k in K_values) + " |",
-                "|---" * (len(K_values) + 1) + "|"]
-        for rs in reversed(Rs_values):
-            out.append(f"| {rs:.2f} | " + " | ".join(zone[(k, rs)] for k in K_values) + " |")
-        creamy = {rs: sum(zone[(k, rs)] in ("B1", "B2") for k in K_values) for rs in Rs_values}
-        granular = [(k, rs) for (k, rs), z in zone.items() if z == "A3"]
-        out += ["", f"Creamy cells per row, from Rs = 1 to 4: "
-                    f"{', '.join(str(creamy[rs]) for rs in Rs_values)} (the paper: creamy as Rs "
-                    f"rises).  Granular (A3) cells: {len(granular)}" +
-                (f", at Rs {min(r for _, r in granular):.2f} to {max(r for _, r in granular):.2f}"
-                 if granular else "") +
-                "; the paper puts granular behaviour at high K (and low Rs).  Compressible cells "
-                "(A1, B1) have K up to " +
-                f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
-                " (the paper: compressible at low elasticity).", ""]
     with tempfile.TemporaryDirectory() as tmp:
-        out += gas_jets(tmp, figures)
-        out += kelvin_helmholtz(tmp, figures)
-        out += kelvin_helmholtz_jets(tmp, figures)
-        out += von_karman(tmp, figures)
-        out += jet_into_medium(tmp, figures)
-        out += viscometer(tmp, figures)
-        out += solid_impact(tmp, figures)
-        out += melting(tmp, figures)
-        out += evaporation(tmp, figures)
-        out += silo_3d.silo_section(ROOT / "examples" / "silo-3d") + [""]
-    out += repose_study.gallery_lines(repose_study.read_csv()) + [""]
-    out += force_chains_section() + [""]
-    out += avalanche_study.gallery_lines(avalanche_study.read(avalanche_study.SUMMARY),
-                                         avalanche_study.read(avalanche_study.EVENTS),
-                                         avalanche_study.read(avalanche_study.SUBPILES)) + [""]
-    out += map_study.gallery_lines(map_study.read_csv(), None,
-                                   map_study.read_csv(map_study.COMPRESSION_CSV)) + [""]
-    out += fluid_study.gallery_lines(fluid_study.read_csv()) + [""]
-    out += kh_study.gallery_lines(kh_study.refit(kh_study.read(kh_study.GROWTH_CSV)),
-                                  kh_study.read(kh_study.IP2_CSV)) + [""]
-    out += flow_numbers.gallery_lines(flow_numbers.read_csv()) + [""]
-    out += strouhal_study.gallery_lines(strouhal_study.read_csv()) + [""]
-    out += jet_study.gallery_lines(*jet_study.read_csv()[:1]) + [""]
+        for section in PAGE:
+            out += section(tmp, figures)
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",
@@ -865,16 +873,6 @@ def main():
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md and", len(SCENES), "pictures")
 
-
-def force_chains_section():
-    """The force-chains study, run: its picture and its section's lines."""
-    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "force-chains",
-                             "--gallery", ""], capture_output=True, text=True, check=True,
-                            env=dict(os.environ, PYTHONPATH=str(ROOT / "python")))
-    text = result.stdout
-    start = text.index("<!-- repose-force-chains:")
-    end = text.index("<!-- /repose-force-chains -->") + len("<!-- /repose-force-chains -->")
-    return text[start:end].splitlines()
 
 
 if __name__ == "__main__":

@@ -273,6 +273,11 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
           for r in block_rows], ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read(SUMMARY), read(EVENTS), read(SUBPILES))
+
+
 def main():
     parser = arguments(__doc__)
     parser.add_argument("--subpiles", action="store_true",

@@ -90,6 +90,34 @@ def draw(rows, path):
     fig.savefig(path, dpi=120)
 
 
+def gallery_section():
+    """The map's section of doc/gallery.md, from its committed CSV."""
+    cells = list(csv.DictReader(open(HERE / "behaviour-map.csv")))
+    Rs_values = sorted({float(c["Rs"]) for c in cells})
+    K_values = sorted({float(c["K"]) for c in cells})
+    zone = {(float(c["K"]), float(c["Rs"])): c["zone"] for c in cells}
+    out = ["## behaviour-map", "",
+           "Paper: section 5.1.8, Figure 13 (the plane (K, Rs) at medium viscosity).  Made by "
+           "`python/meso_luciani/studies/behaviour_map.py` (not by this page's command; see its README).", "",
+           "![behaviour map](../examples/behaviour-map/behaviour-map.png)", "",
+           "| Rs \\ K | " + " | ".join(f"{k:.0f}" for k in K_values) + " |",
+           "|---" * (len(K_values) + 1) + "|"]
+    for rs in reversed(Rs_values):
+        out.append(f"| {rs:.2f} | " + " | ".join(zone[(k, rs)] for k in K_values) + " |")
+    creamy = {rs: sum(zone[(k, rs)] in ("B1", "B2") for k in K_values) for rs in Rs_values}
+    granular = [(k, rs) for (k, rs), z in zone.items() if z == "A3"]
+    out += ["", f"Creamy cells per row, from Rs = 1 to 4: "
+                f"{', '.join(str(creamy[rs]) for rs in Rs_values)} (the paper: creamy as Rs "
+                f"rises).  Granular (A3) cells: {len(granular)}" +
+            (f", at Rs {min(r for _, r in granular):.2f} to {max(r for _, r in granular):.2f}"
+             if granular else "") +
+            "; the paper puts granular behaviour at high K (and low Rs).  Compressible cells "
+            "(A1, B1) have K up to " +
+            f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
+            " (the paper: compressible at low elasticity)."]
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--short", action="store_true")

@@ -182,6 +182,11 @@ def gallery_lines(rows, elapsed=None):
         "section).", ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read_csv())
+
+
 def main():
     parser = arguments(__doc__)
     args = parser.parse_args()

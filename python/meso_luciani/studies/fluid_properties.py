@@ -362,6 +362,11 @@ def gallery_lines(rows, elapsed=None):
         "is hypersonic.", ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read_csv())
+
+
 def main():
     parser = arguments(__doc__, missing=True)
     args = parser.parse_args()

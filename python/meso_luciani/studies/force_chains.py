@@ -33,6 +33,23 @@ PILES = {"dispersity 0.2 (the study's base)": {"dim": 2, "dispersity": 0.2, "see
          "monodisperse": {"dim": 2, "dispersity": 0.0, "seed": 4767}}
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md: the piles run again (about 20 s), in a process of
+    its own (the LAMMPS Python module holds one LAMMPS a process)."""
+    import os
+    import subprocess
+    import sys
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "force-chains",
+                             "--gallery", ""], capture_output=True, text=True, check=True,
+                            env=dict(os.environ, PYTHONPATH=os.pathsep.join(
+                                [str(pathlib.Path(__file__).resolve().parents[2]),
+                                 os.environ.get("PYTHONPATH", "")])))
+    text = result.stdout
+    start = text.index("<!-- repose-force-chains:")
+    end = text.index("<!-- /repose-force-chains -->") + len("<!-- /repose-force-chains -->")
+    return text[start:end].splitlines()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--gallery", default=str(gallery_page()))

@@ -368,6 +368,11 @@ def budget_paragraph(rows):
            "measured)."))
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(*read_csv()[:1])
+
+
 def main():
     parser = arguments(__doc__)
     args = parser.parse_args()

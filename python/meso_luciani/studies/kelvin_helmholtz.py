@@ -526,6 +526,11 @@ def ip2_paragraph(verdicts, control):
     return [text]
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(refit(read(GROWTH_CSV)), read(IP2_CSV))
+
+
 def main():
     parser = arguments(__doc__)
     parser.add_argument("--growth-only", action="store_true",

@@ -300,6 +300,11 @@ def gallery_lines(rows, elapsed=None, moduli=()):
         "to each pile's last stretch):", "", *sens, ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read_csv(), None, read_csv(COMPRESSION_CSV))
+
+
 def main():
     parser = arguments(__doc__, seeds=len(SEEDS))
     parser.add_argument("--compression", action="store_true",

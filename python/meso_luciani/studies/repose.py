@@ -272,6 +272,11 @@ def gallery_lines(rows, elapsed=None):
         "first):", "", *findings, ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read_csv())
+
+
 def main():
     parser = arguments(__doc__, missing=True, seeds=len(SEEDS))
     parser.add_argument("--dims", default="2,3")

@@ -108,6 +108,11 @@ def draw_silo(ax, frame, style, title):
     ax.set_yticks([])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md: the scene run over its seeds (a few minutes)."""
+    return silo_section(HERE)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--short", action="store_true", help="150 grains of each size, short runs")

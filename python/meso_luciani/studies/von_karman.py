@@ -647,6 +647,11 @@ def gallery_lines(rows, elapsed=None):
         "cools; the sweep is therefore run with IP1.", ""])
 
 
+def gallery_section():
+    """The study's section of doc/gallery.md, from its committed CSVs."""
+    return gallery_lines(read_csv())
+
+
 def main():
     parser = arguments(__doc__, missing=True)
     args = parser.parse_args()
