@@ -53,8 +53,18 @@ pair_coeff 1 1 2000 1.0 10 1.0''')
 meso_luciani.run_scene(lmp, 'ground-rest', steps=10)
 from meso_luciani import repose   # the studies' scene, from the installed examples
 assert str(repose.SCENE).startswith('$prefix/') and repose.SCENE.exists(), repose.SCENE
+from meso_luciani import studies   # the studies find their installed scenes, and no gallery
+for name, (_, scene, _) in studies.REGISTRY.items():
+    assert str(studies.scene_folder(scene)).startswith('$prefix/'), name
+    assert studies.scene_folder(scene).is_dir() and callable(studies.module(name).main), name
+assert studies.gallery_page() == '', studies.gallery_page()
 print('installed package: ok')
 "
+# python -m meso_luciani.studies lists the studies from the installed package
+"${clean_env[@]}" /usr/bin/python3 -c "$site
+import runpy, sys
+sys.argv = ['meso_luciani.studies']
+runpy.run_module('meso_luciani.studies', run_name='__main__')" | grep -q "^  von-karman "
 
 # An interpreter without the lammps module gets told which one to use.
 if message=$("${clean_env[@]}" /usr/bin/python3 -S -c "import sys; sys.path.insert(0, '$prefix/$python_dir'); import meso_luciani" 2>&1); then
