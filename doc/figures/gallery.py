@@ -35,10 +35,14 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
 
 
+def lane_series(obs, name):
+    """One observable of every lane (lane_observables), in lane order."""
+    return np.array([obs[k][name] for k in sorted(obs)])
+
+
 def verdict_fluid_to_granular(scene, work, tmp, lanes, obs, frame):
     """Aspect ratio against K."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
+    aspect = lane_series(obs, "aspect")
     lines = []
     lines.append(f"Aspect ratio rises with K: {trend(aspect, True)}.")
     return lines
@@ -46,10 +50,10 @@ def verdict_fluid_to_granular(scene, work, tmp, lanes, obs, frame):
 
 def verdict_dry_to_moist(scene, work, tmp, lanes, obs, frame):
     """Slope, width and contacts from dry to moist."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
+    slope = lane_series(obs, "slope")
+    width = lane_series(obs, "width")
     lines = []
-    contacts = np.array([obs[k]["elastic_contacts"] for k in sorted(obs)])
+    contacts = lane_series(obs, "elastic_contacts")
     lines.append(f"Slope falls from dry to moist: {trend(slope, False)}.  "
                  f"Base width rises (spreading): {trend(width, True)}.  "
                  f"Contacts per grain rise (closer packing of the softer grains, so part "
@@ -59,8 +63,7 @@ def verdict_dry_to_moist(scene, work, tmp, lanes, obs, frame):
 
 def verdict_granular_to_creamy(scene, work, tmp, lanes, obs, frame):
     """Aspect ratio against Rs."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
+    aspect = lane_series(obs, "aspect")
     lines = []
     lines.append(f"Aspect ratio rises with Rs (the cream keeps its shape): "
                  f"{trend(aspect, True)}.")
@@ -69,12 +72,10 @@ def verdict_granular_to_creamy(scene, work, tmp, lanes, obs, frame):
 
 def verdict_granular_column(scene, work, tmp, lanes, obs, frame):
     """Run-out against the aspect ratio, beside experiments."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
     lines = []
     half = 4.0    # L0: the columns are 8 grains wide
     a = np.array([float(lane[6]) for lane in lanes]) / half
-    runout = np.array([obs[k]["width"] / 2 - half for k in sorted(obs)]) / half
+    runout = (lane_series(obs, "width") / 2 - half) / half
     p = np.polyfit(np.log(a), np.log(runout), 1)[0]
     lines += ["| a = H0/L0 | " + " | ".join(f"{v:.2f}" for v in a) + " |",
               "|---" * (len(a) + 1) + "|",
@@ -94,8 +95,6 @@ def verdict_granular_column(scene, work, tmp, lanes, obs, frame):
 
 def verdict_paste_on_ground(scene, work, tmp, lanes, obs, frame):
     """Folds and gaps of the thread, beside an Rs = 1 contrast run."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
     lines = []
     contrast = pathlib.Path(tmp) / "paste-rs1"
     _, _, thin = run(scene, contrast, "-var", "Rs_first", "1", "-var", "Rs_last", "1",
@@ -117,8 +116,7 @@ def verdict_paste_on_ground(scene, work, tmp, lanes, obs, frame):
 
 def verdict_granular_pile(scene, work, tmp, lanes, obs, frame):
     """Contact-force statistics and the surface flux's bursts."""
-    aspect, slope, width = (np.array([obs[k][name] for k in sorted(obs)])
-                            for name in ("aspect", "slope", "width"))
+    width = lane_series(obs, "width")
     lines = []
     stats = contact_force_statistics(read_local_dump(work / f"{scene}.forces")[:, 1])
     lines.append(f"Contact forces ({stats['contacts']} repulsive contacts, from "

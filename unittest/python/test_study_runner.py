@@ -93,3 +93,27 @@ def test_the_shared_options_are_the_runners():
     parsed = arguments("A study.", missing=True, seeds=5).parse_args(["--missing", "--seeds", "2"])
     assert parsed.missing and parsed.seeds == 2 and parsed.jobs == 2 and not parsed.from_csv
     assert not hasattr(arguments("A study.").parse_args([]), "seeds")
+
+
+def test_collect_reads_runs_or_adds_to_the_committed_rows():
+    """collect(): --from-csv runs nothing (redraw rewrites the rows); --missing passes the
+    committed rows to run_all and gives no run time (the CSV's is the study's); a full run
+    gives its own.  Fails if --from-csv ran anything or --missing lost the committed rows."""
+    import argparse
+    from meso_luciani.studies.runner import collect
+    committed, written, ran = [{"k": 1}], [], []
+
+    def run_all(jobs, done):
+        ran.append(list(done))
+        return list(done) + [{"k": 2}], 12.5
+    args = argparse.Namespace(from_csv=True, jobs=2, missing=False)
+    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append,
+                            redraw=lambda rs: [dict(r, redrawn=True) for r in rs])
+    assert rows == [{"k": 1, "redrawn": True}] and elapsed is None and not ran
+    assert written == [rows]
+    args = argparse.Namespace(from_csv=False, jobs=2, missing=True)
+    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append)
+    assert rows == [{"k": 1}, {"k": 2}] and elapsed is None and ran[-1] == committed
+    args = argparse.Namespace(from_csv=False, jobs=2, missing=False)
+    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append)
+    assert rows == [{"k": 2}] and elapsed == 12.5 and ran[-1] == []

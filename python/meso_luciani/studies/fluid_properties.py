@@ -43,7 +43,7 @@ from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,
                                 isothermal_sound_speed, muller_plathe_viscosity)
 from meso_luciani.studies import gallery_page, lammps, scene_folder
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import arguments, collect, run_jobs
 
 HERE = scene_folder("fluid-properties")
 
@@ -370,14 +370,7 @@ def gallery_section():
 def main():
     parser = arguments(__doc__, missing=True)
     args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:
-        rows = read_csv()
-    else:
-        rows, elapsed = run_all(args.jobs, read_csv() if args.missing else ())
-        write_csv(rows)
-        if args.missing:
-            elapsed = None  # the run time of the whole study is the CSV's
+    rows, elapsed = collect(args, read_csv, run_all, write_csv)
     draw(rows)
     publish(gallery_lines(rows, elapsed), args.gallery, "fluid-properties")
 

@@ -58,3 +58,20 @@ def run_jobs(function, jobs, workers, processes=False, report=None):
             pool.shutdown(cancel_futures=True)
             raise
     return results
+
+
+def collect(args, read, run_all, write, redraw=None):
+    """The rows a study draws, and the wall time of the run that made them: with --from-csv
+    its committed rows (`redraw` recomputes what other studies' measurements change, and the
+    rows are written again); else those run_all(jobs, done) returns, written, where `done`
+    are the committed rows under --missing (whose run time is then the CSV's: None)."""
+    if args.from_csv:
+        rows = read()
+        if redraw:
+            rows = redraw(rows)
+            write(rows)
+        return rows, None
+    done = read() if getattr(args, "missing", False) else ()
+    rows, elapsed = run_all(args.jobs, done)
+    write(rows)
+    return rows, None if done else elapsed

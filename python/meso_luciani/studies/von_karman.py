@@ -58,7 +58,7 @@ from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import arguments, collect, run_jobs
 
 HERE = scene_folder("von-karman")
 
@@ -655,19 +655,14 @@ def gallery_section():
 def main():
     parser = arguments(__doc__, missing=True)
     args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:   # nu, Re and Ma again from the current fluid-properties measurements
+
+    def redraw(rows):   # nu, Re and Ma again from the current fluid-properties measurements
         fluid_rows = fluid_properties.read_csv()
-        rows = [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
-                 **envelope(r["probe"][:, 0], r["probe"][:, 1], r["D"])}
-                for r in read_with_probes()]
-        write_csv(rows)
-    else:
-        rows, elapsed = run_all(args.jobs, read_with_probes() if args.missing else ())
-        write_csv(rows)
-        if args.missing:
-            elapsed = None   # the run time is the CSV's
-        rows = read_with_probes()
+        return [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
+                 **envelope(r["probe"][:, 0], r["probe"][:, 1], r["D"])} for r in rows]
+    rows, elapsed = collect(args, read_with_probes, run_all, write_csv, redraw)
+    if not args.from_csv:
+        rows = read_with_probes()   # with the probe records the run set apart
     draw(rows)
     publish(gallery_lines(rows, elapsed), args.gallery, "von-karman-strouhal")
 
