@@ -40,7 +40,10 @@ def test_growth_fit_on_a_known_exponential(tmp_path):
 
 def held_thickness(tmp_path, nu):
     command, env = lammps_command()
-    variables = {"law": "ip1", "delta": 8, "k": 0.3, "nu": nu, "time": 100, "settle": 20,
+    # no mode is kicked, so k only sets the box's length (2 pi delta / k): 0.6, half the
+    # study's box, holds (seed 7, 29Aug2024) 1.07 with nu and spreads to 1.63 without, as the
+    # study's length did (1.11, 1.75) at twice the cost
+    variables = {"law": "ip1", "delta": 8, "k": 0.6, "nu": nu, "time": 100, "settle": 20,
                  "amplitude": 0.0, "seed": 7}
     return STUDY.run_scene("in.kelvin-helmholtz-linear", variables, command, env,
                            lambda folder, out: STUDY.read_profile(
