@@ -798,6 +798,9 @@ PAGE = [study_section("behaviour-map"), gas_jets, kelvin_helmholtz, kelvin_helmh
 
 
 def main():
+    # The page's scenes run in build/lmp-meso (its commands say so), and so do the studies it
+    # runs again (meso_luciani.studies.lammps reads the target).
+    os.environ.setdefault("MESO_LUCIANI_TARGET", "debian")
     figures = ROOT / "doc" / "figures" / "gallery"
     figures.mkdir(parents=True, exist_ok=True)
     out = ["# Gallery", "",
