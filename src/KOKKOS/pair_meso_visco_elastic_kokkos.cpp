@@ -219,10 +219,7 @@ template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::upload_
 // to date on the steps that run them (at list rebuilds, and when the network is checked).
 template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::sync_for_host_checks()
 {
-  const bool network = setting.dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
-      (update->setupflag ||
-       (setting.dtcheck.every > 0 && update->ntimestep % setting.dtcheck.every == 0));
-  if (neighbor->ago == 0 || network)
+  if (neighbor->ago == 0 || setting.dtcheck.network_due(lmp))
     atomKK->sync(Host, X_MASK | V_MASK | TYPE_MASK | TAG_MASK | RADIUS_MASK | RMASS_MASK);
 }
 

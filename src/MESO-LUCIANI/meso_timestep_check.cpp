@@ -144,3 +144,10 @@ double MesoTimestepCheck::smallest_mass(LAMMPS *lmp, int groupbit)
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, lmp->world);
   return global;
 }
+
+bool MesoTimestepCheck::network_due(LAMMPS *lmp) const
+{
+  const Update *update = lmp->update;
+  return policy != NO && update->whichflag == 1 &&
+      (update->setupflag || (every > 0 && update->ntimestep % every == 0));
+}

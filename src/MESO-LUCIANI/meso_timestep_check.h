@@ -55,6 +55,9 @@ class MesoTimestepCheck {
   // the atoms now there, before the step they would take with a dt that is too large.
   // Asked only on reneighbouring steps, when atoms can change, and costs nothing otherwise.
   bool atoms_changed(class LAMMPS *lmp);
+  // Whether the pair style checks its contact network on this step: at the setup of a run,
+  // and every N steps of it under "every N"; never in a minimization or under "dtcheck no".
+  bool network_due(class LAMMPS *lmp) const;
 
   // The smallest atom mass: per type or per atom (rmass), over `groupbit`'s atoms on all ranks.
   static double smallest_mass(class LAMMPS *lmp, int groupbit);

@@ -137,7 +137,6 @@ size_t PairMesoViscoElastic::index(int i, int j) const
   return size_t(i) * (atom->ntypes + 1) + j;
 }
 
-// "KEYWORD FIRST|SECOND" at arg[iarg]: whether the value is SECOND; anything else is an error.
 void PairMesoViscoElastic::settings(int narg, char **arg)
 {
   int iarg = 0;
@@ -734,10 +733,7 @@ void PairMesoViscoElastic::prepare_compute()
   if (setting.crossing_resolved && neighbor->ago == 0) check_crossing_margin();
   if (neighbor->ago == 0) check_neighbor_settings();
   if (setting.size_by_radius && neighbor->ago == 0) check_radii();
-  if (setting.dtcheck.policy != MesoTimestepCheck::NO && update->whichflag == 1 &&
-      (update->setupflag ||
-       (setting.dtcheck.every > 0 && update->ntimestep % setting.dtcheck.every == 0)))
-    advise_network();
+  if (setting.dtcheck.network_due(lmp)) advise_network();
 }
 
 MesoLuciani::TableView PairMesoViscoElastic::table_view() const

@@ -8,7 +8,7 @@ import os
 import subprocess
 import sys
 
-from conftest import ROOT, debian_only
+from conftest import debian_only
 from meso_luciani.granular import ZONES
 
 

@@ -22,7 +22,6 @@ section of doc/gallery.md.
 import csv
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -34,7 +33,7 @@ from meso_luciani.clusters import rigid_clusters
 from meso_luciani.readers import read_dump
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, run_time, section
-from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import examples, lammps, scene_folder
 
 from meso_luciani.studies.runner import arguments, run_jobs
 

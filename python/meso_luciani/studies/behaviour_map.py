@@ -17,7 +17,6 @@ import os
 import pathlib
 import re
 import subprocess
-import sys
 import tempfile
 
 import numpy as np
@@ -27,7 +26,7 @@ from meso_luciani.granular import (classify, compression, hexatic_order, lane_ob
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import examples, lammps, scene_folder
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import run_jobs
 
 HERE = scene_folder("behaviour-map")
 

@@ -27,7 +27,6 @@ import csv
 import math
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -35,7 +34,7 @@ import time
 from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import read_dump
 from meso_luciani.docs import publish, run_time, section
-from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import examples, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
 from meso_luciani.studies.runner import arguments, run_jobs

@@ -25,23 +25,20 @@ fluid-properties section of doc/gallery.md.
 """
 
 import math
-import os
 import pathlib
 import re
 import subprocess
-import sys
 import tempfile
 import time
 
 import numpy as np
-from scipy import stats
 
 
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,
                                 isothermal_sound_speed, muller_plathe_viscosity)
-from meso_luciani.studies import gallery_page, lammps, scene_folder
+from meso_luciani.studies import lammps, scene_folder
 
 from meso_luciani.studies.runner import arguments, collect, run_jobs
 

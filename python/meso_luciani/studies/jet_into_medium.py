@@ -33,7 +33,6 @@ import csv
 import math
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -45,7 +44,7 @@ from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import last_block, read_dump
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
-from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import examples, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
 from meso_luciani.studies.runner import arguments, run_jobs

@@ -34,7 +34,6 @@ kelvin-helmholtz-theory section of doc/gallery.md.
 import math
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -48,7 +47,7 @@ from meso_luciani.readers import blocks, read_chunk_profile, read_dump
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
 from meso_luciani.stability import fastest_mode, growth_rate
-from meso_luciani.studies import gallery_page, lammps, scene_folder
+from meso_luciani.studies import lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T)
 
 from meso_luciani.studies.runner import arguments, run_jobs

@@ -35,10 +35,8 @@ doc/gallery.md.
 
 import csv
 import math
-import pathlib
 import re
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -50,7 +48,7 @@ from scipy.spatial import cKDTree
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, run_time, section
-from meso_luciani.studies import gallery_page, lammps, scene_folder
+from meso_luciani.studies import lammps, scene_folder
 
 from meso_luciani.studies.runner import arguments, run_jobs
 

@@ -18,8 +18,6 @@ doc/gallery.md.  Two runs at a time (--jobs).
 
 import csv
 import math
-import pathlib
-import sys
 import time
 
 import numpy as np
@@ -28,7 +26,7 @@ import numpy as np
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import publish, run_time, section
-from meso_luciani.studies import gallery_page, scene_folder
+from meso_luciani.studies import scene_folder
 
 from meso_luciani.studies.runner import arguments, run_jobs
 

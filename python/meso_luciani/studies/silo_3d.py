@@ -11,10 +11,8 @@ made by doc/figures/gallery.py).  Full: 3 seeds x 2 styles, about 2 minutes on 2
 """
 
 import argparse
-import os
 import pathlib
 import subprocess
-import sys
 import tempfile
 
 import numpy as np

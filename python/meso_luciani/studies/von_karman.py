@@ -44,7 +44,6 @@ doc/gallery.md.  Runs in the 29Aug2024 LAMMPS of `make plugin-lammps` (as fluid-
 
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -55,7 +54,7 @@ from scipy import optimize, signal
 from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)
 from meso_luciani.readers import read_dump
 from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
-from meso_luciani.studies import examples, gallery_page, lammps, scene_folder
+from meso_luciani.studies import examples, lammps, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
 from meso_luciani.studies.runner import arguments, collect, run_jobs
