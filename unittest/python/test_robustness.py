@@ -661,3 +661,26 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
         assert lmp.extract_global("ntimestep") == 0 and lmp.get_natoms() == 0
     finally:
         lmp.close()
+
+
+@pytest.mark.parametrize("argv", [["no-such-study"], ["repose", "--jobs", "many"],
+                                  ["repose", "--no-such-option"]])
+def test_a_bad_study_command_line_stops_with_a_clear_message(argv):
+    """python -m meso_luciani.studies with an unknown study, a value that is not a number or
+    an unknown option: exit status 2, a message naming what was wrong (and the studies there
+    are), no run started and no traceback.  Fails if a bad name fell through to a KeyError."""
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    from meso_luciani.studies import REGISTRY
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", *argv],
+                            env=dict(os.environ, PYTHONPATH=str(ROOT / "python")),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2, result
+    assert "Traceback" not in result.stderr, result.stderr
+    if argv[0] not in REGISTRY:
+        assert "no study 'no-such-study'" in result.stderr
+        assert all(name in result.stderr for name in REGISTRY)
+    else:
+        assert argv[-1] in result.stderr or "invalid int value" in result.stderr, result.stderr
