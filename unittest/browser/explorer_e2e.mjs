@@ -164,7 +164,7 @@ try {
   failed = true;
 } finally {
   if (browser) await browser.close();
-  server.kill("SIGINT");
+  server.kill("SIGTERM");
   await sleep(500);
   server.kill("SIGKILL");
 }

@@ -163,8 +163,8 @@ def start_server(tmp_path, *options, descriptors=None):
         else:
             wait_for(lambda: state(url)["worker_pid"] is not None)
         yield url, int(match.group(2)), process
-    finally:
-        process.send_signal(signal.SIGINT)
+    finally:    # SIGTERM: SIGINT is ignored where the suite runs in a background job
+        process.send_signal(signal.SIGTERM)
         try:
             process.wait(timeout=10)
         except subprocess.TimeoutExpired:
@@ -247,6 +247,28 @@ def test_a_killed_worker_is_restarted_and_the_user_told(server):
     assert after["worker_pid"] != before["worker_pid"]
     assert "The simulation stopped" in after["message"]["text"]
     assert "restarts" in after["message"]["text"]
+
+
+@debian_only
+def test_sigterm_stops_the_server_and_its_worker_at_once(tmp_path):
+    """`kill` (SIGTERM) stops the explorer as Ctrl-C does: it exits 0 within seconds and its
+    worker goes with it.  Fails if SIGTERM kills the server outright (exit -15, the worker left
+    running) or if the server ignores it (the wait times out)."""
+    serving = start_server(tmp_path, "--run-unwatched")
+    url, _, process = next(serving)
+    worker_pid = state(url)["worker_pid"]
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=5) == 0
+    assert wait_for(lambda: not running(worker_pid), timeout=5)
+    serving.close()
+
+
+def running(pid):
+    """Whether the process exists and is not a zombie (one whose new parent has not reaped it)."""
+    try:
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
 
 
 async def talk(url, messages, read_for=2.0):

@@ -5,6 +5,7 @@
 
 import argparse
 import asyncio
+import signal
 import sys
 
 from .scenes import SCENES
@@ -46,6 +47,9 @@ def main(argv=None):
     def ready(url):
         print(f"meso_luciani explorer: {url}  (Ctrl-C stops it)", flush=True)
 
+    # `kill`, a service manager or a test stops it with SIGTERM: the same clean stop as Ctrl-C
+    # (the worker ended, the port closed), not an exit that leaves the worker behind.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         asyncio.run(serve(args.port, args.scene, args.particles, args.workdir, ready,
                           max(0.0, args.time_scale), args.run_unwatched, args.heartbeat,
