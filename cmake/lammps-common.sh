@@ -11,5 +11,10 @@ ccache_options() {
   echo "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache"
 }
 export CCACHE_DIR=${CCACHE_DIR:-$cache/ccache} CCACHE_BASEDIR=${CCACHE_BASEDIR:-$cache}
+# Depend mode: on a miss, the compiler's own -MD list of headers (CMake passes -MD) keys the
+# object, instead of a second, preprocessor-only pass over each file: on a fresh machine every
+# file misses, and that pass is 1-3 s of a KOKKOS file's 9-17 s.  The two copies still share
+# their objects (the headers' paths are relative to CCACHE_BASEDIR).
+export CCACHE_DEPEND=${CCACHE_DEPEND:-1}
 # The two 29Aug2024 builds with KOKKOS take about 1.5 GB.
 export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
