@@ -50,10 +50,13 @@ def first_100_steps(tree, accelerated):
             if re.match(r"\s*run\s", line) and not continued:
                 lines[n] = "thermo_modify format float %.15g\nrun 100\nquit"
                 break
-            if re.match(r"\s*if\s.*\"run\s[^\"]*\"", line) and not continued:
+            # a run that an `if` commands, on its line or on one the `if` continues to (the
+            # channel's settling run, before the flow starts): cut too, and so is the next
+            # run, for when the `if` does not run it
+            if (re.match(r"\s*if\s.*\"run\s[^\"]*\"", line) and not continued) or \
+                    (continued and re.match(r'\s*"run\s[^"]*"', line)):
                 lines[n] = re.sub(r'"run\s[^"]*"',
                                   '"thermo_modify format float %.15g" "run 100" "quit"', line)
-                break
         script.write_text("\n".join(lines))
 
 
