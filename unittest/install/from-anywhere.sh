@@ -58,6 +58,8 @@ for name, (_, scene, _) in studies.REGISTRY.items():
     assert str(studies.scene_folder(scene)).startswith('$prefix/'), name
     assert studies.scene_folder(scene).is_dir() and callable(studies.module(name).main), name
 assert studies.gallery_page() == '', studies.gallery_page()
+from meso_luciani import scenes   # every registered input, installed
+assert all(str(p).startswith('$prefix/') and p.is_file() for p in scenes.inputs()), scenes.inputs()
 print('installed package: ok')
 "
 # python -m meso_luciani.studies lists the studies from the installed package

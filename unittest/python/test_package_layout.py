@@ -200,6 +200,25 @@ def test_doc_links_point_at_rst_pages_and_restrictions_name_the_package(page):
 EXAMPLE_INPUTS = sorted(p for p in (ROOT / "examples").glob("*/in.*"))
 
 
+def test_every_scene_is_registered_once_with_its_inputs_and_readme():
+    """examples/ and meso_luciani.scenes agree: every folder is a registered scene with a
+    README, every input script in it is one its entry lists (make-logs.sh and the gallery read
+    the entry), and every module an entry names has its gallery section.  A new input or folder
+    that is not registered, or an entry whose input was renamed, fails it."""
+    from meso_luciani import scenes
+    folders = {p.name for p in (ROOT / "examples").iterdir() if p.is_dir()}
+    assert folders == set(scenes.REGISTRY), (sorted(folders - set(scenes.REGISTRY)),
+                                             sorted(set(scenes.REGISTRY) - folders))
+    assert sorted(scenes.inputs()) == EXAMPLE_INPUTS
+    for name in scenes.REGISTRY:
+        assert (ROOT / "examples" / name / "README.md").is_file(), name
+        module = scenes.module(name)
+        assert module is None or callable(module.gallery_section), name
+        if scenes.get(name).short is not None:     # its main input has the short mode
+            text = scenes.inputs(name)[0].read_text()
+            assert "${short}" in text or re.search(r"^variable\s+short\s+index", text, re.M), name
+
+
 @pytest.mark.parametrize("script", EXAMPLE_INPUTS,
                          ids=[str(p.relative_to(ROOT / "examples")) for p in EXAMPLE_INPUTS])
 def test_every_example_input_has_a_log_of_the_version_it_names(script):

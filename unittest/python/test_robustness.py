@@ -684,3 +684,22 @@ def test_a_bad_study_command_line_stops_with_a_clear_message(argv):
         assert all(name in result.stderr for name in REGISTRY)
     else:
         assert argv[-1] in result.stderr or "invalid int value" in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("argv,expected", [
+    (["inputs", "no-such-scene"], "no scene no-such-scene; the scenes are"),
+    (["logs"], "unknown command 'logs' (list or inputs)")])
+def test_a_bad_scenes_command_line_stops_with_a_clear_message(argv, expected):
+    """python -m meso_luciani.scenes (which examples/make-logs.sh reads) with an unknown scene
+    or command: exit status 2, a message naming it, nothing on the standard output (so
+    make-logs.sh runs no input) and no traceback.  Fails if an unknown scene printed nothing
+    and exited 0, as a silent empty list would."""
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.scenes", *argv],
+                            env=dict(os.environ, PYTHONPATH=str(ROOT / "python")),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and result.stdout == "", result
+    assert expected in result.stderr and "Traceback" not in result.stderr, result.stderr

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, measurement, run_lmp_meso, version_independent
+from meso_luciani import scenes
 from meso_luciani.granular import lane_observables
 from meso_luciani.readers import read_dump
 
@@ -22,9 +23,10 @@ pytestmark = version_independent
 
 
 def run_example(name, workdir, script=None, **variables):
-    """examples/<name>/in.<name> (or the named script there) in short mode, without pictures,
-    with -var NAME VALUE for each keyword; must finish without an ERROR.  Returns the log."""
-    args = ["-var", "short", "1", "-var", "scenes", str(ROOT / "examples"), "-var", "image", "no"]
+    """examples/<name>/in.<name> (or the named script there) in the short mode its registration
+    gives (meso_luciani.scenes), with -var NAME VALUE for each keyword; must finish without an
+    ERROR.  Returns the log."""
+    args = ["-var", "scenes", str(ROOT / "examples"), *scenes.short_variables(name)]
     for key, value in variables.items():
         args += ["-var", key, str(value)]
     text = (ROOT / "examples" / name / (script or f"in.{name}")).read_text()
