@@ -14,8 +14,9 @@ from meso_luciani.granular import ZONES
 
 @debian_only      # the map drives build/lmp-meso itself
 def test_short_map_has_the_zones_where_the_paper_puts_them(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "behaviour-map", "--short", "--out", str(tmp_path)], capture_output=True, text=True,
-                            env=dict(os.environ), timeout=900)
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "behaviour-map",
+                             "--short", "--out", str(tmp_path), "--gallery", ""],
+                            capture_output=True, text=True, env=dict(os.environ), timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "6/6 rows done" in result.stdout
     rows = list(csv.DictReader(open(tmp_path / "behaviour-map.csv")))

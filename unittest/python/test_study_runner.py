@@ -13,7 +13,7 @@ import pytest
 
 from conftest import ROOT, version_independent
 from meso_luciani import studies
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study, arguments, run_jobs
 
 pytestmark = version_independent
 
@@ -74,11 +74,12 @@ def test_processes_run_jobs_in_other_processes():
 
 
 def test_every_registered_study_imports_and_runs_from_the_command_line():
-    """Each registry entry names a module with a main() and an examples/ folder that exists;
-    `python -m meso_luciani.studies` lists them all and NAME --help reaches the study's own
-    options."""
+    """Each registry entry names a module whose STUDY is a runner.Study (its main() that
+    study's) and an examples/ folder that exists; `python -m meso_luciani.studies` lists them
+    all and NAME --help reaches the study's own options."""
     for name, (module_name, scene, _) in studies.REGISTRY.items():
-        assert callable(studies.module(name).main), name
+        module = studies.module(name)
+        assert isinstance(module.STUDY, Study) and module.main == module.STUDY.main, name
         assert studies.scene_folder(scene).is_dir(), scene
     env = dict(os.environ, PYTHONPATH=str(ROOT / "python"))
     listing = subprocess.run([sys.executable, "-m", "meso_luciani.studies"], env=env,
@@ -95,25 +96,70 @@ def test_the_shared_options_are_the_runners():
     assert not hasattr(arguments("A study.").parse_args([]), "seeds")
 
 
-def test_collect_reads_runs_or_adds_to_the_committed_rows():
-    """collect(): --from-csv runs nothing (redraw rewrites the rows); --missing passes the
-    committed rows to run_all and gives no run time (the CSV's is the study's); a full run
-    gives its own.  Fails if --from-csv ran anything or --missing lost the committed rows."""
-    import argparse
-    from meso_luciani.studies.runner import collect
-    committed, written, ran = [{"k": 1}], [], []
+class Squares(Study):
+    """A study whose jobs are numbers and whose rows are their squares, kept in memory."""
+    name, doc, missing = "squares", "Squares of numbers.", True
 
-    def run_all(jobs, done):
-        ran.append(list(done))
-        return list(done) + [{"k": 2}], 12.5
-    args = argparse.Namespace(from_csv=True, jobs=2, missing=False)
-    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append,
-                            redraw=lambda rs: [dict(r, redrawn=True) for r in rs])
-    assert rows == [{"k": 1, "redrawn": True}] and elapsed is None and not ran
-    assert written == [rows]
-    args = argparse.Namespace(from_csv=False, jobs=2, missing=True)
-    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append)
-    assert rows == [{"k": 1}, {"k": 2}] and elapsed is None and ran[-1] == committed
-    args = argparse.Namespace(from_csv=False, jobs=2, missing=False)
-    rows, elapsed = collect(args, lambda: list(committed), run_all, written.append)
-    assert rows == [{"k": 2}] and elapsed == 12.5 and ran[-1] == []
+    def __init__(self, committed):
+        self.committed, self.written, self.ran, self.drawn = list(committed), [], [], []
+
+    def jobs(self, args, done):
+        return [n for n in range(4) if n * n not in done]
+
+    def run(self, n):
+        self.ran.append(n)
+        return n * n
+
+    def rows(self, results, done, args):
+        return sorted(list(done) + list(results))
+
+    def read(self):
+        return list(self.committed)
+
+    def write(self, rows):
+        self.written.append(rows)
+
+    def redraw(self, rows, args):
+        return [r for r in rows]     # a new list: the redrawn rows are written again
+
+    def draw(self, rows):
+        self.drawn.append(rows)
+
+    def section(self, rows, elapsed):
+        return [f"squares {rows} in {'the CSV' if elapsed is None else 'a run'}"]
+
+
+def test_a_study_reads_runs_or_adds_to_its_committed_rows(capsys):
+    """Study.main: --from-csv runs nothing and writes the redrawn rows; --missing runs only the
+    jobs the committed rows lack, keeps those rows and gives no run time (the CSV's is the
+    study's); a full run gives its own.  Each draws its rows and prints its section.  Fails if
+    --from-csv ran anything or --missing lost the committed rows or ran them again."""
+    study = Squares([0, 4])
+    study.main(["--from-csv", "--gallery", ""])
+    assert study.ran == [] and study.written == [[0, 4]] and study.drawn == [[0, 4]]
+    assert "squares [0, 4] in the CSV" in capsys.readouterr().out
+    study = Squares([0, 4])
+    study.main(["--missing", "--jobs", "1", "--gallery", ""])
+    assert study.ran == [1, 3] and study.written == [[0, 1, 4, 9]]
+    assert "squares [0, 1, 4, 9] in the CSV" in capsys.readouterr().out
+    study = Squares([0, 4])
+    study.main(["--jobs", "2", "--gallery", ""])
+    assert sorted(study.ran) == [0, 1, 2, 3] and study.written == [[0, 1, 4, 9]]
+    assert "squares [0, 1, 4, 9] in a run" in capsys.readouterr().out
+
+
+def test_a_study_puts_its_section_in_the_page_between_its_markers(tmp_path):
+    """The section goes into --gallery's page in place of the study's old one, the rest of
+    the page as it was."""
+    from meso_luciani.docs import section
+
+    class Marked(Squares):
+        def section(self, rows, elapsed):
+            return section("squares", "a test", [f"rows {rows}"])
+    page = tmp_path / "gallery.md"
+    page.write_text("# Gallery\n\n<!-- squares: written by a test -->\nold\n<!-- /squares -->\n"
+                    "\n## Where this differs from the paper\n")
+    Marked([0, 1, 4, 9]).main(["--from-csv", "--gallery", str(page)])
+    text = page.read_text()
+    assert "rows [0, 1, 4, 9]" in text and "old" not in text
+    assert text.startswith("# Gallery") and text.endswith("## Where this differs from the paper\n")

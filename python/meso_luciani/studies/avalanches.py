@@ -32,10 +32,10 @@ from scipy import ndimage
 from meso_luciani.clusters import rigid_clusters
 from meso_luciani.readers import read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section
+from meso_luciani.docs import run_time, section
 from meso_luciani.studies import examples, lammps, scene_folder
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study, run_jobs
 
 HERE = scene_folder("avalanches")
 
@@ -110,35 +110,6 @@ def subpiles(point, seed, workdir):
 def feed_start(params):
     # the pour, then the 150 time units of rest (in.avalanches: settle_time)
     return params["pour_time"] + 150.0
-
-
-def run_all(jobs):
-    rows, event_rows, series_by_point = [], [], {}
-    start = time.time()
-    with tempfile.TemporaryDirectory() as tmp:
-        runs = [(n, p, s) for n, p in enumerate(POINTS) for s in SEEDS]
-        for params, series, wall in run_jobs(
-                lambda job: run(job[1], job[2], pathlib.Path(tmp) / f"{job[0]}-{job[2]}"),
-                runs, jobs):
-            quiet, sizes, durations = events(series, feed_start(params))
-            label = point_label(params)
-            rows.append({"point": label, "seed": params["seed"], "quiet_fraction": quiet,
-                         "events": len(sizes), "mean_size": float(np.mean(sizes)) if sizes else 0,
-                         "largest": max(sizes, default=0.0), "wall_s": wall})
-            event_rows += [{"point": label, "seed": params["seed"], "size": s, "duration": d}
-                           for s, d in zip(sizes, durations)]
-            if params["seed"] == SEEDS[0]:
-                series_by_point[label] = series
-            print(f"{label} seed {params['seed']}: quiet {quiet:.3f}, {len(sizes)} events",
-                  flush=True)
-        block_rows, block_frames = [], {}
-        for row, frame in run_jobs(
-                lambda job: subpiles(job[1], SEEDS[0], pathlib.Path(tmp) / f"sub{job[0]}"),
-                list(enumerate(POINTS)), jobs):
-            block_rows.append(row)
-            block_frames[row["point"]] = frame
-            print(f"{row['point']}: sub-piles {row}", flush=True)
-    return rows, event_rows, series_by_point, block_rows, block_frames, time.time() - start
 
 
 def point_label(params):
@@ -272,36 +243,88 @@ def gallery_lines(rows, event_rows, block_rows=(), elapsed=None):
           for r in block_rows], ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read(SUMMARY), read(EVENTS), read(SUBPILES))
+def heap_rows(params, series, wall):
+    """A fed heap's summary row and event rows."""
+    quiet, sizes, durations = events(series, feed_start(params))
+    label = point_label(params)
+    row = {"point": label, "seed": params["seed"], "quiet_fraction": quiet,
+           "events": len(sizes), "mean_size": float(np.mean(sizes)) if sizes else 0,
+           "largest": max(sizes, default=0.0), "wall_s": wall}
+    return row, [{"point": label, "seed": params["seed"], "size": s, "duration": d}
+                 for s, d in zip(sizes, durations)]
 
 
-def main():
-    parser = arguments(__doc__)
-    parser.add_argument("--subpiles", action="store_true",
-                        help="with --from-csv: run the sub-pile runs again (a minute)")
-    args = parser.parse_args()
-    elapsed, series = None, {}
-    if args.from_csv and args.subpiles:
-        rows, event_rows = read(SUMMARY), read(EVENTS)
+class Avalanches(Study):
+    """Its rows: the fed heaps' summary and events, the sub-pile runs', and (from runs only)
+    each point's first-seed flux series and largest block's frames, which the pictures draw."""
+    name, doc = "avalanches", __doc__
+
+    def options(self, parser):
+        parser.add_argument("--subpiles", action="store_true",
+                            help="with --from-csv: run the sub-pile runs again (a minute)")
+
+    def jobs(self, args, done):
+        return ([("heap", n, p, s) for n, p in enumerate(POINTS) for s in SEEDS] +
+                [("subpiles", n, p, SEEDS[0]) for n, p in enumerate(POINTS)])
+
+    def run(self, job):
+        kind, n, point, seed = job
         with tempfile.TemporaryDirectory() as tmp:
-            results = [subpiles(p, SEEDS[0], pathlib.Path(tmp) / f"sub{n}")
-                       for n, p in enumerate(POINTS)]
-        block_rows = [r for r, _ in results]
-        write(SUBPILES, block_rows)
-        draw_blocks({r["point"]: frame for r, frame in results})
-    elif args.from_csv:
-        rows, event_rows, block_rows = read(SUMMARY), read(EVENTS), read(SUBPILES)
-    else:
-        rows, event_rows, series, block_rows, block_frames, elapsed = run_all(args.jobs)
-        write(SUMMARY, rows)
-        write(EVENTS, event_rows)
-        write(SUBPILES, block_rows)
-        draw_blocks(block_frames)
-    draw(rows, event_rows, series)
-    lines = gallery_lines(rows, event_rows, block_rows, elapsed)
-    publish(lines, args.gallery, "avalanches")
+            if kind == "heap":
+                return run(point, seed, pathlib.Path(tmp) / f"{n}-{seed}")
+            return subpiles(point, seed, pathlib.Path(tmp) / f"sub{n}")
+
+    def report(self, done, total, job, result):
+        if job[0] == "heap":
+            row, _ = heap_rows(*result)
+            print(f"{done}/{total} {row['point']} seed {row['seed']}: quiet "
+                  f"{row['quiet_fraction']:.3f}, {row['events']} events", flush=True)
+        else:
+            print(f"{done}/{total} {result[0]['point']}: sub-piles {result[0]}", flush=True)
+
+    def rows(self, results, done, args):
+        rows = {"summary": [], "events": [], "series": {}, "subpiles": [], "frames": {}}
+        for job, result in zip(self.jobs(args, done), results):
+            if job[0] == "heap":
+                row, event_rows = heap_rows(*result)
+                rows["summary"].append(row)
+                rows["events"] += event_rows
+                if row["seed"] == SEEDS[0]:
+                    rows["series"][row["point"]] = result[1]
+            else:
+                rows["subpiles"].append(result[0])
+                rows["frames"][result[0]["point"]] = result[1]
+        return rows
+
+    def read(self):
+        return {"summary": read(SUMMARY), "events": read(EVENTS), "series": {},
+                "subpiles": read(SUBPILES), "frames": {}}
+
+    def write(self, rows):
+        write(SUMMARY, rows["summary"])
+        write(EVENTS, rows["events"])
+        write(SUBPILES, rows["subpiles"])
+
+    def redraw(self, rows, args):
+        if args.subpiles:   # the sub-pile runs alone again: the other CSVs stay as committed
+            results = run_jobs(self.run, [("subpiles", n, p, SEEDS[0])
+                                          for n, p in enumerate(POINTS)], args.jobs)
+            rows["subpiles"] = [row for row, _ in results]
+            rows["frames"] = {row["point"]: frame for row, frame in results}
+            write(SUBPILES, rows["subpiles"])
+        return rows
+
+    def draw(self, rows):
+        if rows["frames"]:
+            draw_blocks(rows["frames"])
+        draw(rows["summary"], rows["events"], rows["series"])
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows["summary"], rows["events"], rows["subpiles"], elapsed)
+
+
+STUDY = Avalanches()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

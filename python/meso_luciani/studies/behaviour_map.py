@@ -3,6 +3,7 @@
 """The behaviour map of Luciani 2000, Figure 13: the (K, Rs) plane at medium Z, classified.
 
     PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies behaviour-map [--short] [--out DIR] [--jobs N]
+    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies behaviour-map --from-csv   # redraw
 
 Runs in.behaviour-map at six Rs from 1 to 4 (each run holds six K lanes, 30 to 30000), in
 parallel over the cores, and writes behaviour-map.csv (every observable of every cell) and
@@ -11,9 +12,7 @@ and its thresholds are meso_luciani.granular.classify / THRESHOLDS.  --short run
 short columns of the tests.
 """
 
-import argparse
 import csv
-import os
 import pathlib
 import re
 import subprocess
@@ -26,7 +25,8 @@ from meso_luciani.granular import (classify, compression, hexatic_order, lane_ob
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import examples, lammps, scene_folder
 
-from meso_luciani.studies.runner import run_jobs
+from meso_luciani.docs import section
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("behaviour-map")
 
@@ -89,15 +89,15 @@ def draw(rows, path):
     fig.savefig(path, dpi=120)
 
 
-def gallery_section():
-    """The map's section of doc/gallery.md, from its committed CSV."""
-    cells = list(csv.DictReader(open(HERE / "behaviour-map.csv")))
+def gallery_lines(cells):
+    """The map's section of doc/gallery.md, from its cells."""
     Rs_values = sorted({float(c["Rs"]) for c in cells})
     K_values = sorted({float(c["K"]) for c in cells})
     zone = {(float(c["K"]), float(c["Rs"])): c["zone"] for c in cells}
     out = ["## behaviour-map", "",
            "Paper: section 5.1.8, Figure 13 (the plane (K, Rs) at medium viscosity).  Made by "
-           "`python/meso_luciani/studies/behaviour_map.py` (not by this page's command; see its README).", "",
+           "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies behaviour-map` (see its "
+           "README).", "",
            "![behaviour map](../examples/behaviour-map/behaviour-map.png)", "",
            "| Rs \\ K | " + " | ".join(f"{k:.0f}" for k in K_values) + " |",
            "|---" * (len(K_values) + 1) + "|"]
@@ -114,31 +114,59 @@ def gallery_section():
             "(A1, B1) have K up to " +
             f"{max([k for (k, rs), z in zone.items() if z in ('A1', 'B1')] or [0]):.0f}" +
             " (the paper: compressible at low elasticity)."]
-    return out
+    return section("behaviour-map", "python/meso_luciani/studies/behaviour_map.py", out)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--short", action="store_true")
-    parser.add_argument("--out", default=str(HERE))
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    args = parser.parse_args()
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory() as tmp:
-        rows = [row for lane_rows in run_jobs(
-                    lambda job: run_row(job[1], args.short, pathlib.Path(tmp) / f"rs{job[0]}"),
-                    list(enumerate(RS)), args.jobs,
-                    report=lambda done, total, job, _: print(
-                        f"behaviour-map: {done}/{total} rows done (Rs = {job[1]:.2f})", flush=True))
-                for row in lane_rows]
-    rows.sort(key=lambda r: (r["Rs"], r["K"]))
-    with open(out / "behaviour-map.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    draw(rows, out / "behaviour-map.png")
-    print(f"behaviour-map: wrote {out / 'behaviour-map.csv'} and {out / 'behaviour-map.png'}")
+class BehaviourMap(Study):
+    """Its rows are the map's cells; --out puts the CSV and the picture elsewhere."""
+    name, doc = "behaviour-map", __doc__
+
+    def options(self, parser):
+        parser.add_argument("--short", action="store_true",
+                            help="the small, short columns of the tests")
+        parser.add_argument("--out", default=str(HERE),
+                            help="the folder of behaviour-map.csv and behaviour-map.png")
+
+    def folder(self):
+        args = getattr(self, "args", None)   # none: gallery_section() reads the committed map
+        out = pathlib.Path(args.out) if args else HERE
+        out.mkdir(parents=True, exist_ok=True)
+        return out
+
+    def jobs(self, args, done):
+        return list(enumerate(RS))
+
+    def run(self, job):
+        with tempfile.TemporaryDirectory() as tmp:
+            return run_row(job[1], self.args.short, pathlib.Path(tmp) / f"rs{job[0]}")
+
+    def report(self, done, total, job, _):
+        print(f"behaviour-map: {done}/{total} rows done (Rs = {job[1]:.2f})", flush=True)
+
+    def rows(self, results, done, args):
+        return sorted((row for lane_rows in results for row in lane_rows),
+                      key=lambda r: (r["Rs"], r["K"]))
+
+    def read(self):
+        with open(self.folder() / "behaviour-map.csv") as f:
+            return [{k: (v if k == "zone" else float(v)) for k, v in row.items()}
+                    for row in csv.DictReader(f)]
+
+    def write(self, rows):
+        with open(self.folder() / "behaviour-map.csv", "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+
+    def draw(self, rows):
+        draw(rows, self.folder() / "behaviour-map.png")
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows)
+
+
+STUDY = BehaviourMap()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

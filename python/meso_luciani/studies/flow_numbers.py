@@ -33,11 +33,11 @@ import time
 
 from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import publish, run_time, section
-from meso_luciani.studies import examples, lammps, scene_folder
+from meso_luciani.docs import run_time, section, write_rows
+from meso_luciani.studies import examples, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("fluid-properties")
 
@@ -126,13 +126,6 @@ def numbers(row, fluid_rows):
 COLUMNS = ["scene", "law", "U", "L", "meaning", "T", "family", "wall_s"]
 
 
-def run_all(workers):
-    command, env = lammps()
-    start = time.time()
-    rows = run_jobs(lambda entry: run_scene(entry, command, env), SCENES, workers)
-    return rows, time.time() - start
-
-
 def read_csv():
     with open(CSV) as f:
         return [{k: (float(v) if k in ("U", "L", "T", "wall_s") else v) for k, v in r.items()}
@@ -181,24 +174,31 @@ def gallery_lines(rows, elapsed=None):
         "section).", ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read_csv())
+def write_csv(rows):
+    write_rows(CSV, COLUMNS, rows)
 
 
-def main():
-    parser = arguments(__doc__)
-    args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:
-        rows = read_csv()
-    else:
-        rows, elapsed = run_all(args.jobs)
-        with open(CSV, "w", newline="") as f:
-            writer = csv.DictWriter(f, COLUMNS)
-            writer.writeheader()
-            writer.writerows({k: r[k] for k in COLUMNS} for r in rows)
-    publish(gallery_lines(rows, elapsed), args.gallery, "flow-numbers")
+class FlowNumbers(Study):
+    name, doc = "flow-numbers", __doc__
+
+    def jobs(self, args, done):
+        return SCENES
+
+    def run(self, entry):
+        return run_scene(entry, self.command, self.env)
+
+    def read(self):
+        return read_csv()
+
+    def write(self, rows):
+        write_csv(rows)
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows, elapsed)
+
+
+STUDY = FlowNumbers()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

@@ -35,12 +35,12 @@ import numpy as np
 
 
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
+from meso_luciani.docs import read_rows, run_time, section, write_rows
 from meso_luciani.fluid import (dashpot_viscosity, green_kubo_viscosity,
                                 isothermal_sound_speed, muller_plathe_viscosity)
-from meso_luciani.studies import lammps, scene_folder
+from meso_luciani.studies import scene_folder
 
-from meso_luciani.studies.runner import arguments, collect, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("fluid-properties")
 
@@ -148,18 +148,6 @@ def jobs():
     out += [("ip1", "eos", SEEDS[0], {"T": t, "rho": rho, "damp": 0.1})
             for t in HOT_TEMPERATURES for rho in HOT_DENSITIES]
     return out
-
-
-def run_all(workers, done=()):
-    """Every job of the study not among the rows `done`: those rows and the new ones."""
-    command, env = lammps()
-    rows, start = list(done), time.time()
-    todo = [job for job in jobs() if not any(same_run(r, *job) for r in done)]
-
-    def report(count, total, job, row):
-        print(f"{len(done) + count}: {row}", flush=True)
-    rows += run_jobs(lambda job: measure(*job, command, env), todo, workers, report=report)
-    return rows, time.time() - start
 
 
 COLUMNS = ["law", "method", "seed", "target_T", "rate", "rho", "damp", "thermostat", "eta",
@@ -359,17 +347,33 @@ def gallery_lines(rows, elapsed=None):
         "is hypersonic.", ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read_csv())
+class FluidProperties(Study):
+    name, doc, missing = "fluid-properties", __doc__, True
+
+    def jobs(self, args, done):
+        return [job for job in jobs() if not any(same_run(r, *job) for r in done)]
+
+    def run(self, job):
+        return measure(*job, self.command, self.env)
+
+    def report(self, count, total, job, row):
+        print(f"{count}/{total}: {row}", flush=True)
+
+    def read(self):
+        return read_csv()
+
+    def write(self, rows):
+        write_csv(rows)
+
+    def draw(self, rows):
+        draw(rows)
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows, elapsed)
 
 
-def main():
-    parser = arguments(__doc__, missing=True)
-    args = parser.parse_args()
-    rows, elapsed = collect(args, read_csv, run_all, write_csv)
-    draw(rows)
-    publish(gallery_lines(rows, elapsed), args.gallery, "fluid-properties")
+STUDY = FluidProperties()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

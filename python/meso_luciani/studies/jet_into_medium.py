@@ -43,11 +43,11 @@ from scipy import optimize
 from meso_luciani.flow import thermal_temperature
 from meso_luciani.readers import last_block, read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
-from meso_luciani.studies import examples, lammps, scene_folder
+from meso_luciani.docs import read_rows, run_time, section, write_rows
+from meso_luciani.studies import examples, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("jet-into-medium")
 
@@ -232,21 +232,6 @@ COLUMNS = ["seed", "T", "inside_fit", "nu", "Re", "settle_T", "x0", "n", "m", "b
            "flux_change", "mean_flow_change", "reynolds_change", "pressure_change", "wall_s"]
 
 
-def run_all(workers):
-    command, env = lammps()
-    start = time.time()
-    results = run_jobs(lambda seed: run(seed, command, env), SEEDS, workers)
-    rows = [r for r, _ in results]
-    write_rows(CSV, COLUMNS, rows)
-    with open(PROFILES, "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["seed", "x", "U_c", "b", "M", "flux", "mean_flow_flux",
-                         "fluctuation_flux", "reynolds_stress"])
-        for (r, st) in results:
-            writer.writerows([r["seed"], *map(float, s)] for s in st)
-    return rows, time.time() - start
-
-
 def read_csv():
     rows = read_rows(CSV, flags=("inside_fit",))
     data = np.loadtxt(PROFILES, delimiter=",", skiprows=1)
@@ -367,26 +352,51 @@ def budget_paragraph(rows):
            "measured)."))
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(*read_csv()[:1])
+def write_csv(rows, profiles):
+    write_rows(CSV, COLUMNS, rows)
+    with open(PROFILES, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["seed", "x", "U_c", "b", "M", "flux", "mean_flow_flux",
+                         "fluctuation_flux", "reynolds_stress"])
+        for seed, st in profiles.items():
+            writer.writerows([int(seed), *map(float, s)] for s in st)
 
 
-def main():
-    parser = arguments(__doc__)
-    args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:   # the budget again from the committed stations
-        rows, profiles = read_csv()
+class JetIntoMedium(Study):
+    """Its rows are (the seeds' rows, each seed's stations)."""
+    name, doc = "jet-into-medium-spreading", __doc__
+
+    def jobs(self, args, done):
+        return SEEDS
+
+    def run(self, seed):
+        return run(seed, self.command, self.env)
+
+    def rows(self, results, done, args):
+        return [r for r, _ in results], {r["seed"]: st for r, st in results}
+
+    def read(self):
+        return read_csv()
+
+    def write(self, rows):
+        write_csv(*rows)
+
+    def redraw(self, rows, args):   # the budget again from the committed stations
+        rows, profiles = rows
         for r in rows:
             st = profiles[r["seed"]]
             r.update(budget(st[fitted(st)]))
-        write_rows(CSV, COLUMNS, rows)
-    else:
-        rows, elapsed = run_all(args.jobs)
-        rows, profiles = read_csv()
-    draw(rows, profiles)
-    publish(gallery_lines(rows, elapsed), args.gallery, "jet-into-medium-spreading")
+        return rows, profiles
+
+    def draw(self, rows):
+        draw(*rows)
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows[0], elapsed)
+
+
+STUDY = JetIntoMedium()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

@@ -45,12 +45,12 @@ from meso_luciani.flow import (interface_height, marker_mixing, mode_amplitude,
                                thermal_temperature)
 from meso_luciani.readers import blocks, read_chunk_profile, read_dump
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
+from meso_luciani.docs import read_rows, run_time, section, write_rows
 from meso_luciani.stability import fastest_mode, growth_rate
-from meso_luciani.studies import lammps, scene_folder
+from meso_luciani.studies import scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T)
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("kelvin-helmholtz")
 
@@ -274,20 +274,6 @@ def write(path, columns, rows):
 
 def read(path):
     return read_rows(path, text=("law",))
-
-
-def run_all(workers, growth_only=False):
-    """Every run of the study; with growth_only, the IP2 sweep is the committed one."""
-    command, env = lammps()
-    start = time.time()
-    growth = [(growth_run, (law, seed)) for law in GROWTH_LAWS for seed in GROWTH_SEEDS]
-    layers = [] if growth_only else (
-        [(layer_run, ("ip2", *point)) for point in IP2_SWEEP] +
-        [(layer_run, ("ip1", rho, 0.01, 0, 0)) for rho in (1.0, 2.0)])
-    results = run_jobs(lambda job: job[0](*job[1], command, env), growth + layers, workers)
-    growth_rows = [row for rows in results[:len(growth)] for row in rows]
-    layer_rows = read(IP2_CSV) if growth_only else results[len(growth):]
-    return growth_rows, layer_rows, time.time() - start
 
 
 def coherent_growth(law, k_delta, seeds=GROWTH_SEEDS, rng=None, folder=MODES):
@@ -525,28 +511,48 @@ def ip2_paragraph(verdicts, control):
     return [text]
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(refit(read(GROWTH_CSV)), read(IP2_CSV))
+class KelvinHelmholtz(Study):
+    """Its rows are (the growth runs' rows, the IP2 sweep's)."""
+    name, doc = "kelvin-helmholtz-theory", __doc__
+
+    def options(self, parser):
+        parser.add_argument("--growth-only", action="store_true",
+                            help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
+
+    def jobs(self, args, done):
+        growth = [(growth_run, (law, seed)) for law in GROWTH_LAWS for seed in GROWTH_SEEDS]
+        layers = [] if args.growth_only else (
+            [(layer_run, ("ip2", *point)) for point in IP2_SWEEP] +
+            [(layer_run, ("ip1", rho, 0.01, 0, 0)) for rho in (1.0, 2.0)])
+        self.growth_jobs = len(growth)
+        return growth + layers
+
+    def run(self, job):
+        return job[0](*job[1], self.command, self.env)
+
+    def rows(self, results, done, args):
+        growth_rows = [row for rows in results[:self.growth_jobs] for row in rows]
+        return growth_rows, read(IP2_CSV) if args.growth_only else results[self.growth_jobs:]
+
+    def partial(self, args, done):   # the run time is then the CSVs' (the sweep's was not rerun)
+        return args.growth_only
+
+    def read(self):
+        return refit(read(GROWTH_CSV)), read(IP2_CSV)
+
+    def write(self, rows):
+        write(GROWTH_CSV, GROWTH_COLUMNS, rows[0])
+        write(IP2_CSV, IP2_COLUMNS, rows[1])
+
+    def draw(self, rows):
+        draw(*rows)
+
+    def section(self, rows, elapsed):
+        return gallery_lines(*rows, elapsed)
 
 
-def main():
-    parser = arguments(__doc__)
-    parser.add_argument("--growth-only", action="store_true",
-                        help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
-    args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:
-        growth_rows, layer_rows = refit(read(GROWTH_CSV)), read(IP2_CSV)
-    else:
-        growth_rows, layer_rows, elapsed = run_all(args.jobs, args.growth_only)
-        if args.growth_only:
-            elapsed = None   # the run time is the CSVs' (the sweep's was not rerun)
-        write(GROWTH_CSV, GROWTH_COLUMNS, growth_rows)
-        write(IP2_CSV, IP2_COLUMNS, layer_rows)
-    draw(growth_rows, layer_rows)
-    publish(gallery_lines(growth_rows, layer_rows, elapsed), args.gallery,
-            "kelvin-helmholtz-theory")
+STUDY = KelvinHelmholtz()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

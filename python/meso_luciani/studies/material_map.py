@@ -38,7 +38,6 @@ import math
 import re
 import subprocess
 import tempfile
-import time
 
 import numpy as np
 from scipy import stats
@@ -47,10 +46,10 @@ from scipy.spatial import cKDTree
 
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section
+from meso_luciani.docs import run_time, section, write_rows
 from meso_luciani.studies import lammps, scene_folder
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study, run_jobs
 
 HERE = scene_folder("material-map")
 
@@ -64,6 +63,7 @@ THRESHOLDS = {"YIELD_MIN": 2.0, "CREEP": 0.01, "SQUEEZE": 0.03,
               "REST_ENERGY": repose.REST_ENERGY, "REST_MOVE": repose.REST_MOVE}
 CSV = HERE / "material-map.csv"
 COMPRESSION_CSV = HERE / "compression.csv"
+COMPRESSION_COLUMNS = ["K", "seed", "bulk_modulus"]
 COLUMNS = ["K", "Rs", "seed", "at_rest", "ke_per_grain", "max_move", "angle", "creep_rate",
            "spread_rate", "squeeze", "yield_tilt", "grains", "wall_s"]
 COLOURS = {"A1": "#9ecae1", "A2": "#3182bd", "A3": "#e6550d", "B1": "#c7e9c0", "B2": "#31a354"}
@@ -157,25 +157,6 @@ def sensitivity(rows):
                     moves[(base[cell], zone)] = moves.get((base[cell], zone), 0) + 1
             out.append((name, factor, sum(moves.values()), moves))
     return out
-
-
-def run_all(seeds, jobs):
-    cells = [(K, Rs, s) for K in K_VALUES for Rs in RS_VALUES for s in seeds]
-    start = time.time()
-
-    def report(done, total, cell, row):
-        print(f"{done}/{total} K {row['K']:g} Rs {row['Rs']:g} seed {row['seed']}: "
-              f"{classify(row)} (rest {row['at_rest']}, angle {row['angle']:.1f}, yield "
-              f"{row['yield_tilt']:.1f}, squeeze {row['squeeze']:.3f})", flush=True)
-    rows = run_jobs(one_cell, cells, jobs, processes=True, report=report)
-    return rows, time.time() - start
-
-
-def write_rows(rows, path):
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
 
 
 def read_csv(path=CSV):
@@ -298,28 +279,61 @@ def gallery_lines(rows, elapsed=None, moduli=()):
         "to each pile's last stretch):", "", *sens, ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read_csv(), None, read_csv(COMPRESSION_CSV))
+class MaterialMap(Study):
+    """Its rows are (the cells' rows, the bulk moduli of in.compression)."""
+    name, doc, seeds, processes = "material-map", __doc__, len(SEEDS), True
+
+    def options(self, parser):
+        parser.add_argument("--compression", action="store_true",
+                            help="with --from-csv: measure the bulk moduli again (a minute)")
+
+    def jobs(self, args, done):
+        seeds = SEEDS[:args.seeds]
+        return ([("cell", (K, Rs, s)) for K in K_VALUES for Rs in RS_VALUES for s in seeds] +
+                [("compression", (K, s)) for K in K_VALUES for s in seeds])
+
+    def run(self, job):
+        kind, point = job
+        return one_cell(point) if kind == "cell" else bulk_modulus(*point)
+
+    def report(self, done, total, job, row):
+        if job[0] == "cell":
+            print(f"{done}/{total} K {row['K']:g} Rs {row['Rs']:g} seed {row['seed']}: "
+                  f"{classify(row)} (rest {row['at_rest']}, angle {row['angle']:.1f}, yield "
+                  f"{row['yield_tilt']:.1f}, squeeze {row['squeeze']:.3f})", flush=True)
+        else:
+            print(f"{done}/{total} K {job[1][0]:g} seed {job[1][1]}: bulk modulus {row:.3g}",
+                  flush=True)
+
+    def rows(self, results, done, args):
+        jobs = self.jobs(args, done)
+        cells = [r for (kind, _), r in zip(jobs, results) if kind == "cell"]
+        moduli = [{"K": K, "seed": s, "bulk_modulus": B}
+                  for (kind, (K, s)), B in zip(jobs, results) if kind == "compression"]
+        return cells, moduli
+
+    def read(self):
+        return read_csv(), read_csv(COMPRESSION_CSV) if COMPRESSION_CSV.exists() else []
+
+    def write(self, rows):
+        write_csv(rows[0])
+        write_rows(COMPRESSION_CSV, COMPRESSION_COLUMNS, rows[1])
+
+    def redraw(self, rows, args):
+        if args.compression:   # the moduli alone again: the cells' CSV stays as committed
+            rows[1][:] = compression_rows(SEEDS[:args.seeds], args.jobs)
+            write_rows(COMPRESSION_CSV, COMPRESSION_COLUMNS, rows[1])
+        return rows
+
+    def draw(self, rows):
+        draw(rows[0])
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows[0], elapsed, rows[1])
 
 
-def main():
-    parser = arguments(__doc__, seeds=len(SEEDS))
-    parser.add_argument("--compression", action="store_true",
-                        help="with --from-csv: measure the bulk moduli again (a minute)")
-    args = parser.parse_args()
-    elapsed = None
-    if args.from_csv:
-        rows = read_csv()
-    else:
-        rows, elapsed = run_all(SEEDS[:args.seeds], args.jobs)
-        write_csv(rows)
-    if not args.from_csv or args.compression:
-        write_rows(compression_rows(SEEDS[:args.seeds], args.jobs), COMPRESSION_CSV)
-    moduli = read_csv(COMPRESSION_CSV) if COMPRESSION_CSV.exists() else []
-    draw(rows)
-    lines = gallery_lines(rows, elapsed, moduli)
-    publish(lines, args.gallery, "material-map")
+STUDY = MaterialMap()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

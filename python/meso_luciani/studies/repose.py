@@ -18,17 +18,16 @@ doc/gallery.md.  Two runs at a time (--jobs).
 
 import csv
 import math
-import time
 
 import numpy as np
 
 
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import publish, run_time, section
+from meso_luciani.docs import run_time, section
 from meso_luciani.studies import scene_folder
 
-from meso_luciani.studies.runner import arguments, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("repose")
 
@@ -70,24 +69,6 @@ def one_run(params):
             "ke_per_grain": result["ke_per_grain"], "max_move": result["max_move"],
             "settle_time": result["settle_time"], "grains_kept": result["grains"],
             "wall_s": result["wall_s"]}, (result["x"], result["radius"])
-
-
-def run_all(dims, seeds, jobs, done=()):
-    """Every point of the sweeps over the seeds, except the (point, seed) pairs in `done`."""
-    skip = {(key(r), int(r["seed"])) for r in done}
-    runs = [dict(p, seed=s) for p in points(dims) for s in seeds if (key(p), s) not in skip]
-    shapes = {}
-    start = time.time()
-
-    def report(done, total, run, result):
-        row, shape = result
-        if row["seed"] == seeds[0]:
-            shapes[key(row)] = shape
-        print(f"{done}/{total} {row['dim']}d {row['style']} disp {row['dispersity']} "
-              f"spacing {row['spacing']} K {row['K']} Rs {row['Rs']} ambient {row['ambient']} "
-              f"seed {row['seed']}: {row['angle']:.2f} deg, at rest {row['at_rest']}", flush=True)
-    rows = [row for row, _ in run_jobs(one_run, runs, jobs, processes=True, report=report)]
-    return rows, shapes, time.time() - start
 
 
 def key(row):
@@ -270,34 +251,55 @@ def gallery_lines(rows, elapsed=None):
         "first):", "", *findings, ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read_csv())
+class Repose(Study):
+    """Its rows are (the piles' rows, the shapes of the piles piles.png draws: none from the
+    CSV)."""
+    name, doc, missing, seeds, processes = "repose", __doc__, True, len(SEEDS), True
 
+    def options(self, parser):
+        parser.add_argument("--dims", default="2,3")
 
-def main():
-    parser = arguments(__doc__, missing=True, seeds=len(SEEDS))
-    parser.add_argument("--dims", default="2,3")
-    args = parser.parse_args()
-    elapsed, shapes = None, {}
-    if args.from_csv:   # the table and the plot again; piles.png needs the runs
-        rows = read_csv()
-    else:
-        done = read_csv() if args.missing else []
-        rows, shapes, elapsed = run_all(tuple(int(d) for d in args.dims.split(",")),
-                                        SEEDS[:args.seeds], args.jobs, done)
-        rows = done + rows
-        write_csv(rows)
-        if args.missing:
-            elapsed = sum(r["wall_s"] for r in rows) / args.jobs   # the whole study's cost
-    if not args.from_csv:   # the piles drawn: their first seed, run again where not run now
+    def jobs(self, args, done):
+        """Every point of the sweeps over the seeds, except the (point, seed) pairs in `done`."""
+        skip = {(key(r), int(r["seed"])) for r in done}
+        dims = tuple(int(d) for d in args.dims.split(","))
+        return [dict(p, seed=s) for p in points(dims) for s in SEEDS[:args.seeds]
+                if (key(p), s) not in skip]
+
+    def run(self, params):
+        return one_run(params)
+
+    def report(self, done, total, params, result):
+        row = result[0]
+        print(f"{done}/{total} {row['dim']}d {row['style']} disp {row['dispersity']} "
+              f"spacing {row['spacing']} K {row['K']} Rs {row['Rs']} ambient {row['ambient']} "
+              f"seed {row['seed']}: {row['angle']:.2f} deg, at rest {row['at_rest']}", flush=True)
+
+    def rows(self, results, done, args):
+        """The rows, and the drawn piles' shapes: their first seed's, run again where this
+        run did not make them."""
+        shapes = {key(row): shape for row, shape in results if row["seed"] == SEEDS[0]}
         for params in picked():
             if key(params) not in shapes:
                 pile = repose.run_pile(dict(params, seed=SEEDS[0]))
                 shapes[key(params)] = (pile["x"], pile["radius"])
-    draw(rows, shapes)   # piles.png only with the runs' shapes
-    lines = gallery_lines(rows, elapsed)
-    publish(lines, args.gallery, "repose")
+        return list(done) + [row for row, _ in results], shapes
+
+    def read(self):
+        return read_csv(), {}
+
+    def write(self, rows):
+        write_csv(rows[0])
+
+    def draw(self, rows):
+        draw(*rows)   # piles.png only with the runs' shapes
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows[0], elapsed)
+
+
+STUDY = Repose()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

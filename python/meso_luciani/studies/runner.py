@@ -1,16 +1,22 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""What every study shares: its command line and the pool that runs its jobs.
+"""What every study shares: the Study protocol, its command line and the pool that runs its
+jobs.
 
 A study is a list of jobs (one LAMMPS run each), a function that runs one, and what it makes
-of the results: CSVs, pictures and a section of doc/gallery.md.  run_jobs() runs the jobs so
-many at a time and reports each; arguments() is the command line they all take.
+of the results: CSVs, pictures and a section of doc/gallery.md.  A study's module defines a
+Study (below) and its main() is that study's main(): the one sequence every study follows
+(the command line, its committed rows or its runs, the CSVs, the pictures, the section).
+run_jobs() runs the jobs so many at a time and reports each; arguments() is the command line
+they all take; studies.lammps() the one LAMMPS they launch.
 """
 
 import argparse
 import concurrent.futures
+import time
 
-from . import gallery_page
+from . import gallery_page, lammps
+from ..docs import publish
 
 
 def arguments(doc, missing=False, seeds=None):
@@ -60,18 +66,112 @@ def run_jobs(function, jobs, workers, processes=False, report=None):
     return results
 
 
-def collect(args, read, run_all, write, redraw=None):
-    """The rows a study draws, and the wall time of the run that made them: with --from-csv
-    its committed rows (`redraw` recomputes what other studies' measurements change, and the
-    rows are written again); else those run_all(jobs, done) returns, written, where `done`
-    are the committed rows under --missing (whose run time is then the CSV's: None)."""
-    if args.from_csv:
-        rows = read()
-        if redraw:
-            rows = redraw(rows)
-            write(rows)
-        return rows, None
-    done = read() if getattr(args, "missing", False) else ()
-    rows, elapsed = run_all(args.jobs, done)
-    write(rows)
-    return rows, None if done else elapsed
+class Study:
+    """One study, as the runner sees it.  A study sets `name` (its section of doc/gallery.md),
+    `doc` (its module's docstring: the command line's help), `missing` (whether --missing
+    applies), `seeds` (how many seeds --seeds may cut, or None) and `processes` (jobs in
+    processes, not threads: a job that runs LAMMPS through its Python module), and defines:
+
+        options(parser)            its own options, beside the shared ones
+        jobs(args, done)           the runs to do; under --missing, `done` are the committed
+                                   rows, whose runs are not done again
+        run(job)                   one run: its result (self.command, self.env: the LAMMPS
+                                   studies.lammps() chose)
+        rows(results, done, args)  what its CSVs hold, from the results (default: the rows
+                                   `done` and the results)
+        read() / write(rows)       its rows from and to its CSVs
+        redraw(rows, args)         under --from-csv, the rows with what other studies'
+                                   measurements (or an option) change (default: as read)
+        partial(args, done)        whether the runs are only part of the study, whose run
+                                   time is then its CSV's (default: under --missing)
+        draw(rows)                 its pictures
+        section(rows, elapsed)     its section's lines; `elapsed` is the run's wall time, or
+                                   None for rows from the CSVs
+        report(done, total, job, result)   a line after each run (default: a count)
+
+    While it measures, self.args is its parsed command line.  A study with no CSV (its
+    section needs its runs) gives its section by running: gallery_section() is then
+    rerun_section().
+    """
+
+    name = ""
+    doc = ""
+    missing = False
+    seeds = None
+    processes = False
+
+    def options(self, parser):
+        pass
+
+    def jobs(self, args, done):
+        raise NotImplementedError
+
+    def run(self, job):
+        raise NotImplementedError
+
+    def rows(self, results, done, args):
+        return list(done) + list(results)
+
+    def read(self):
+        raise NotImplementedError
+
+    def write(self, rows):
+        raise NotImplementedError
+
+    def redraw(self, rows, args):
+        return rows
+
+    def partial(self, args, done):
+        return bool(done)
+
+    def draw(self, rows):
+        pass
+
+    def section(self, rows, elapsed):
+        raise NotImplementedError
+
+    report = None
+
+    def gallery_section(self):
+        """The study's section of doc/gallery.md from its committed CSVs."""
+        return self.section(self.read(), None)
+
+    def measure(self, args):
+        """(rows, elapsed) of the command line `args`: its committed rows under --from-csv
+        (redrawn, and written again if that changed them), else its runs (with the committed
+        rows under --missing); elapsed is None but for the runs of a whole study."""
+        self.args = args
+        if args.from_csv:
+            rows = self.read()
+            redrawn = self.redraw(rows, args)
+            if redrawn is not rows:
+                self.write(redrawn)
+            return redrawn, None
+        done = self.read() if getattr(args, "missing", False) else []
+        self.command, self.env = lammps()
+        start = time.time()
+        results = run_jobs(self.run, self.jobs(args, done), args.jobs, self.processes,
+                           self.report)
+        rows = self.rows(results, done, args)
+        elapsed = time.time() - start
+        self.write(rows)
+        return rows, None if self.partial(args, done) else elapsed
+
+    def parse(self, argv=None):
+        parser = arguments(self.doc, self.missing, self.seeds)
+        self.options(parser)
+        return parser.parse_args(argv)
+
+    def main(self, argv=None):
+        """The study's command line: measure, draw, and publish its section."""
+        args = self.parse(argv)
+        rows, elapsed = self.measure(args)
+        self.draw(rows)
+        publish(self.section(rows, elapsed), args.gallery, self.name)
+
+    def rerun_section(self, argv=()):
+        """Its section from runs (the command line `argv`), its pictures drawn, no page
+        written."""
+        rows, elapsed = self.measure(self.parse(list(argv)))
+        self.draw(rows)
+        return self.section(rows, elapsed)

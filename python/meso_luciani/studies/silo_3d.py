@@ -10,7 +10,6 @@ Writes examples/silo-3d/{discharge.png,silo.png} and the silo section of doc/gal
 made by doc/figures/gallery.py).  Full: 3 seeds x 2 styles, about 2 minutes on 2 cores.
 """
 
-import argparse
 import pathlib
 import subprocess
 import tempfile
@@ -18,9 +17,11 @@ import tempfile
 import numpy as np
 
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import publish, section
+from meso_luciani.docs import section
 from meso_luciani.ground import ground_points
-from meso_luciani.studies import gallery_page, lammps, scene_folder
+from meso_luciani.studies import lammps, scene_folder
+from meso_luciani.studies.runner import Study
+from meso_luciani.uncertainty import confidence_interval
 
 HERE = scene_folder("silo-3d")
 
@@ -54,16 +55,6 @@ def discharge_rate(curve):
     t, volume = curve[:, 0], curve[:, 1:3] @ GRAIN_VOLUME
     steady = t >= 0.25 * t[-1]
     return np.polyfit(t[steady], volume[steady], 1)[0]
-
-
-def interval(values):
-    """Mean and 95% half-width (Student t) of the seeds' values."""
-    from scipy import stats
-    values = np.asarray(values, dtype=float)
-    if len(values) < 2:
-        return values.mean(), float("nan")
-    half = stats.t.ppf(0.975, len(values) - 1) * values.std(ddof=1) / np.sqrt(len(values))
-    return values.mean(), half
 
 
 def beverloo(frame):
@@ -106,35 +97,12 @@ def draw_silo(ax, frame, style, title):
     ax.set_yticks([])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md: the scene run over its seeds (a few minutes)."""
-    return silo_section(HERE)
-
-
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--short", action="store_true", help="150 grains of each size, short runs")
-    parser.add_argument("--seeds", type=int, default=None, help="seeds per style (3; short: 1)")
-    parser.add_argument("--out", default=str(HERE), help="where the pictures go")
-    parser.add_argument("--gallery", default=str(gallery_page()),
-                        help="the gallery page whose silo section is rewritten ('' for none)")
-    args = parser.parse_args()
-    lines = silo_section(pathlib.Path(args.out), args.short, args.seeds or (1 if args.short else 3))
-    publish(lines, args.gallery, "silo-3d")
-
-
-def silo_section(out, short=False, seeds=3):
-    """Run, measure and draw; returns the gallery section's lines."""
+def draw(results, out):
+    """The discharge curves of every run, and each style's first run at the orifice's opening
+    and at the end of the drain."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    results = {style: [] for style in STYLES}
-    with tempfile.TemporaryDirectory() as tmp:
-        for style in STYLES:
-            for k in range(seeds):
-                curve, frames, log = run(style, 4767548 + 1000 * k, pathlib.Path(tmp) / f"{style}{k}",
-                                         short)
-                results[style].append((curve, frames))
     fig, ax = plt.subplots(figsize=(6, 4))
     for style, colour in (("meso", "tab:red"), ("gran", "tab:green")):
         for k, (curve, _) in enumerate(results[style]):
@@ -156,11 +124,14 @@ def silo_section(out, short=False, seeds=3):
     fig.savefig(out / "silo.png", dpi=100)
     plt.close(fig)
 
+
+def gallery_lines(results, short=False):
+    """The silo's section: each style's discharge rate over its seeds, beside Beverloo's."""
     rows, measured, expected = [], {}, {}
     for style in STYLES:
         rates = [discharge_rate(curve) for curve, _ in results[style]]
         predicted = [beverloo(frames[min(frames)]) for _, frames in results[style]]
-        mean, half = interval(rates)
+        mean, half = confidence_interval(rates)
         measured[style] = mean
         expected[style] = np.mean([p[0] for p in predicted])
         rows.append(f"| {style} | {STYLES[style]} | {len(rates)} | {mean:.2f} +- {half:.2f} | "
@@ -185,6 +156,55 @@ def silo_section(out, short=False, seeds=3):
             f"The frictionless meso grains drain {measured['meso'] / measured['gran']:.2f} times "
             "as fast as the frictional gran grains.  Measured over Beverloo's rate (C = 0.58, "
             f"k = 1.5, fitted to real frictional grains): {against}.", ""])
+
+
+class Silo(Study):
+    """Its rows are each style's runs, (discharge curve, dump frames) a seed; it keeps no CSV,
+    so its section comes from its runs (a few minutes)."""
+    name, doc = "silo-3d", __doc__
+
+    def options(self, parser):
+        parser.add_argument("--short", action="store_true",
+                            help="150 grains of each size, short runs")
+        parser.add_argument("--seeds", type=int, default=None,
+                            help="seeds per style (3; short: 1)")
+        parser.add_argument("--out", default=str(HERE), help="where the pictures go")
+
+    def jobs(self, args, done):
+        seeds = args.seeds or (1 if args.short else 3)
+        return [(style, 4767548 + 1000 * k) for style in STYLES for k in range(seeds)]
+
+    def run(self, job):
+        style, seed = job
+        with tempfile.TemporaryDirectory() as tmp:
+            curve, frames, _ = run(style, seed, pathlib.Path(tmp) / f"{style}{seed}",
+                                   self.args.short)
+        return curve, frames
+
+    def rows(self, results, done, args):
+        by_style = {style: [] for style in STYLES}
+        for (style, _), result in zip(self.jobs(args, done), results):
+            by_style[style].append(result)
+        return by_style
+
+    def read(self):
+        raise SystemExit("silo-3d keeps no CSV: its section comes from its runs")
+
+    def write(self, rows):
+        pass
+
+    def draw(self, rows):
+        draw(rows, pathlib.Path(self.args.out))
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows, self.args.short)
+
+    def gallery_section(self):
+        return self.rerun_section()
+
+
+STUDY = Silo()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":

@@ -53,11 +53,11 @@ from scipy import optimize, signal
 
 from meso_luciani.flow import (shedding_spectrum, thermal_temperature, velocity_field, vorticity)
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import publish, read_rows, run_time, section, write_rows
-from meso_luciani.studies import examples, lammps, scene_folder
+from meso_luciani.docs import read_rows, run_time, section, write_rows
+from meso_luciani.studies import examples, scene_folder
 from meso_luciani.studies import fluid_properties  # its measured nu(T) and c_T(T)
 
-from meso_luciani.studies.runner import arguments, collect, run_jobs
+from meso_luciani.studies.runner import Study
 
 HERE = scene_folder("von-karman")
 
@@ -299,26 +299,6 @@ def key(row_or_job):
 
 def same(a, b):
     return a[0] == b[0] and all(abs(x - y) < 1e-9 for x, y in zip(a[1:], b[1:]))
-
-
-def run_all(workers, done=()):
-    """Rows and probe records of every job of JOBS, in its order: those in `done` (rows with
-    their "probe") kept, the others run."""
-    command, env = lammps()
-    start = time.time()
-    kept = {k: next(r for r in done if same(key(r), key(job))) for k, job in enumerate(JOBS)
-            if any(same(key(r), key(job)) for r in done)}
-    todo = sorted((k for k in range(len(JOBS)) if k not in kept),
-                  key=lambda k: -JOBS[k][2] ** 3 * JOBS[k][6] * JOBS[k][7] / JOBS[k][5])
-
-    def report(count, total, k, row):
-        print(f"{count}/{total} {JOBS[k]}: {dict((n, v) for n, v in row.items() if n != 'probe')}",
-              flush=True)
-    ran = dict(zip(todo, run_jobs(lambda k: run(JOBS[k], command, env), todo, workers,
-                                  report=report)))
-    rows = [kept[k] if k in kept else ran[k] for k in range(len(JOBS))]
-    save_probes([r.pop("probe") for r in rows])
-    return rows, time.time() - start
 
 
 def save_probes(records):
@@ -646,24 +626,54 @@ def gallery_lines(rows, elapsed=None):
         "cools; the sweep is therefore run with IP1.", ""])
 
 
-def gallery_section():
-    """The study's section of doc/gallery.md, from its committed CSVs."""
-    return gallery_lines(read_csv())
+class VonKarman(Study):
+    """Its rows carry each run's probe record ("probe"), kept apart in PROBES."""
+    name, doc, missing = "von-karman-strouhal", __doc__, True
 
+    def jobs(self, args, done):
+        """The indices into JOBS not in `done`, the longest runs first."""
+        self.kept = {k: next(r for r in done if same(key(r), key(job)))
+                     for k, job in enumerate(JOBS) if any(same(key(r), key(job)) for r in done)}
+        self.todo = sorted((k for k in range(len(JOBS)) if k not in self.kept),
+                           key=lambda k: -JOBS[k][2] ** 3 * JOBS[k][6] * JOBS[k][7] / JOBS[k][5])
+        return self.todo
 
-def main():
-    parser = arguments(__doc__, missing=True)
-    args = parser.parse_args()
+    def run(self, k):
+        return run(JOBS[k], self.command, self.env)
 
-    def redraw(rows):   # nu, Re and Ma again from the current fluid-properties measurements
+    def report(self, count, total, k, row):
+        print(f"{count}/{total} {JOBS[k]}: {dict((n, v) for n, v in row.items() if n != 'probe')}",
+              flush=True)
+
+    def rows(self, results, done, args):
+        """Every job's row in JOBS's order, the probe records saved; read back as a redraw
+        reads them."""
+        ran = dict(zip(self.todo, results))
+        rows = [self.kept[k] if k in self.kept else ran[k] for k in range(len(JOBS))]
+        save_probes([r.pop("probe") for r in rows])
+        write_csv(rows)
+        return read_with_probes()
+
+    def read(self):
+        return read_with_probes()
+
+    def write(self, rows):
+        write_csv(rows)
+
+    def redraw(self, rows, args):   # nu, Re and Ma again from the current fluid-properties measurements
         fluid_rows = fluid_properties.read_csv()
         return [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
                  **envelope(r["probe"][:, 0], r["probe"][:, 1], r["D"])} for r in rows]
-    rows, elapsed = collect(args, read_with_probes, run_all, write_csv, redraw)
-    if not args.from_csv:
-        rows = read_with_probes()   # with the probe records the run set apart
-    draw(rows)
-    publish(gallery_lines(rows, elapsed), args.gallery, "von-karman-strouhal")
+
+    def draw(self, rows):
+        draw(rows)
+
+    def section(self, rows, elapsed):
+        return gallery_lines(rows, elapsed)
+
+
+STUDY = VonKarman()
+gallery_section, main = STUDY.gallery_section, STUDY.main
 
 
 if __name__ == "__main__":
