@@ -9,7 +9,6 @@ import numpy as np
 from ..flow import jet_front, rotational_area, velocity_field, vorticity
 from ..readers import read_dump
 from ..studies import flow_numbers
-from ..studies import fluid_properties as fluid_study
 from .common import flow_panel, publish, run_example
 
 
@@ -53,8 +52,7 @@ def gallery_section(tmp, figures):
     fig.tight_layout()
     fig.savefig(figures / "jet-into-medium-flow.png", dpi=100)
     growing = area[-1] > 3 * area[1] and np.all(np.diff(area[1:]) > -0.25 * area[1:-1])
-    row = next(r for r in flow_numbers.read_csv() if r["scene"] == "jet-into-medium")
-    _, _, jet_re, jet_ma, _ = flow_numbers.numbers(row, fluid_study.read_csv())
+    _, (_, _, jet_re, jet_ma, _) = flow_numbers.of_scene("jet-into-medium")
     return ["## jet-into-medium", "",
             "Paper: section 5.1.4, Figure 7 bottom (\"turbulences and their propagation in an "
             "interacting jet-medium object\", IP4).  A jet 12 wide at U = 3 enters a resting, "

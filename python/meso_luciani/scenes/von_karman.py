@@ -9,7 +9,6 @@ import numpy as np
 
 from ..flow import shedding_spectrum
 from ..studies import flow_numbers
-from ..studies import fluid_properties as fluid_study
 from .common import publish, run_example
 
 
@@ -28,8 +27,7 @@ def gallery_section(tmp, figures):
     control = spectra[0][3]
     peak = int(np.argmax(power))
     U, d = 1.5, 10.0
-    row = next(r for r in flow_numbers.read_csv() if r["scene"] == "von-karman")
-    nu, c, re, ma, _ = flow_numbers.numbers(row, fluid_study.read_csv())
+    row, (nu, c, re, ma, _) = flow_numbers.of_scene("von-karman")
     return ["## von-karman", "",
             "Paper: section 5.1.4, Figure 7 bottom (IP4: von Karman paths behind an object in a "
             "jet).  An IP4 stream (K 5, De 1.2 > Dv 0.8, Z 0.05) at U = 1.5 past a disk of "

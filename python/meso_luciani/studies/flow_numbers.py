@@ -123,6 +123,12 @@ def numbers(row, fluid_rows):
     return nu, c, row["U"] * row["L"] / nu, row["U"] / c, outside
 
 
+def of_scene(scene):
+    """The committed row of the flow scene `scene`, and its numbers (numbers())."""
+    row = next(r for r in read_csv() if r["scene"] == scene)
+    return row, numbers(row, fluid_properties.read_csv())
+
+
 COLUMNS = ["scene", "law", "U", "L", "meaning", "T", "family", "wall_s"]
 
 
