@@ -36,10 +36,10 @@ try:
 except ImportError:
     _installed = None
 
-__all__ = ["bond_solid", "compiled_for", "examples_dir", "load", "plugin_path", "run_scene",
+__all__ = ["bond_solid", "built_for", "compiled_for", "examples_dir", "load", "plugin_path", "run_scene",
            "solid_commands", "styles", "SCENES", "scene_variables"]
 
-_library = None
+_libraries = {}
 _SOURCE_ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
 
@@ -69,13 +69,32 @@ def plugin_path():
     return os.path.normpath(os.path.join(build, "mesolucianiplugin.so"))
 
 
-def _open():
-    global _library
-    if _library is None:
-        path = plugin_path()
+_MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
+# LAMMPS_VERSION, as every LAMMPS plugin's info carries it ("29 Aug 2024"), NUL-terminated
+_VERSION_IN_FILE = re.compile(rb"\x00(\d{1,2}) (" + "|".join(_MONTHS).encode() + rb") (\d{4})\x00")
+
+
+def built_for(path=None):
+    """The LAMMPS version (a number, 20240829) the plugin file `path` (default: plugin_path())
+    was compiled for, read from the file without loading it; None if the file holds no one
+    version string."""
+    with open(path or plugin_path(), "rb") as f:
+        found = {(int(d), _MONTHS.index(m.decode()) + 1, int(y))
+                 for d, m, y in _VERSION_IN_FILE.findall(f.read())}
+    if len(found) != 1:
+        return None
+    day, month, year = found.pop()
+    return year * 10000 + month * 100 + day
+
+
+def _open(path=None):
+    """The plugin `path` (default: plugin_path()), loaded once."""
+    path = os.path.normpath(path or plugin_path())
+    if path not in _libraries:
         if not os.path.exists(path):
             raise FileNotFoundError(
-                f"meso_luciani: no plugin at {path}; build it with 'make' or set MESO_LUCIANI_PLUGIN")
+                f"meso_luciani: no plugin at {path}; build it with 'make' (doc/building.md), "
+                f"or name one with load(lmp, path=...) or MESO_LUCIANI_PLUGIN")
         library = ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
         library.meso_luciani_register_styles.argtypes = [ctypes.c_void_p]
         library.meso_luciani_register_styles.restype = None
@@ -85,8 +104,8 @@ def _open():
         library.meso_luciani_lammps_version.restype = ctypes.c_long
         library.meso_luciani_lammps_api.argtypes = []
         library.meso_luciani_lammps_api.restype = ctypes.c_char_p
-        _library = library
-    return _library
+        _libraries[path] = library
+    return _libraries[path]
 
 
 def styles():
@@ -102,12 +121,26 @@ def compiled_for():
     return library.meso_luciani_lammps_version(), library.meso_luciani_lammps_api().decode()
 
 
-def load(lmp):
-    """Register every MESO-LUCIANI style into the lammps.lammps instance `lmp`."""
+def load(lmp, path=None):
+    """Register every MESO-LUCIANI style into the lammps.lammps instance `lmp`, from the plugin
+    file `path` (default: plugin_path()).  A plugin compiled for another LAMMPS version than
+    `lmp`'s is refused before it is loaded (loading it would fail on an undefined symbol, or
+    worse, load)."""
     handle = getattr(lmp, "lmp", None)
     if not handle:
         raise TypeError("meso_luciani.load() needs an open lammps.lammps instance")
-    _open().meso_luciani_register_styles(handle)
+    path = path or plugin_path()
+    if os.path.exists(path):
+        built, running = built_for(path), lmp.version()
+        if built is None:
+            raise RuntimeError(f"meso_luciani: {path} is not a LAMMPS plugin (it names no "
+                               f"LAMMPS version); build one with 'make' (doc/building.md)")
+        if built != running:
+            raise RuntimeError(
+                f"meso_luciani: {path} was compiled for LAMMPS {built}, but this LAMMPS is "
+                f"{running}: build the plugin against this LAMMPS (doc/building.md), or name "
+                f"one built for it with load(lmp, path=...) or MESO_LUCIANI_PLUGIN")
+    _open(path).meso_luciani_register_styles(handle)
     _add_the_load_hint(lmp)
     return lmp
 

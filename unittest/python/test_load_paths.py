@@ -4,6 +4,7 @@
 and the shipped scenes in short mode."""
 
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -47,6 +48,50 @@ def test_the_plugin_was_compiled_for_the_lammps_it_runs_in(lmp):
     assert api == ("24Mar2022+" if version >= 20220324 else "29Sep2021")
     expected = {"debian": 20210929, "plugin": int(os.environ.get("MESO_EXPECT_LAMMPS", version))}
     assert version == expected[TARGET]
+
+
+def test_the_plugin_file_names_the_lammps_it_was_compiled_for():
+    """built_for() reads the version from the file, without loading it; the loaded plugin's
+    own answer (compiled_for(), from its compiled code) must agree.  Fails if the file's
+    version string were another LAMMPS's, or unreadable (None)."""
+    assert meso_luciani.built_for() == meso_luciani.compiled_for()[0]
+
+
+def test_a_plugin_for_another_lammps_is_refused_before_it_is_loaded(tmp_path, lmp):
+    """A file that says it was compiled for LAMMPS 29 Aug 2023 is refused by load(lmp, path),
+    naming both versions, before anything loads it: it is no shared library, so a dlopen
+    would fail with an OSError instead.  So is the real plugin of the other lane (the 2024
+    plugin in 29Sep2021, whose dlopen fails on an undefined symbol, and the 2021 one in
+    29Aug2024), when the build has both."""
+    fake = tmp_path / "mesolucianiplugin.so"
+    fake.write_bytes(b"\x7fELF not a library\x00LAMMPS\x0029 Aug 2023\x00more")
+    with pytest.raises(RuntimeError, match=rf"compiled for LAMMPS 20230829, but this LAMMPS "
+                                           rf"is {lmp.version()}"):
+        meso_luciani.load(lmp, path=str(fake))
+    build = pathlib.Path(os.environ.get("MESO_LUCIANI_BUILD", ROOT / "build"))
+    others = [p for p in (build / "mesolucianiplugin.so",
+                          build / "plugin-lammps" / "mesolucianiplugin.so")
+              if p.exists() and meso_luciani.built_for(str(p)) != lmp.version()]
+    for other in others:
+        with pytest.raises(RuntimeError, match=f"compiled for LAMMPS "
+                                               f"{meso_luciani.built_for(str(other))}"):
+            meso_luciani.load(lmp, path=str(other))
+
+
+def test_load_takes_the_plugins_path(tmp_path):
+    """load(lmp, path=...) registers the styles from the named file: here a copy of the
+    plugin under another name, which plugin_path() does not name."""
+    import shutil
+    from lammps import lammps
+    copy = tmp_path / "renamed-plugin.so"
+    shutil.copy(meso_luciani.plugin_path(), copy)
+    instance = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        meso_luciani.load(instance, path=str(copy))
+        instance.commands_string(TWO_ATOMS)
+        assert gathered(instance, "f")[1][0] == pytest.approx(10 * 0.4)
+    finally:
+        instance.close()
 
 
 def test_python_load_registers_the_pair_style(lmp):

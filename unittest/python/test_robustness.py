@@ -703,3 +703,21 @@ def test_a_bad_scenes_command_line_stops_with_a_clear_message(argv, expected):
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and result.stdout == "", result
     assert expected in result.stderr and "Traceback" not in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("content,exception,expected", [
+    (None, FileNotFoundError, "no plugin at"),
+    (b"#!/bin/sh\necho not a plugin\n", RuntimeError, "is not a LAMMPS plugin"),
+    (b"\x7fELF\x00LAMMPS\x008 Apr 2021\x00", RuntimeError,
+     "was compiled for LAMMPS 20210408, but this LAMMPS is")])
+def test_load_refuses_a_bad_plugin_file_before_loading_it(tmp_path, lmp, content, exception,
+                                                         expected):
+    """meso_luciani.load(lmp, path): a missing file, a file that is no plugin, a plugin of
+    another LAMMPS version: a message naming the file or both versions, and nothing loaded
+    (ctypes would raise OSError on the last two).  Fails if a bad file reached dlopen."""
+    import meso_luciani
+    path = tmp_path / "mesolucianiplugin.so"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(exception, match=re.escape(expected)):
+        meso_luciani.load(lmp, path=str(path))
