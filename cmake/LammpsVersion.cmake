@@ -3,8 +3,10 @@
 #
 # meso_lammps_version(<src dir> <out var>): the version of the LAMMPS tree as a number
 # (20240829 for "29 Aug 2024"), read from its src/version.h as LAMMPS's own CMake does;
-# a fatal error for a tree older than the oldest supported release.
+# a fatal error for a tree older than the oldest supported release, and a warning for one newer
+# than the newest tested (meso_lammps_compat.h may not cover its API: doc/building.md's table).
 set(MESO_OLDEST_LAMMPS 20210929)
+set(MESO_NEWEST_TESTED_LAMMPS 20240829)
 set(MESO_TESTED_LAMMPS "29Sep2021 (Debian bookworm's 29Sep2021 Update 2) and 29Aug2024")
 
 function(meso_lammps_version src out)
@@ -29,6 +31,13 @@ function(meso_lammps_version src out)
     message(FATAL_ERROR "MESO-LUCIANI: LAMMPS ${day} ${name} ${year} (${number}) in ${src} is "
                         "too old: the package needs LAMMPS 29Sep2021 or newer (tested: "
                         "${MESO_TESTED_LAMMPS})")
+  endif()
+  if(number GREATER MESO_NEWEST_TESTED_LAMMPS)
+    message(WARNING "MESO-LUCIANI: LAMMPS ${day} ${name} ${year} (${number}) in ${src} is newer "
+                    "than the versions this package is tested with (${MESO_TESTED_LAMMPS}): "
+                    "its compatibility layer (src/MESO-LUCIANI/meso_lammps_compat.h) may not "
+                    "cover that version's API.  If it builds, run `make test` against it, and "
+                    "see doc/building.md for the versions tried.")
   endif()
   set(${out} ${number} PARENT_SCOPE)
 endfunction()

@@ -238,7 +238,7 @@ def test_every_example_input_has_a_log_of_the_version_it_names(script):
 
 
 @pytest.mark.parametrize("version,accepted", [("8 Apr 2021", False), ("29 Sep 2021", True),
-                                              ("29 Aug 2024", True)])
+                                              ("29 Aug 2024", True), ("22 Jul 2025", True)])
 def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_path, version,
                                                                          accepted):
     """A tree with only the two files the configuration reads before it looks for MPI."""
@@ -254,6 +254,10 @@ def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_pat
         day, month, year = version.split()
         number = f"{year}{'JanFebMarAprMayJunJulAugSepOctNovDec'.index(month) // 3 + 1:02d}{int(day):02d}"
         assert f"MESO-LUCIANI: LAMMPS {number}," in output, output[-2000:]
+        # a LAMMPS newer than the newest tested one is named in a warning with the tested ones
+        newer = int(number) > 20240829
+        assert ("is newer than the versions this package is tested with" in output) == newer
+        assert not newer or "29Sep2021" in output.split("is newer than")[1][:200]
     else:
         assert result.returncode != 0
         assert "too old: the package needs LAMMPS 29Sep2021 or newer" in output, output[-2000:]
