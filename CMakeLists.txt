@@ -1,7 +1,12 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 cmake_minimum_required(VERSION 3.16)
-project(meso_luciani LANGUAGES CXX VERSION 0.1)
+# The version's one home is the Python package (meso_luciani.__version__).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/python/meso_luciani/__init__.py MESO_VERSION_LINE
+     REGEX "^__version__ = \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+string(REGEX REPLACE "^__version__ = \"([0-9.]+)\"$" "\\1" MESO_VERSION "${MESO_VERSION_LINE}")
+project(meso_luciani LANGUAGES CXX VERSION ${MESO_VERSION})
+message(STATUS "MESO-LUCIANI ${PROJECT_VERSION}")
 
 # LAMMPS's default standard: the package must build wherever LAMMPS itself does.
 set(CMAKE_CXX_STANDARD 11)
@@ -39,6 +44,8 @@ set(LOADER ${CMAKE_SOURCE_DIR}/src/plugin)
 
 # Compiled once, used by the plugin and the launcher alike.
 add_library(meso_luciani_objects OBJECT ${PKG_SOURCES} ${LOADER}/meso_luciani_plugin.cpp)
+set_source_files_properties(${LOADER}/meso_luciani_plugin.cpp PROPERTIES
+                            COMPILE_DEFINITIONS MESO_LUCIANI_VERSION="${PROJECT_VERSION}")
 set_target_properties(meso_luciani_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(meso_luciani_objects PUBLIC ${PKG} ${LOADER} ${LAMMPS_SOURCE_DIR})
 # Open MPI's C++ bindings leave MPI::Datatype::Free undefined in a plugin.

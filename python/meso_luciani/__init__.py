@@ -13,6 +13,10 @@ harmless.  Under LAMMPS 29Sep2021 (Debian) any LAMMPS error ends the Python proc
 no exception to catch.
 """
 
+# The package's version, its one home: CMakeLists.txt reads it for the project and the plugin's
+# info, and CITATION.cff states it (test_package_layout.py checks that they agree).
+__version__ = "0.1.0"
+
 import ctypes
 import difflib
 import functools

@@ -15,6 +15,7 @@
 #include "pair_meso_visco_elastic_kernel.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -63,6 +64,18 @@ struct PairMesoViscoElastic::Laws {
 
 static const char *const STYLE = "pair_style meso/visco-elastic";
 
+// The model this style computes: LAMMPS's log.cite names it for every run that uses the style.
+static const char cite_meso_luciani[] =
+    "pair_style meso/visco-elastic (the MESO-LUCIANI package): the mesoscopic model of "
+    "Luciani (2000)\n\n"
+    "@inproceedings{Luciani2000,\n"
+    " author = {Luciani, Annie},\n"
+    " title = {From granular avalanches to fluid turbulences through oozing pastes:\n"
+    "    a mesoscopic physically-based particle model},\n"
+    " booktitle = {Proceedings of Graphicon 2000},\n"
+    " year = {2000}\n"
+    "}\n\n";
+
 PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     Pair(lmp), laws(new Laws()), table_stale(true),
     setting(STYLE,
@@ -71,6 +84,7 @@ PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     K(nullptr), Z(nullptr), De(nullptr), Dv(nullptr), effects(ALL_EFFECTS), crossing_margin(0.0),
     crossing_warned(false)
 {
+  if (lmp->citeme) lmp->citeme->add(cite_meso_luciani);
   comm_reverse = NETWORK_VALUES;    // the contact network's rows (advise_network)
   writedata = 1;
   reinitflag = 1;

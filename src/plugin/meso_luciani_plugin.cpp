@@ -88,7 +88,8 @@ void meso_luciani_register_all(lammpsplugin_regfunc regfunc, void *regfunc_arg, 
     (*regfunc)(&plugin, regfunc_arg);
   };
   plugin.creator.v1 = (lammpsplugin_factory1 *) &create_plain<PairMesoViscoElastic, Pair>;
-  add("pair", "meso/visco-elastic", "Luciani thresholded visco-elastic pair style");
+  add("pair", "meso/visco-elastic",
+      "Luciani thresholded visco-elastic pair style (MESO-LUCIANI " MESO_LUCIANI_VERSION ")");
   plugin.creator.v1 = (lammpsplugin_factory1 *) &create_plain<BondMesoViscoElastic, Bond>;
   add("bond", "meso/visco-elastic", "Luciani visco-(plasto-)elastic breakable permanent links");
   plugin.creator.v2 = (lammpsplugin_factory2 *) &create_with_args<FixMesoGround, Fix>;

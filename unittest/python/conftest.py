@@ -155,9 +155,9 @@ def compute_vector(lmp, compute_id, n):
     return np.array([vec[k] for k in range(n)])
 
 
-def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600):
+def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600, cite=False):
     """Run an input script with build/lmp-meso, or with the target's lmp after a `plugin load`
-    (under mpirun for nprocs > 1)."""
+    (under mpirun for nprocs > 1); with `cite`, LAMMPS writes its citations (log.cite)."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     executable = LMP_MESO
@@ -165,7 +165,8 @@ def run_lmp_meso(script, workdir, nprocs=1, args=(), timeout=600):
         script = f"plugin load {meso_luciani.plugin_path()}\n" + script
         executable = PLUGIN_LMP
     (workdir / "in.test").write_text(script)
-    cmd = [str(executable), "-in", "in.test", "-log", "log.lammps", "-nocite", *args]
+    cmd = [str(executable), "-in", "in.test", "-log", "log.lammps",
+           *([] if cite else ["-nocite"]), *args]
     if nprocs > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs), *cmd]
     return subprocess.run(cmd, cwd=workdir, env=MPI_ENV, capture_output=True, text=True,

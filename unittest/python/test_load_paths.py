@@ -36,7 +36,21 @@ def test_the_suite_runs_in_the_lammps_it_was_asked_for(tmp_path, lmp):
     assert bool(lmp.has_exceptions) == plugin
     result = run_lmp_meso(TWO_ATOMS, tmp_path)
     assert result.returncode == 0, result.stdout[-2000:]
-    assert ("Loading plugin: Luciani thresholded visco-elastic pair style" in result.stdout) == plugin
+    assert ("Loading plugin: Luciani thresholded visco-elastic pair style (MESO-LUCIANI "
+            f"{meso_luciani.__version__})" in result.stdout) == plugin
+
+
+def test_a_run_with_the_pair_style_cites_the_paper(tmp_path):
+    """A run that uses the pair style names the package and Luciani's paper in its log, and in
+    BibTeX in the citation file (`-cite log.cite`; LAMMPS's own convention: citeme).  Fails
+    if the style registered no citation."""
+    result = run_lmp_meso(TWO_ATOMS, tmp_path, cite=True, args=["-cite", "log.cite"])
+    assert result.returncode == 0, result.stdout[-2000:]
+    log = (tmp_path / "log.lammps").read_text()
+    assert "- pair_style meso/visco-elastic (the MESO-LUCIANI package)" in log
+    cited = (tmp_path / "log.cite").read_text()
+    assert "pair_style meso/visco-elastic (the MESO-LUCIANI package)" in cited
+    assert "@inproceedings{Luciani2000" in cited and "Graphicon 2000" in cited
 
 
 def test_the_plugin_was_compiled_for_the_lammps_it_runs_in(lmp):

@@ -30,7 +30,7 @@ def tracked_files():
 
 # What the repository's root may hold: the build, the docs' entry points and one folder per kind
 # of thing (doc/testing.md says which change goes where).
-ROOT_ENTRIES = {".ci", ".clang-format", ".gitignore", "CMakeLists.txt", "CONTRIBUTING.md",
+ROOT_ENTRIES = {".ci", ".clang-format", ".gitignore", "CITATION.cff", "CMakeLists.txt", "CONTRIBUTING.md",
                 "LICENSE", "Makefile", "README.md", "bench", "cmake", "doc", "examples", "python",
                 "src", "tools", "unittest"}
 
@@ -40,6 +40,16 @@ def test_the_root_holds_only_its_allowlist():
     root (the 29Sep2021 `stdout` once was) fails it."""
     stray = sorted({path.relative_to(ROOT).parts[0] for path in tracked_files()} - ROOT_ENTRIES)
     assert not stray, f"not expected at the repository root: {stray}"
+
+
+def test_the_version_has_one_home():
+    """meso_luciani.__version__ is the version: CITATION.cff states the same one (CMake reads
+    it from the package: the configure test below).  A release that bumps one and not the
+    other fails it."""
+    import meso_luciani
+    cff = (ROOT / "CITATION.cff").read_text()
+    assert re.search(r"^version: (\S+)$", cff, re.M).group(1) == meso_luciani.__version__
+    assert re.fullmatch(r"\d+\.\d+\.\d+", meso_luciani.__version__)
 
 
 def test_make_format_changes_nothing():
@@ -254,6 +264,8 @@ def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_pat
         day, month, year = version.split()
         number = f"{year}{'JanFebMarAprMayJunJulAugSepOctNovDec'.index(month) // 3 + 1:02d}{int(day):02d}"
         assert f"MESO-LUCIANI: LAMMPS {number}," in output, output[-2000:]
+        import meso_luciani   # the project's version, read from the Python package
+        assert f"MESO-LUCIANI {meso_luciani.__version__}\n" in output, output[-2000:]
         # a LAMMPS newer than the newest tested one is named in a warning with the tested ones
         newer = int(number) > 20240829
         assert ("is newer than the versions this package is tested with" in output) == newer
