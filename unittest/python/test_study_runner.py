@@ -88,6 +88,8 @@ def test_every_registered_study_imports_and_runs_from_the_command_line():
     helped = subprocess.run([sys.executable, "-m", "meso_luciani.studies", "repose", "--help"],
                             env=env, capture_output=True, text=True, check=True).stdout
     assert "--from-csv" in helped and "--dims" in helped and "--seeds" in helped
+    # described by the study's module docstring (not its Study class's)
+    assert " ".join(studies.module("repose").__doc__.split()[:8]) in " ".join(helped.split())
 
 
 def test_the_shared_options_are_the_runners():
@@ -98,7 +100,7 @@ def test_the_shared_options_are_the_runners():
 
 class Squares(Study):
     """A study whose jobs are numbers and whose rows are their squares, kept in memory."""
-    name, doc, missing = "squares", "Squares of numbers.", True
+    name, missing = "squares", True
 
     def __init__(self, committed):
         self.committed, self.written, self.ran, self.drawn = list(committed), [], [], []

@@ -257,7 +257,7 @@ def heap_rows(params, series, wall):
 class Avalanches(Study):
     """Its rows: the fed heaps' summary and events, the sub-pile runs', and (from runs only)
     each point's first-seed flux series and largest block's frames, which the pictures draw."""
-    name, doc = "avalanches", __doc__
+    name = "avalanches"
 
     def options(self, parser):
         parser.add_argument("--subpiles", action="store_true",

@@ -119,7 +119,7 @@ def gallery_lines(cells):
 
 class BehaviourMap(Study):
     """Its rows are the map's cells; --out puts the CSV and the picture elsewhere."""
-    name, doc = "behaviour-map", __doc__
+    name = "behaviour-map"
 
     def options(self, parser):
         parser.add_argument("--short", action="store_true",

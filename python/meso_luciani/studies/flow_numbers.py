@@ -185,7 +185,7 @@ def write_csv(rows):
 
 
 class FlowNumbers(Study):
-    name, doc = "flow-numbers", __doc__
+    name = "flow-numbers"
 
     def jobs(self, args, done):
         return SCENES

@@ -348,7 +348,7 @@ def gallery_lines(rows, elapsed=None):
 
 
 class FluidProperties(Study):
-    name, doc, missing = "fluid-properties", __doc__, True
+    name, missing = "fluid-properties", True
 
     def jobs(self, args, done):
         return [job for job in jobs() if not any(same_run(r, *job) for r in done)]

@@ -96,7 +96,7 @@ def pile_with_contacts(params):
 class ForceChains(Study):
     """Its rows are (title, pile, contact-force statistics) of each pile; it keeps no CSV, so
     its section comes from its runs (about 20 s)."""
-    name, doc, processes = "repose-force-chains", __doc__, True
+    name, processes = "repose-force-chains", True
 
     def jobs(self, args, done):
         return list(PILES.values())

@@ -364,7 +364,7 @@ def write_csv(rows, profiles):
 
 class JetIntoMedium(Study):
     """Its rows are (the seeds' rows, each seed's stations)."""
-    name, doc = "jet-into-medium-spreading", __doc__
+    name = "jet-into-medium-spreading"
 
     def jobs(self, args, done):
         return SEEDS

@@ -513,7 +513,7 @@ def ip2_paragraph(verdicts, control):
 
 class KelvinHelmholtz(Study):
     """Its rows are (the growth runs' rows, the IP2 sweep's)."""
-    name, doc = "kelvin-helmholtz-theory", __doc__
+    name = "kelvin-helmholtz-theory"
 
     def options(self, parser):
         parser.add_argument("--growth-only", action="store_true",

@@ -281,7 +281,7 @@ def gallery_lines(rows, elapsed=None, moduli=()):
 
 class MaterialMap(Study):
     """Its rows are (the cells' rows, the bulk moduli of in.compression)."""
-    name, doc, seeds, processes = "material-map", __doc__, len(SEEDS), True
+    name, seeds, processes = "material-map", len(SEEDS), True
 
     def options(self, parser):
         parser.add_argument("--compression", action="store_true",

@@ -254,7 +254,7 @@ def gallery_lines(rows, elapsed=None):
 class Repose(Study):
     """Its rows are (the piles' rows, the shapes of the piles piles.png draws: none from the
     CSV)."""
-    name, doc, missing, seeds, processes = "repose", __doc__, True, len(SEEDS), True
+    name, missing, seeds, processes = "repose", True, len(SEEDS), True
 
     def options(self, parser):
         parser.add_argument("--dims", default="2,3")

@@ -13,6 +13,7 @@ they all take; studies.lammps() the one LAMMPS they launch.
 
 import argparse
 import concurrent.futures
+import sys
 import time
 
 from . import gallery_page, lammps
@@ -68,8 +69,7 @@ def run_jobs(function, jobs, workers, processes=False, report=None):
 
 class Study:
     """One study, as the runner sees it.  A study sets `name` (its section of doc/gallery.md),
-    `doc` (its module's docstring: the command line's help), `missing` (whether --missing
-    applies), `seeds` (how many seeds --seeds may cut, or None) and `processes` (jobs in
+    `missing` (whether --missing applies), `seeds` (how many seeds --seeds may cut, or None) and `processes` (jobs in
     processes, not threads: a job that runs LAMMPS through its Python module), and defines:
 
         options(parser)            its own options, beside the shared ones
@@ -95,7 +95,6 @@ class Study:
     """
 
     name = ""
-    doc = ""
     missing = False
     seeds = None
     processes = False
@@ -158,7 +157,9 @@ class Study:
         return rows, None if self.partial(args, done) else elapsed
 
     def parse(self, argv=None):
-        parser = arguments(self.doc, self.missing, self.seeds)
+        """The command line, described by the study's module docstring."""
+        doc = sys.modules[type(self).__module__].__doc__ or ""
+        parser = arguments(doc, self.missing, self.seeds)
         self.options(parser)
         return parser.parse_args(argv)
 

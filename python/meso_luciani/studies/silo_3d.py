@@ -161,7 +161,7 @@ def gallery_lines(results, short=False):
 class Silo(Study):
     """Its rows are each style's runs, (discharge curve, dump frames) a seed; it keeps no CSV,
     so its section comes from its runs (a few minutes)."""
-    name, doc = "silo-3d", __doc__
+    name = "silo-3d"
 
     def options(self, parser):
         parser.add_argument("--short", action="store_true",

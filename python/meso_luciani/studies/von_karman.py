@@ -628,7 +628,7 @@ def gallery_lines(rows, elapsed=None):
 
 class VonKarman(Study):
     """Its rows carry each run's probe record ("probe"), kept apart in PROBES."""
-    name, doc, missing = "von-karman-strouhal", __doc__, True
+    name, missing = "von-karman-strouhal", True
 
     def jobs(self, args, done):
         """The indices into JOBS not in `done`, the longest runs first."""
