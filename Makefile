@@ -61,8 +61,9 @@ figures: build demo
 gallery: build
 	PYTHONPATH=python /usr/bin/python3 doc/figures/gallery.py
 
-# LAMMPS 29Aug2024, the current stable release, unpacked once from ../shared/lammps (or
-# MESO_LAMMPS_TARBALL) into the cache; the plugin and in-tree lanes of `make test` build from it.
+# LAMMPS 29Aug2024, the current stable release, unpacked once into the cache from
+# MESO_LAMMPS_TARBALL, ../shared/lammps or the upstream release (MESO_LAMMPS_URL); the plugin and
+# in-tree lanes of `make test` build from it.
 LAMMPS_2024_FILE := $(BUILD)/lammps-2024-source-dir
 lammps-2024:
 	@mkdir -p $(BUILD)

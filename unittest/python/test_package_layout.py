@@ -274,3 +274,52 @@ def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_pat
         assert result.returncode != 0
         assert "too old: the package needs LAMMPS 29Sep2021 or newer" in output, output[-2000:]
         assert "29Aug2024" in output
+
+
+def fake_release(folder, name, top, version):
+    """A tarball `name` in `folder` whose one top folder `top` holds only src/version.h."""
+    import tarfile
+    src = folder / "tree" / top / "src"
+    src.mkdir(parents=True)
+    (src / "version.h").write_text(f'#define LAMMPS_VERSION "{version}"\n')
+    with tarfile.open(folder / name, "w:gz") as tar:
+        tar.add(folder / "tree" / top, arcname=top)
+    return folder / name
+
+
+def unpack_2024(tmp_path, **env):
+    """cmake/lammps-29Aug2024.sh from a copy of the checkout's cmake/ with no ../shared beside
+    it (a clone anywhere but this project's machines), its cache in tmp_path."""
+    import os
+    import shutil
+    repo = tmp_path / "clone"
+    shutil.copytree(ROOT / "cmake", repo / "cmake", dirs_exist_ok=True)
+    environment = {k: v for k, v in os.environ.items() if not k.startswith("MESO_LAMMPS_")}
+    environment.update(MESO_CACHE=str(tmp_path / "cache"), **env)
+    return subprocess.run(["bash", str(repo / "cmake" / "lammps-29Aug2024.sh")], env=environment,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_the_2024_source_is_fetched_checked_and_cached_without_shared(tmp_path):
+    """With no tarball beside the clone, the release comes from MESO_LAMMPS_URL (a file:// URL
+    stands in for upstream's archive, whose top folder is lammps-stable_29Aug2024/), is checked
+    for "29 Aug 2024" and cached: a second run with the URL gone fetches nothing.  A release of
+    another version is refused, and a URL that cannot be fetched stops with a message naming
+    both ways out.  Fails if the script still needed ../shared, or took any tarball."""
+    good = fake_release(tmp_path / "good", "stable_29Aug2024.tar.gz", "lammps-stable_29Aug2024",
+                        "29 Aug 2024")
+    result = unpack_2024(tmp_path, MESO_LAMMPS_URL=good.as_uri())
+    assert result.returncode == 0, result.stderr
+    src = tmp_path / "cache" / "lammps-29Aug2024" / "src"
+    assert result.stdout.strip().splitlines()[-1] == str(src) and (src / "version.h").exists()
+    assert "fetching file://" in result.stderr
+    again = unpack_2024(tmp_path, MESO_LAMMPS_URL=(tmp_path / "gone.tar.gz").as_uri())
+    assert again.returncode == 0 and "fetching" not in again.stderr, again.stderr
+    wrong = fake_release(tmp_path / "wrong", "stable_2Aug2023.tar.gz", "lammps-stable_2Aug2023",
+                         "2 Aug 2023")
+    refused = unpack_2024(tmp_path / "other", MESO_LAMMPS_URL=wrong.as_uri())
+    assert refused.returncode == 1 and "is not LAMMPS 29 Aug 2024" in refused.stderr
+    offline = unpack_2024(tmp_path / "offline", MESO_LAMMPS_URL=(tmp_path / "none").as_uri())
+    assert offline.returncode == 1
+    assert "MESO_LAMMPS_TARBALL" in offline.stderr and "MESO_LAMMPS_URL" in offline.stderr
+    assert not (tmp_path / "offline" / "cache" / "downloads" / "none.part").exists()
