@@ -19,8 +19,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The plugin must be compiled against the headers of the LAMMPS it is loaded into:
 # a LAMMPS source tree (its src/ holds every header, fmt/ and lammpsplugin.h among them).
+# LAMMPS_BUILD_DIR, a LAMMPS's CMake build folder, gives its sources, library and defines
+# (cmake/LammpsBuild.cmake); or name the three below yourself.
+set(LAMMPS_BUILD_DIR "" CACHE PATH "build folder of a LAMMPS built with CMake (sets the three below)")
 set(LAMMPS_SOURCE_DIR "" CACHE PATH "src/ folder of the LAMMPS source tree to build against")
 set(LAMMPS_DEFINES "LAMMPS_SMALLBIG" CACHE STRING "size and feature defines LAMMPS was built with")
+if(LAMMPS_BUILD_DIR)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/LammpsBuild.cmake)
+  meso_from_lammps_build("${LAMMPS_BUILD_DIR}")
+endif()
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/lammpsplugin.h")
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' has no lammpsplugin.h; "
                       "point it at the src/ folder of the LAMMPS tree (make does this for you)")

@@ -236,3 +236,31 @@ def test_the_omp_variants_come_with_the_plugin_where_lammps_has_openmp(tmp_path)
     rows = [[float(word) for word in line.split()] for log in (plain_log, omp_log)
             for line in log.splitlines() if line.split()[:1] == ["100"]]
     assert len(rows) == 2 and rows[1] == pytest.approx(rows[0], rel=1e-10), rows
+
+
+def test_the_readmes_own_lammps_commands_build_a_plugin_that_loads(tmp_path):
+    """The README's path for a user's own LAMMPS, run as written: `cmake -S . -B build-mine
+    -DLAMMPS_BUILD_DIR=<its build folder>` then `cmake --build build-mine`, against this lane's
+    29Aug2024 build folder (the one its lmp is in).  The plugin it makes loads with `plugin
+    load` and computes the two-atom force.  Fails if the build folder did not give the headers,
+    the library or the size define (a wrong one would fail to link or load)."""
+    import pathlib
+    import subprocess
+    root = pathlib.Path(__file__).resolve().parents[2]
+    lammps_build = os.path.dirname(os.environ["MESO_LUCIANI_LMP"])
+    build = tmp_path / "build-mine"
+    configured = subprocess.run(["cmake", "-S", str(root), "-B", str(build),
+                                 f"-DLAMMPS_BUILD_DIR={lammps_build}", "-DBUILD_TESTING=OFF"],
+                                capture_output=True, text=True, timeout=300)
+    assert configured.returncode == 0, configured.stdout[-2000:] + configured.stderr[-2000:]
+    assert f"from the LAMMPS build {lammps_build}" in configured.stdout
+    built = subprocess.run(["cmake", "--build", str(build), "-j", "2", "--target",
+                            "mesolucianiplugin"], capture_output=True, text=True, timeout=900)
+    assert built.returncode == 0, built.stdout[-3000:] + built.stderr[-2000:]
+    instance = open_lammps()
+    try:
+        instance.command(f"plugin load {build / 'mesolucianiplugin.so'}")
+        instance.commands_string(TWO_ATOMS)
+        assert force_on_second(instance) == pytest.approx(10 * 0.4)
+    finally:
+        instance.close()

@@ -323,3 +323,24 @@ def test_the_2024_source_is_fetched_checked_and_cached_without_shared(tmp_path):
     assert offline.returncode == 1
     assert "MESO_LAMMPS_TARBALL" in offline.stderr and "MESO_LAMMPS_URL" in offline.stderr
     assert not (tmp_path / "offline" / "cache" / "downloads" / "none.part").exists()
+
+
+@pytest.mark.parametrize("cache,message", [
+    (None, "has no CMakeCache.txt"),
+    ("BUILD_SHARED_LIBS:BOOL=OFF\nBUILD_MPI:BOOL=ON\n", "was built as a static library"),
+    ("BUILD_SHARED_LIBS:BOOL=ON\nBUILD_MPI:BOOL=OFF\n", "was built without MPI")])
+def test_a_lammps_build_folder_the_plugin_cannot_use_is_refused_when_configuring(tmp_path, cache,
+                                                                                message):
+    """-DLAMMPS_BUILD_DIR= a folder with no CMake cache, a static LAMMPS, or a serial one (its
+    STUBS mpi.h against the system MPI the plugin links would be a silent ABI mismatch): the
+    configuration stops, saying which and what to do.  Fails if a serial LAMMPS configured."""
+    lammps_build = tmp_path / "lammps-build"
+    lammps_build.mkdir()
+    if cache is not None:
+        (lammps_build / "CMakeCache.txt").write_text(
+            f"lammps_SOURCE_DIR:STATIC={tmp_path / 'lammps' / 'cmake'}\n" + cache)
+    result = subprocess.run(["cmake", "-S", str(ROOT), "-B", str(tmp_path / "build"),
+                             f"-DLAMMPS_BUILD_DIR={lammps_build}", "-DBUILD_TESTING=OFF"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode != 0
+    assert message in " ".join((result.stdout + result.stderr).split()), result.stderr[-2000:]
