@@ -122,7 +122,8 @@ class Squares(Study):
         self.written.append(rows)
 
     def redraw(self, rows, args):
-        return [r for r in rows]     # a new list: the redrawn rows are written again
+        self.write(rows)             # a redraw writes what it recomputed
+        return rows
 
     def draw(self, rows):
         self.drawn.append(rows)

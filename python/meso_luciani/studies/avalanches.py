@@ -306,12 +306,13 @@ class Avalanches(Study):
         write(SUBPILES, rows["subpiles"])
 
     def redraw(self, rows, args):
-        if args.subpiles:   # the sub-pile runs alone again: the other CSVs stay as committed
-            results = run_jobs(self.run, [("subpiles", n, p, SEEDS[0])
-                                          for n, p in enumerate(POINTS)], args.jobs)
-            rows["subpiles"] = [row for row, _ in results]
-            rows["frames"] = {row["point"]: frame for row, frame in results}
-            write(SUBPILES, rows["subpiles"])
+        if not args.subpiles:
+            return rows
+        results = run_jobs(self.run, [("subpiles", n, p, SEEDS[0])   # the sub-pile runs alone
+                                      for n, p in enumerate(POINTS)], args.jobs)
+        rows = dict(rows, subpiles=[row for row, _ in results],
+                    frames={row["point"]: frame for row, frame in results})
+        write(SUBPILES, rows["subpiles"])
         return rows
 
     def draw(self, rows):

@@ -128,8 +128,7 @@ class BehaviourMap(Study):
                             help="the folder of behaviour-map.csv and behaviour-map.png")
 
     def folder(self):
-        args = getattr(self, "args", None)   # none: gallery_section() reads the committed map
-        out = pathlib.Path(args.out) if args else HERE
+        out = pathlib.Path(self.args.out) if self.args else HERE   # gallery_section(): HERE
         out.mkdir(parents=True, exist_ok=True)
         return out
 

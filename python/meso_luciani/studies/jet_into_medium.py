@@ -386,6 +386,7 @@ class JetIntoMedium(Study):
         for r in rows:
             st = profiles[r["seed"]]
             r.update(budget(st[fitted(st)]))
+        write_rows(CSV, COLUMNS, rows)
         return rows, profiles
 
     def draw(self, rows):

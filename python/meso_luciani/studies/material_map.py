@@ -320,10 +320,11 @@ class MaterialMap(Study):
         write_rows(COMPRESSION_CSV, COMPRESSION_COLUMNS, rows[1])
 
     def redraw(self, rows, args):
-        if args.compression:   # the moduli alone again: the cells' CSV stays as committed
-            rows[1][:] = compression_rows(SEEDS[:args.seeds], args.jobs)
-            write_rows(COMPRESSION_CSV, COMPRESSION_COLUMNS, rows[1])
-        return rows
+        if not args.compression:
+            return rows
+        moduli = compression_rows(SEEDS[:args.seeds], args.jobs)   # the moduli alone again
+        write_rows(COMPRESSION_CSV, COMPRESSION_COLUMNS, moduli)
+        return rows[0], moduli
 
     def draw(self, rows):
         draw(rows[0])

@@ -81,7 +81,8 @@ class Study:
                                    `done` and the results)
         read() / write(rows)       its rows from and to its CSVs
         redraw(rows, args)         under --from-csv, the rows with what other studies'
-                                   measurements (or an option) change (default: as read)
+                                   measurements (or an option) change, written where they
+                                   changed (default: as read, nothing written)
         partial(args, done)        whether the runs are only part of the study, whose run
                                    time is then its CSV's (default: under --missing)
         draw(rows)                 its pictures
@@ -95,6 +96,7 @@ class Study:
     """
 
     name = ""
+    args = None      # the parsed command line, while it measures
     missing = False
     seeds = None
     processes = False
@@ -137,15 +139,11 @@ class Study:
 
     def measure(self, args):
         """(rows, elapsed) of the command line `args`: its committed rows under --from-csv
-        (redrawn, and written again if that changed them), else its runs (with the committed
-        rows under --missing); elapsed is None but for the runs of a whole study."""
+        (redrawn), else its runs (with the committed rows under --missing), written; elapsed is
+        None but for the runs of a whole study."""
         self.args = args
         if args.from_csv:
-            rows = self.read()
-            redrawn = self.redraw(rows, args)
-            if redrawn is not rows:
-                self.write(redrawn)
-            return redrawn, None
+            return self.redraw(self.read(), args), None
         done = self.read() if getattr(args, "missing", False) else []
         self.command, self.env = lammps()
         start = time.time()

@@ -662,8 +662,10 @@ class VonKarman(Study):
 
     def redraw(self, rows, args):   # nu, Re and Ma again from the current fluid-properties measurements
         fluid_rows = fluid_properties.read_csv()
-        return [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
+        rows = [{**r, **numbers(r["T"], r["Z"], r["f"], r["D"], fluid_rows),
                  **envelope(r["probe"][:, 0], r["probe"][:, 1], r["D"])} for r in rows]
+        write_csv(rows)
+        return rows
 
     def draw(self, rows):
         draw(rows)
