@@ -64,7 +64,8 @@ struct PairMesoViscoElastic::Laws {
 
 static const char *const STYLE = "pair_style meso/visco-elastic";
 
-// The model this style computes: LAMMPS's log.cite names it for every run that uses the style.
+// The model this style computes: LAMMPS's citation notice (and -cite FILE) names it for every
+// run that uses the style.
 static const char cite_meso_luciani[] =
     "pair_style meso/visco-elastic (the MESO-LUCIANI package): the mesoscopic model of "
     "Luciani (2000)\n\n"
