@@ -268,11 +268,14 @@ def test_cmake_reads_the_version_and_rejects_lammps_older_than_29Sep2021(tmp_pat
         assert f"MESO-LUCIANI {meso_luciani.__version__}\n" in output, output[-2000:]
         # a LAMMPS newer than the newest tested one is named in a warning with the tested ones
         newer = int(number) > 20240829
-        assert ("is newer than the versions this package is tested with" in output) == newer
-        assert not newer or "29Sep2021" in output.split("is newer than")[1][:200]
+        # CMake wraps a warning's lines where its text (the tree's path too) makes them long
+        flat = " ".join(output.split())
+        assert ("is newer than the versions this package is tested with" in flat) == newer
+        assert not newer or "29Sep2021" in flat.split("is newer than")[1][:200]
     else:
         assert result.returncode != 0
-        assert "too old: the package needs LAMMPS 29Sep2021 or newer" in output, output[-2000:]
+        flat = " ".join(output.split())
+        assert "too old: the package needs LAMMPS 29Sep2021 or newer" in flat, output[-2000:]
         assert "29Aug2024" in output
 
 
