@@ -220,7 +220,18 @@ template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::upload_
 template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::sync_for_host_checks()
 {
   if (neighbor->ago == 0 || setting.dtcheck.network_due(lmp))
-    atomKK->sync(Host, X_MASK | V_MASK | TYPE_MASK | TAG_MASK | RADIUS_MASK | RMASS_MASK);
+    atomKK->sync(Host,
+                 X_MASK | V_MASK | TYPE_MASK | TAG_MASK | MASK_MASK | RADIUS_MASK | RMASS_MASK);
+}
+
+// CommKokkos sends a pair's forward messages from the device unless the pair runs on the host;
+// the network's vectors are host arrays, sent as the plain style sends them.
+template <class DeviceType> void PairMesoViscoElasticKokkos<DeviceType>::network_forward_comm()
+{
+  const ExecutionSpace space = execution_space;
+  execution_space = Host;
+  PairMesoViscoElastic::network_forward_comm();
+  execution_space = space;
 }
 
 // The network advice and compute meso/contacts on the host, from a host copy of the Kokkos

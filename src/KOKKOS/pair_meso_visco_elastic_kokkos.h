@@ -56,6 +56,7 @@ template <class DeviceType> class PairMesoViscoElasticKokkos : public PairMesoVi
   DAT::tdual_virial_array k_vatom;
 
   HostList host_list() override;
+  void network_forward_comm() override;
   // the host copy host_list() hands out: each atom's neighbours, one row after another
   std::vector<int> host_ilist, host_numneigh, host_entries;
   std::vector<int *> host_rows;

@@ -80,7 +80,7 @@ namespace MesoCompat {
       "MESO-LUCIANI: LAMMPS_VERSION_NUMBER does not match the version.h compiled against");
 #endif
 
-  // The neighbour-request, reverse-communication and region-lookup APIs of 24Mar2022 and later.
+  // The neighbour-request, communication and region-lookup APIs of 24Mar2022 and later.
   // Each API has one function per branch, templated on the LAMMPS class so that only the
   // branch chosen here is instantiated against the headers at hand.
   using modern_api = std::integral_constant<bool, (lammps_version >= 20220324)>;
@@ -106,6 +106,20 @@ namespace MesoCompat {
     template <class CommType> void legacy_reverse_comm(CommType *comm, Pair *pair)
     {
       comm->reverse_comm_pair(pair);
+    }
+    template <class CommType> void legacy_forward_comm(CommType *comm, Pair *pair)
+    {
+      comm->forward_comm_pair(pair);
+    }
+    template <class CommType, class ClientType>
+    void forward_comm(CommType *comm, ClientType *client, std::true_type)
+    {
+      comm->forward_comm(client);
+    }
+    template <class CommType, class ClientType>
+    void forward_comm(CommType *comm, ClientType *client, std::false_type)
+    {
+      legacy_forward_comm(comm, client);
     }
     template <class CommType, class ClientType>
     void reverse_comm(CommType *comm, ClientType *client, std::true_type)
@@ -143,6 +157,12 @@ namespace MesoCompat {
   template <class CommType, class ClientType> void reverse_comm(CommType *comm, ClientType *client)
   {
     detail::reverse_comm(comm, client, modern_api());
+  }
+
+  // Copy a pair style's values of owned atoms to their ghosts (pack/unpack_forward_comm).
+  template <class CommType, class ClientType> void forward_comm(CommType *comm, ClientType *client)
+  {
+    detail::forward_comm(comm, client, modern_api());
   }
 
   // The region with this ID, or nullptr.

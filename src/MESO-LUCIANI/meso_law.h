@@ -831,38 +831,138 @@ inline void active_slopes(const PairLaw &law, double r, double &K, double &Z)
 }
 
 /* ---------------------------------------------------------------------------
-   The stability limit of a contact network.  Linearised, the contacts make a
-   stiffness matrix S and a damping matrix C over the 3N coordinates: a contact
-   of slope k along the unit vector n adds k n_a n_b to the (a, b) block of
-   both atoms and -k n_a n_b between them.  Gershgorin's theorem bounds every
-   eigenvalue of M^-1 S by the largest absolute row sum over the row's mass:
-     lambda_S <= max_{i,a} (2 / m_i) sum_j k_ij |n_a| (|n_x| + |n_y| + |n_z|),
-   and the same for C.  The fastest mode then obeys the two-body criterion with
-   omega^2 = lambda_S and a damping rate lambda_C:
+   The stability limit of a contact network.  Linearised about the positions
+   now, the contacts make a stiffness matrix S and a damping matrix C over the
+   coordinates of the atoms that move: a contact of slope k along the unit
+   vector n adds k n n^T to the diagonal blocks of its two atoms and -k n n^T
+   between them; an atom that no integrator moves (a wall) is a fixed end, and
+   its rows are left out.  The fastest mode has omega^2 = lambda_S, the largest
+   eigenvalue of the symmetric M^-1/2 S M^-1/2, and a damping rate up to
+   lambda_C, the same for C; it obeys the two-body criterion:
      dt_c = critical_timestep(lambda_S, lambda_C, 1).
-   For one contact it is the two-body dt_c exactly (lambda_S = 2k/m = k/mu);
-   for n contacts it lowers the limit by sqrt(n) or less, depending on their
-   directions.  Rigorous for the undamped network and for dashpots in
-   proportion to the springs; checked against measured limits of packings in
-   unittest/python/test_network_timestep.py.
+   Exact for the undamped network and for dashpots in proportion to the
+   springs; for one contact it is the two-body dt_c (lambda_S = k/mu).
+   The largest eigenvalues come from Lanczos iterations (one pass over the
+   contacts each): the largest Ritz value theta of the tridiagonal matrix T
+   they build rises to lambda from below, fastest at the end of the spectrum,
+   and beta |s| (s the last entry of theta's unit eigenvector in T, beta the
+   next off-diagonal) bounds its distance to an eigenvalue of the network, so
+   theta + beta |s| is what the advice uses.  Checked against the limits
+   measured by bisection in unittest/python/test_network_timestep.py.
 --------------------------------------------------------------------------- */
 
-// What one contact adds to the rows of each of its atoms: k |n_a| |n|_1, a = x, y, z.
-inline void add_network_rows(double k, const double n[3], double rows[3])
+// The largest eigenvalue of the symmetric tridiagonal matrix with diagonal a[0, n) and
+// off-diagonal b[0, n-1), by bisection on Sturm counts (the number of eigenvalues below x
+// is the number of negative pivots of T - x I).
+inline double largest_tridiagonal_eigenvalue(const std::vector<double> &a,
+                                             const std::vector<double> &b)
 {
-  const double l1 = std::fabs(n[0]) + std::fabs(n[1]) + std::fabs(n[2]);
-  for (int a = 0; a < 3; ++a) rows[a] += k * std::fabs(n[a]) * l1;
+  const size_t n = a.size();
+  if (n == 0) return 0.0;
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    const double reach = (i > 0 ? std::fabs(b[i - 1]) : 0.0) + (i + 1 < n ? std::fabs(b[i]) : 0.0);
+    lo = std::min(lo, a[i] - reach);
+    hi = std::max(hi, a[i] + reach);
+  }
+  const double tiny = 1e-300;
+  auto below = [&](double x) {
+    size_t count = 0;
+    double pivot = 1.0;
+    for (size_t i = 0; i < n; ++i) {
+      pivot = a[i] - x - (i > 0 ? b[i - 1] * b[i - 1] / pivot : 0.0);
+      if (pivot == 0.0) pivot = -tiny;
+      if (pivot < 0.0) ++count;
+    }
+    return count;
+  };
+  for (int step = 0; step < 200 && hi - lo > 1e-15 * std::max(std::fabs(lo), std::fabs(hi));
+       ++step) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (below(mid) == n ? hi : lo) = mid;
+  }
+  return hi;
 }
 
-// The network dt_c of one atom of mass m, from its stiffness and damping rows.
-inline double network_timestep(const double stiffness_rows[3], const double damping_rows[3],
-                               double m)
+// The last entry of the unit eigenvector of that matrix for its eigenvalue theta, by two steps
+// of inverse iteration (Gaussian elimination with partial pivoting on T - theta I).
+inline double last_eigenvector_entry(const std::vector<double> &a, const std::vector<double> &b,
+                                     double theta)
 {
-  const double s =
-      2.0 * std::max(stiffness_rows[0], std::max(stiffness_rows[1], stiffness_rows[2]));
-  const double c = 2.0 * std::max(damping_rows[0], std::max(damping_rows[1], damping_rows[2]));
-  if (!(s > 0.0) && !(c > 0.0)) return INFINITY;
-  return critical_timestep(s / m, c / m, 1.0);
+  const size_t n = a.size();
+  if (n == 1) return 1.0;
+  const double tiny = 1e-300 + 1e-15 * std::fabs(theta);
+  std::vector<double> y(n, 1.0);
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    // rows of the banded matrix as it is eliminated: diagonal d, first and second upper u1, u2
+    std::vector<double> d(n), u1(n, 0.0), u2(n, 0.0), l(n, 0.0), r(y);
+    for (size_t i = 0; i < n; ++i) d[i] = a[i] - theta;
+    for (size_t i = 0; i + 1 < n; ++i) u1[i] = b[i];
+    for (size_t i = 0; i + 1 < n; ++i) {
+      double below_d = b[i], below_u1 = d[i + 1], below_u2 = i + 2 < n ? b[i + 1] : 0.0;
+      double below_r = r[i + 1];
+      if (std::fabs(below_d) > std::fabs(d[i])) {    // swap rows i and i + 1
+        std::swap(d[i], below_d);
+        std::swap(u1[i], below_u1);
+        std::swap(u2[i], below_u2);
+        std::swap(r[i], below_r);
+      }
+      if (d[i] == 0.0) d[i] = tiny;
+      const double f = below_d / d[i];
+      d[i + 1] = below_u1 - f * u1[i];
+      u1[i + 1] = below_u2 - f * u2[i];
+      r[i + 1] = below_r - f * r[i];
+    }
+    if (d[n - 1] == 0.0) d[n - 1] = tiny;
+    for (size_t k = n; k-- > 0;) {
+      double s = r[k];
+      if (k + 1 < n) s -= u1[k] * y[k + 1];
+      if (k + 2 < n) s -= u2[k] * y[k + 2];
+      y[k] = s / d[k];
+    }
+    double norm = 0.0;
+    for (const double v : y) norm = std::max(norm, std::fabs(v));
+    for (double &v : y) v /= norm;
+  }
+  double norm = 0.0;
+  for (const double v : y) norm += v * v;
+  return y[n - 1] / std::sqrt(norm);
+}
+
+// One Lanczos run's tridiagonal matrix and the estimate from it.  The caller applies the
+// operator and adds each step's alpha = q.Aq and beta = |r| (the residual's norm); `add`
+// returns false once the bound theta + beta |s| is within `tolerance` of theta, or the
+// Krylov space is used up (beta = 0: then theta is an eigenvalue).
+struct LanczosEstimate {
+  std::vector<double> alpha, beta;
+  double theta = 0.0, error = INFINITY;
+  double tolerance = 1e-3;
+  bool add(double a, double b)
+  {
+    alpha.push_back(a);
+    theta = largest_tridiagonal_eigenvalue(alpha, beta);
+    error = std::fabs(b * last_eigenvector_entry(alpha, beta, theta));
+    beta.push_back(b);
+    return !(error <= tolerance * std::fabs(theta)) && b > 0.0;
+  }
+  // what the largest eigenvalue is taken to be: the Ritz value and its error bound
+  double largest() const { return alpha.empty() ? 0.0 : std::max(0.0, theta + error); }
+};
+
+// What a contact of slope k along unit n between atoms whose (mass-scaled) vectors are u_i
+// and u_j adds to the image of atom i (atom j gets minus it): k n (n . (u_i - u_j)).
+MESO_INLINE void add_contact_image(double k, const double n[3], const double ui[3],
+                                   const double uj[3], double wi[3])
+{
+  const double stretch = n[0] * (ui[0] - uj[0]) + n[1] * (ui[1] - uj[1]) + n[2] * (ui[2] - uj[2]);
+  for (int a = 0; a < 3; ++a) wi[a] += k * stretch * n[a];
+}
+
+// The network's dt_c from the largest eigenvalues of M^-1/2 S M^-1/2 and M^-1/2 C M^-1/2.
+inline double network_timestep(double lambda_stiffness, double lambda_damping)
+{
+  return critical_timestep(lambda_stiffness, lambda_damping, 1.0);
 }
 
 inline double reduced_mass(double m1, double m2)

@@ -13,7 +13,9 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "lammps.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "update.h"
 #include "utils.h"
@@ -69,6 +71,11 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
   if (me0)
     utils::logmesg(lmp, "{}{}: {} dt_c = {:.6g} ({}); dt = {:.6g} is {:.3g} dt_c.\n", style, when,
                    what, dt_critical, origin, dt, fraction);
+  // What is known above the error threshold: one contact is unstable above 1 dt_c; the fastest
+  // mode of the network's contacts grows above its dt_c for as long as those contacts last.
+  const std::string unstable = limit == NETWORK
+      ? "the fastest mode of the contacts in force now grows at this step while they last"
+      : repeated_collisions();
   if (level == 2) {
     if (policy == ERROR)
       lmp->error->all(FLERR,
@@ -79,12 +86,13 @@ void MesoTimestepCheck::report(LAMMPS *lmp, const char *style, double dt_critica
       lmp->error->warning(FLERR,
                           "{}{}: dt = {:.6g} is {:.3g} dt_c, above {}: the run is likely "
                           "unstable ({}); use dt <= {:.6g}",
-                          style, when, dt, fraction, error_fraction, repeated_collisions(),
+                          style, when, dt, fraction, error_fraction, unstable,
                           warn_fraction * dt_critical);
   } else if (level == 1 && me0) {
-    lmp->error->warning(FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}",
-                        style, when, dt, fraction, warn_fraction,
-                        fraction >= GAS_LIMIT ? " (" + repeated_collisions() + ")" : "");
+    lmp->error->warning(
+        FLERR, "{}{}: dt = {:.6g} is {:.3g} dt_c, above the warn threshold {}{}", style, when, dt,
+        fraction, warn_fraction,
+        limit == TWO_BODY && fraction >= GAS_LIMIT ? " (" + repeated_collisions() + ")" : "");
   }
 }
 
@@ -114,6 +122,20 @@ bool MesoTimestepCheck::atoms_changed(LAMMPS *lmp)
   // and the advice that follows may use collectives.
   return policy != NO && lmp->update->whichflag == 1 && lmp->neighbor->ago == 0 &&
       double(lmp->atom->natoms) != checked_natoms;
+}
+
+int MesoTimestepCheck::moving_groupbits(LAMMPS *lmp)
+{
+  int bits = 0;
+  bool integrated = false;
+  Modify *modify = lmp->modify;
+  for (int f = 0; f < modify->nfix; f++) {
+    const Fix *fix = modify->fix[f];
+    if (!fix->time_integrate) continue;
+    integrated = true;
+    if (!utils::strmatch(fix->style, "^move")) bits |= fix->groupbit;
+  }
+  return integrated ? bits : ~0;
 }
 
 std::vector<double> MesoTimestepCheck::smallest_mass_per_type(LAMMPS *lmp, int groupbit)

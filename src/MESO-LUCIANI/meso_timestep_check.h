@@ -59,6 +59,10 @@ class MesoTimestepCheck {
   // and every N steps of it under "every N"; never in a minimization or under "dtcheck no".
   bool network_due(class LAMMPS *lmp) const;
 
+  // The group bits of the atoms that forces move: those of every time-integrating fix but
+  // fix move, which prescribes the motion (a wall it turns has, for the advice, an infinite
+  // mass).  With no integrator at all (a run 0 made to see the advice), every atom's.
+  static int moving_groupbits(class LAMMPS *lmp);
   // The smallest atom mass: per type or per atom (rmass), over `groupbit`'s atoms on all ranks.
   static double smallest_mass(class LAMMPS *lmp, int groupbit);
   // The same per atom type (index 1..ntypes); infinite for a type with no atoms in the group.

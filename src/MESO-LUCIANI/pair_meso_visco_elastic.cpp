@@ -57,9 +57,9 @@ struct PairMesoViscoElastic::Laws {
   // the flag is kept, and restart and data files carry the pair.
   std::vector<double> mixed_given;
   std::vector<char> held;
-  // With per-atom masses: the lightest atom of each type now in the box (infinite for none),
-  // remade when atoms come or go, not at every fix adapt change.
-  std::vector<double> lightest;
+  // The lightest atom of each type now in the box, and of those of it that forces move
+  // (infinite for none), remade when atoms come or go, not at every fix adapt change.
+  std::vector<double> lightest_present, lightest_moving;
 };
 
 static const char *const STYLE = "pair_style meso/visco-elastic";
@@ -86,7 +86,8 @@ PairMesoViscoElastic::PairMesoViscoElastic(LAMMPS *lmp) :
     crossing_warned(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_meso_luciani);
-  comm_reverse = NETWORK_VALUES;    // the contact network's rows (advise_network)
+  // the contact network's Lanczos vectors (advise_network): stiffness and damping, 3 each
+  comm_forward = comm_reverse = 6;
   writedata = 1;
   reinitflag = 1;
   single_enable = 1;
@@ -436,6 +437,35 @@ void PairMesoViscoElastic::check_radii()
                STYLE, global.type, known + global.excess, known);
 }
 
+// Under "size type" a law's distances are the same for every atom of a pair of types, so
+// grains of one type with different radii (fix pour ... diam range, set ... diameter) touch at
+// the same distance whatever their sizes.  Said once, when such atoms are first there.
+void PairMesoViscoElastic::check_sizes_ignored()
+{
+  const int n = atom->ntypes;
+  std::vector<double> local(2 * (n + 1), -INFINITY), global(2 * (n + 1));
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int t = atom->type[i];
+    local[2 * t] = std::max(local[2 * t], atom->radius[i]);
+    local[2 * t + 1] = std::max(local[2 * t + 1], -atom->radius[i]);    // the smallest, negated
+  }
+  MPI_Allreduce(local.data(), global.data(), 2 * (n + 1), MPI_DOUBLE, MPI_MAX, world);
+  for (int t = 1; t <= n; t++) {
+    const double largest = global[2 * t], smallest = -global[2 * t + 1];
+    if (!(largest > smallest * (1.0 + 1.0e-9))) continue;
+    sizes_warned = true;
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "{}: atoms of type {} have radii from {:.6g} to {:.6g}, but under 'size "
+                     "type' (the default) the thresholds are distances, the same for every "
+                     "size: their radii do not enter the contacts.  Use 'pair_style "
+                     "meso/visco-elastic size radius' to make the thresholds ratios of "
+                     "R_i + R_j, or a type per size",
+                     STYLE, t, smallest, largest);
+    return;
+  }
+}
+
 // fix adapt calls this each time it changes K, Z, De or Dv.  The cutoffs follow the new
 // thresholds, but the neighbour lists were sized for the cutoffs at the start of the run.
 void PairMesoViscoElastic::reinit()
@@ -464,20 +494,25 @@ void PairMesoViscoElastic::setup()
 }
 
 // The stiffest type pair sets the critical time step (meso_law.h derives it for velocity
-// Verlet).  With per-atom masses (atom_style sphere) a pair's reduced mass is that of the
-// lightest atoms of its two types now in the box, and a type with no atoms yet sets no
-// limit: so the advice is made again whenever atoms arrive (compute()) or fix adapt changes
-// a coefficient (reinit()), which changes no mass: then the masses found last are used.
+// Verlet).  A pair's reduced mass is that of the lightest atoms of its two types now in the box
+// that forces move: a type whose atoms no integrator moves (a frozen wall, or one turned by fix
+// move) counts as infinitely heavy, so a grain against it has its own mass; a pair of two such
+// types, a type with no atoms yet and a pair that neigh_modify exclude removes set no limit.
+// So the advice is made again whenever atoms arrive (compute()) or fix adapt changes a
+// coefficient (reinit()), which changes no mass: then the masses found last are used.
 void PairMesoViscoElastic::advise_timestep(bool masses_changed)
 {
   const int n = atom->ntypes;
-  const bool per_atom = atom->rmass_flag;
-  std::vector<double> &lightest = laws->lightest;
-  if (per_atom && (masses_changed || lightest.size() != size_t(n + 1)))
-    lightest = MesoTimestepCheck::smallest_mass_per_type(lmp, 1);
+  std::vector<double> &present = laws->lightest_present, &moving = laws->lightest_moving;
+  if (masses_changed || moving.size() != size_t(n + 1)) {
+    present = MesoTimestepCheck::smallest_mass_per_type(lmp, 1);
+    moving =
+        MesoTimestepCheck::smallest_mass_per_type(lmp, MesoTimestepCheck::moving_groupbits(lmp));
+  }
+  const char *const masses = atom->rmass_flag ? "lightest per-atom masses" : "per-type masses";
   double dt_critical = INFINITY;
   std::string origin;
-  bool any_stiffness = false;
+  bool any_stiffness = false, any_present = false;
   for (int i = 1; i <= n; i++)
     for (int j = i; j <= n; j++) {
       const PairLaw &law = laws->active_law[index(i, j)];
@@ -485,121 +520,216 @@ void PairMesoViscoElastic::advise_timestep(bool masses_changed)
       MesoLuciani::stiffest(law, k, z);
       any_stiffness = any_stiffness || k > 0.0 || z > 0.0;
       warn_about_energy(i, j, law);
-      const double mi = per_atom ? lightest[i] : atom->mass[i];
-      const double mj = per_atom ? lightest[j] : atom->mass[j];
-      if (!std::isfinite(mi) || !std::isfinite(mj)) continue;    // no such atoms yet
-      const double mu = MesoLuciani::reduced_mass(mi, mj);
+      if (!std::isfinite(present[i]) || !std::isfinite(present[j])) continue;    // no atoms yet
+      any_present = true;
+      if (excluded_types(i, j)) continue;
+      const double mi = moving[i], mj = moving[j];
+      if (!std::isfinite(mi) && !std::isfinite(mj)) continue;    // neither moves
+      const double mu = !std::isfinite(mi) ? mj
+          : !std::isfinite(mj)             ? mi
+                                           : MesoLuciani::reduced_mass(mi, mj);
       const double dt_pair = MesoLuciani::critical_timestep(k, z, mu);
       if (dt_pair < dt_critical) {
         dt_critical = dt_pair;
-        origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, {} {:.6g} and {:.6g}, "
-                             "reduced mass {:.6g}",
-                             i, j, k, z, per_atom ? "lightest per-atom masses" : "per-type masses",
-                             mi, mj, mu);
+        if (std::isfinite(mi) && std::isfinite(mj))
+          origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, {} {:.6g} and {:.6g}, "
+                               "reduced mass {:.6g}",
+                               i, j, k, z, masses, mi, mj, mu);
+        else
+          origin = fmt::format("types {} {}: K = {:.6g}, Z = {:.6g}, mass {:.6g} against type {}, "
+                               "which no integrator moves",
+                               i, j, k, z, mu, std::isfinite(mi) ? j : i);
       }
     }
   setting.dtcheck.report(lmp, STYLE, dt_critical, origin,
-                         any_stiffness ? "no atoms yet to give a mass"
-                                       : "no stiffness or viscosity");
+                         !any_stiffness ? "no stiffness or viscosity"
+                             : !any_present
+                             ? "no atoms yet to give a mass"
+                             : "no interacting pair of types with an atom that moves");
   laws->warned_law = laws->active_law;
 }
 
+// Whether "neigh_modify exclude type" removes every pair of types i and j from the lists.
+bool PairMesoViscoElastic::excluded_types(int i, int j) const
+{
+  for (int e = 0; e < neighbor->nex_type; e++)
+    if ((neighbor->ex1_type[e] == i && neighbor->ex2_type[e] == j) ||
+        (neighbor->ex1_type[e] == j && neighbor->ex2_type[e] == i))
+      return true;
+  return false;
+}
+
 /* ----------------------------------------------------------------------
-   The contact network's limit (meso_law.h, network_timestep): each atom's
-   stiffness and damping rows from the contacts it has now, the smallest dt_c
-   over the atoms, reported as the two-body one is.  Made in the force
+   The contact network's limit (meso_law.h, network_timestep): the largest
+   eigenvalues of the mass-scaled stiffness and damping matrices of the
+   contacts in force now, by Lanczos iterations that run side by side, one
+   pass over the neighbour list each, with the vectors' ghost values sent
+   forward and, with newton on, their images summed back.  Made in the force
    evaluation of a run's setup, and every N steps with "dtcheck ... every N".
 ------------------------------------------------------------------------- */
 
+// Columns of `network`: the Lanczos vector q and its image w (3 per problem, stiffness then
+// damping, on owned and ghost atoms), the previous q (owned atoms), and 1/sqrt(m), 0 for an
+// atom that does not move.
+enum NetworkColumn { NET_Q = 0, NET_W = 6, NET_PREVIOUS = 12, NET_SCALE = 18, NET_COLUMNS = 19 };
+static const int LANCZOS_STEPS = 200;
+
 void PairMesoViscoElastic::advise_network()
 {
-  if (atom->nmax > network_nmax) {
-    memory->destroy(network);
-    network_nmax = atom->nmax;
-    memory->create(network, network_nmax, NETWORK_VALUES, "meso/visco-elastic:network");
-  }
-  const int newton_pair = force->newton_pair;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + (newton_pair ? atom->nghost : 0);
-  for (int i = 0; i < nall; i++)
-    for (int v = 0; v < NETWORK_VALUES; v++) network[i][v] = 0.0;
-
-  const HostList contacts = host_list();
-  for (int ii = 0; ii < contacts.inum; ii++) {
-    const int i = contacts.ilist[ii];
-    for (int jj = 0; jj < contacts.numneigh[i]; jj++)
-      add_network_contact(i, contacts.firstneigh[i][jj], contacts.half);
-  }
-  if (newton_pair) MesoCompat::reverse_comm(comm, this);
+  const int nall = nlocal + atom->nghost;
+  memory->create(network, std::max(atom->nmax, 1), NET_COLUMNS, "meso/visco-elastic:network");
+  const int moving = MesoTimestepCheck::moving_groupbits(lmp);
   const int *type = atom->type;
+  const int *mask = atom->mask;
   const tagint *tag = atom->tag;
-
-  // the smallest dt_c over the atoms, and which atom it is (MINLOC over (dt_c, rank))
-  struct {
-    double dt;
-    int rank;
-  } local = {INFINITY, comm->me}, global;
-  int at = -1;
-  for (int i = 0; i < nlocal; i++) {
-    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
-    const double dt_i = MesoLuciani::network_timestep(&network[i][0], &network[i][3], m);
-    if (dt_i < local.dt) {
-      local.dt = dt_i;
-      at = i;
+  const int dims = domain->dimension;
+  double started[2] = {0.0, 0.0};    // |q|^2 of each problem's start
+  for (int i = 0; i < nall; i++) {
+    double *row = network[i];
+    for (int v = 0; v < NET_COLUMNS; v++) row[v] = 0.0;
+    if (!(mask[i] & moving)) continue;
+    row[NET_SCALE] = 1.0 / std::sqrt(atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]]);
+    if (i >= nlocal) continue;
+    // the start: the same for an atom whatever its rank (a hash of its ID), no special direction
+    for (int a = 0; a < dims; a++) {
+      const uint64_t h = MesoLuciani::mix_bits(uint64_t(tag[i]) * 8 + uint64_t(a));
+      const double value = 2.0 * double(h >> 11) * (1.0 / 9007199254740992.0) - 1.0;
+      row[NET_Q + a] = row[NET_Q + 3 + a] = value;
+      started[0] += value * value;
     }
   }
-  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
-  double details[3] = {0.0, 0.0, 0.0};    // atom ID, contacts, mass
-  if (comm->me == global.rank && at >= 0) {
-    details[0] = double(tag[at]);
-    details[1] = network[at][6];
-    details[2] = atom->rmass_flag ? atom->rmass[at] : atom->mass[type[at]];
+  started[1] = started[0];
+  MesoLuciani::LanczosEstimate estimate[2];
+  bool running[2] = {true, true};
+  double norm[2];
+  MPI_Allreduce(started, norm, 2, MPI_DOUBLE, MPI_SUM, world);
+  for (int p = 0; p < 2; p++) {
+    running[p] = norm[p] > 0.0;
+    norm[p] = running[p] ? 1.0 / std::sqrt(norm[p]) : 0.0;
   }
-  MPI_Bcast(details, 3, MPI_DOUBLE, global.rank, world);
-  setting.dtcheck.report(lmp, STYLE, global.dt,
-                         fmt::format("atom {:.0f}: {:.0f} elastic contacts, mass {:.6g}",
-                                     details[0], details[1], details[2]),
-                         "no contacts now", MesoTimestepCheck::NETWORK);
+  for (int i = 0; i < nlocal; i++)
+    for (int v = 0; v < 6; v++) network[i][NET_Q + v] *= norm[v / 3];
+
+  double contacts = 0.0;    // elastic contacts of moving atoms, counted in the first pass
+  int steps = 0;
+  const HostList pairs = host_list();
+  while ((running[0] || running[1]) && steps < LANCZOS_STEPS) {
+    network_forward_comm();
+    apply_network(pairs, steps == 0 ? &contacts : nullptr);
+    double sums[2] = {0.0, 0.0}, alpha[2];
+    for (int i = 0; i < nlocal; i++)
+      for (int v = 0; v < 6; v++) {
+        network[i][NET_W + v] *= network[i][NET_SCALE];
+        sums[v / 3] += network[i][NET_Q + v] * network[i][NET_W + v];
+      }
+    MPI_Allreduce(sums, alpha, 2, MPI_DOUBLE, MPI_SUM, world);
+    const double previous_beta[2] = {estimate[0].beta.empty() ? 0.0 : estimate[0].beta.back(),
+                                     estimate[1].beta.empty() ? 0.0 : estimate[1].beta.back()};
+    sums[0] = sums[1] = 0.0;
+    for (int i = 0; i < nlocal; i++)
+      for (int v = 0; v < 6; v++) {
+        double *row = network[i];
+        row[NET_W + v] -=
+            alpha[v / 3] * row[NET_Q + v] + previous_beta[v / 3] * row[NET_PREVIOUS + v];
+        sums[v / 3] += row[NET_W + v] * row[NET_W + v];
+      }
+    double beta[2];
+    MPI_Allreduce(sums, beta, 2, MPI_DOUBLE, MPI_SUM, world);
+    for (int p = 0; p < 2; p++) {
+      beta[p] = std::sqrt(beta[p]);
+      if (running[p]) running[p] = estimate[p].add(alpha[p], beta[p]);
+      const double inverse = running[p] ? 1.0 / beta[p] : 0.0;
+      for (int i = 0; i < nlocal; i++)
+        for (int a = 0; a < 3; a++) {
+          double *row = network[i];
+          const int v = 3 * p + a;
+          row[NET_PREVIOUS + v] = row[NET_Q + v];
+          row[NET_Q + v] = row[NET_W + v] * inverse;
+        }
+    }
+    steps++;
+  }
+  memory->destroy(network);
+  network = nullptr;
+
+  double contacts_total = 0.0;
+  MPI_Allreduce(&contacts, &contacts_total, 1, MPI_DOUBLE, MPI_SUM, world);
+  const double dt_c = MesoLuciani::network_timestep(estimate[0].largest(), estimate[1].largest());
+  setting.dtcheck.report(
+      lmp, STYLE, dt_c,
+      fmt::format("the fastest mode of {:.0f} elastic contact{} of moving atoms, {} Lanczos "
+                  "steps",
+                  contacts_total, contacts_total == 1.0 ? "" : "s", steps),
+      "no contacts now", MesoTimestepCheck::NETWORK);
+}
+
+void PairMesoViscoElastic::network_forward_comm()
+{
+  MesoCompat::forward_comm(comm, this);
+}
+
+// w = S u and C u over the contacts in force, with u = M^-1/2 q: every neighbour-list entry
+// that holds a contact adds to the image of its atoms (to j too when the list holds the pair
+// once, and j is owned or its image goes back to its owner).
+void PairMesoViscoElastic::apply_network(const HostList &pairs, double *contacts)
+{
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int nall = nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++)
+    for (int v = 0; v < 6; v++) network[i][NET_W + v] = 0.0;
+  double **x = atom->x;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  for (int ii = 0; ii < pairs.inum; ii++) {
+    const int i = pairs.ilist[ii];
+    for (int jj = 0; jj < pairs.numneigh[i]; jj++) {
+      const int jentry = pairs.firstneigh[i][jj];
+      const int j = jentry & NEIGHMASK;
+      double *ri = network[i], *rj = network[j];
+      if (ri[NET_SCALE] == 0.0 && rj[NET_SCALE] == 0.0) continue;    // two walls
+      MesoLuciani::Contact c;
+      for (int d = 0; d < 3; d++) c.del[d] = x[i][d] - x[j][d];
+      c.rsq = c.del[0] * c.del[0] + c.del[1] * c.del[1] + c.del[2] * c.del[2];
+      if (c.rsq >= cutsq[type[i]][type[j]]) continue;
+      const double scale = threshold_scale(i, j);
+      if (!(scale > 0.0)) continue;
+      const PackedPair &p = laws->table.pair(type[i], type[j]);
+      MesoLuciani::contact_direction(c, p.coincident_sq * scale * scale,
+                                     MesoLuciani::atom_pair_fallback(tag, i, j, domain->dimension));
+      double k, z;
+      MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], c.r / scale, k, z);
+      const int special = sbmask(jentry);
+      if (special) {
+        k *= force->special_lj[special];
+        z *= force->special_lj[special];
+      }
+      if (k == 0.0 && z == 0.0) continue;
+      const double n[3] = {c.dir[0] * c.scale, c.dir[1] * c.scale, c.dir[2] * c.scale};
+      const bool to_j = pairs.half && (newton_pair || j < nlocal);
+      // each contact once over all ranks: a pair that two list entries hold counts half in each
+      if (contacts && k > 0.0) *contacts += to_j ? 1.0 : 0.5;
+      for (int part = 0; part < 2; part++) {
+        const double slope = part == 0 ? k : z;
+        if (slope == 0.0) continue;
+        const int at = 3 * part;
+        double ui[3], uj[3];
+        for (int a = 0; a < 3; a++) {
+          ui[a] = ri[NET_Q + at + a] * ri[NET_SCALE];
+          uj[a] = rj[NET_Q + at + a] * rj[NET_SCALE];
+        }
+        MesoLuciani::add_contact_image(slope, n, ui, uj, &ri[NET_W + at]);
+        if (to_j) MesoLuciani::add_contact_image(slope, n, uj, ui, &rj[NET_W + at]);
+      }
+    }
+  }
+  if (newton_pair) MesoCompat::reverse_comm(comm, this);
 }
 
 PairMesoViscoElastic::HostList PairMesoViscoElastic::host_list()
 {
   return HostList{list->inum, list->ilist, list->numneigh, list->firstneigh, true};
-}
-
-// One neighbour-list entry (j with its special bits) of atom i: its stiffness and damping
-// rows, to i, and to j too when the list holds the pair once (half lists).
-void PairMesoViscoElastic::add_network_contact(int i, int jentry, bool half_list)
-{
-  double **x = atom->x;
-  const int *type = atom->type;
-  const tagint *tag = atom->tag;
-  const int special = sbmask(jentry);
-  const int j = jentry & NEIGHMASK;
-  MesoLuciani::Contact c;
-  for (int d = 0; d < 3; d++) c.del[d] = x[i][d] - x[j][d];
-  c.rsq = c.del[0] * c.del[0] + c.del[1] * c.del[1] + c.del[2] * c.del[2];
-  if (c.rsq >= cutsq[type[i]][type[j]]) return;
-  const double scale = threshold_scale(i, j);
-  if (!(scale > 0.0)) return;
-  const PackedPair &p = laws->table.pair(type[i], type[j]);
-  MesoLuciani::contact_direction(c, p.coincident_sq * scale * scale,
-                                 MesoLuciani::atom_pair_fallback(tag, i, j, domain->dimension));
-  double k, z;
-  MesoLuciani::active_slopes(laws->active_law[index(type[i], type[j])], c.r / scale, k, z);
-  if (special) {
-    k *= force->special_lj[special];
-    z *= force->special_lj[special];
-  }
-  if (k == 0.0 && z == 0.0) return;
-  const double n[3] = {c.dir[0] * c.scale, c.dir[1] * c.scale, c.dir[2] * c.scale};
-  const int nlocal = atom->nlocal;
-  for (const int a : {i, j}) {
-    if (a == j && !(half_list && (force->newton_pair || j < nlocal))) continue;
-    MesoLuciani::add_network_rows(k, n, &network[a][0]);
-    MesoLuciani::add_network_rows(z, n, &network[a][3]);
-    network[a][6] += k > 0.0 ? 1.0 : 0.0;
-  }
 }
 
 const MesoLuciani::PackedTable &PairMesoViscoElastic::packed_table()
@@ -608,11 +738,26 @@ const MesoLuciani::PackedTable &PairMesoViscoElastic::packed_table()
   return laws->table;
 }
 
+int PairMesoViscoElastic::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++)
+    for (int v = 0; v < 6; v++) buf[m++] = network[list[k]][NET_Q + v];
+  return m;
+}
+
+void PairMesoViscoElastic::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int v = 0; v < 6; v++) network[i][NET_Q + v] = buf[m++];
+}
+
 int PairMesoViscoElastic::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   for (int i = first; i < first + n; i++)
-    for (int v = 0; v < NETWORK_VALUES; v++) buf[m++] = network[i][v];
+    for (int v = 0; v < 6; v++) buf[m++] = network[i][NET_W + v];
   return m;
 }
 
@@ -620,7 +765,7 @@ void PairMesoViscoElastic::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
   for (int k = 0; k < n; k++)
-    for (int v = 0; v < NETWORK_VALUES; v++) network[list[k]][v] += buf[m++];
+    for (int v = 0; v < 6; v++) network[list[k]][NET_W + v] += buf[m++];
 }
 
 // Laws that no time step integrates faithfully: said once for each law in force.
@@ -748,6 +893,8 @@ void PairMesoViscoElastic::prepare_compute()
   if (setting.crossing_resolved && neighbor->ago == 0) check_crossing_margin();
   if (neighbor->ago == 0) check_neighbor_settings();
   if (setting.size_by_radius && neighbor->ago == 0) check_radii();
+  if (!setting.size_by_radius && atom->radius_flag && !sizes_warned && neighbor->ago == 0)
+    check_sizes_ignored();
   if (setting.dtcheck.network_due(lmp)) advise_network();
 }
 

@@ -51,6 +51,8 @@ class PairMesoViscoElastic : public Pair {
   void write_data_all(FILE *) override;
   double single(int, int, int, int, double, double, double, double &) override;
   void *extract(const char *, int &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
 
@@ -96,13 +98,13 @@ class PairMesoViscoElastic : public Pair {
   void refresh_table();
   void check_data_lines();
   void advise_timestep(bool masses_changed);
-  // The contact network's limit, from the contacts in force now: per atom, the Gershgorin rows
-  // of stiffness (3) and damping (3) and the contact count, summed over ghosts.
-  static constexpr int NETWORK_VALUES = 7;
+  bool excluded_types(int i, int j) const;
+  // The contact network's limit, from the contacts in force now (Lanczos vectors per atom).
   double **network = nullptr;
-  int network_nmax = 0;
   void advise_network();
-  void add_network_contact(int i, int jentry, bool half_list);
+  void apply_network(const HostList &pairs, double *contacts);
+  // The vectors' values on ghost atoms (the KOKKOS variant sends them from the host).
+  virtual void network_forward_comm();
   void warn_about_energy(int i, int j, const MesoLuciani::PairLaw &law);
   void require_ghost_velocities();
 
@@ -120,6 +122,9 @@ class PairMesoViscoElastic : public Pair {
   void find_largest_radii();
   void check_radii();
   bool zero_radius_warned = false;    // atoms of radius 0 under size radius (said once a run)
+  // Atoms of one type with different radii under size type, which ignores them (said once).
+  bool sizes_warned = false;
+  void check_sizes_ignored();
 
   // The force evaluation (pair_meso_visco_elastic_kernel.h): what precedes the pair loop, and
   // the loop over list entries [iifrom, iito) into the force array f (3 per atom), tallying

@@ -587,29 +587,84 @@ TEST(Crossing, SweptFractionIsThePartOfTheSweepInsideAPiece)
   EXPECT_DOUBLE_EQ(swept_fraction(0.0, 1.0, 0.999, 0.0, a, b), 1.0);
 }
 
-TEST(Network, OneContactIsTheTwoBodyLimitAndManyLowerIt)
+// The discrete Laplacian tridiag(-1, 2, -1) of size n: eigenvalues 2 - 2 cos(k pi / (n + 1)),
+// eigenvector entries sin(j k pi / (n + 1)) (j, k = 1..n), times sqrt(2 / (n + 1)).
+TEST(Network, TridiagonalEigenvalueAndEigenvectorAgainstTheLaplacian)
 {
-  const double K = 2000.0, Z = 19.0, m = 1.0;
-  const double along_x[3] = {1.0, 0.0, 0.0};
-  double s[3] = {0, 0, 0}, c[3] = {0, 0, 0};
-  add_network_rows(K, along_x, s);
-  add_network_rows(Z, along_x, c);
-  // one contact along an axis: the rows are exactly the two-body rates, K / mu with mu = m / 2
-  EXPECT_DOUBLE_EQ(network_timestep(s, c, m), critical_timestep(K, Z, 0.5 * m));
-  // six contacts of a 2d hex star: at most sqrt(6) lower, and lower than one contact
-  double s6[3] = {0, 0, 0}, c6[3] = {0, 0, 0};
-  for (int k = 0; k < 6; ++k) {
-    const double n[3] = {std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), 0.0};
-    add_network_rows(K, n, s6);
-    add_network_rows(0.0, n, c6);
+  for (const int n : {1, 2, 7, 40}) {
+    const std::vector<double> a(n, 2.0), b(n - 1, -1.0);
+    const double top = 2.0 + 2.0 * std::cos(M_PI / (n + 1));
+    const double theta = largest_tridiagonal_eigenvalue(a, b);
+    EXPECT_NEAR(theta, top, 1e-13) << n;
+    const double last = std::sqrt(2.0 / (n + 1)) * std::sin(n * n * M_PI / (n + 1));
+    EXPECT_NEAR(std::fabs(last_eigenvector_entry(a, b, theta)), std::fabs(last), 1e-9) << n;
   }
-  const double two_body = critical_timestep(K, 0.0, 0.5 * m);
-  const double six = network_timestep(s6, c6, m);
-  EXPECT_LT(six, two_body);
-  EXPECT_GE(six, two_body / std::sqrt(6.0) * (1 - 1e-12));
-  // no contacts: no limit
-  const double none[3] = {0, 0, 0};
-  EXPECT_TRUE(std::isinf(network_timestep(none, none, m)));
+  // a diagonal matrix (b = 0): its largest entry, wherever it stands
+  EXPECT_DOUBLE_EQ(largest_tridiagonal_eigenvalue({3.0, 9.0, 1.0}, {0.0, 0.0}), 9.0);
+}
+
+// Lanczos, as the pair style runs it, on a chain of N equal masses m between two walls, joined
+// by springs k: M^-1/2 S M^-1/2 = (k / m) tridiag(-1, 2, -1), whose largest eigenvalue is known.
+TEST(Network, LanczosFindsTheFastestModeOfASpringChain)
+{
+  const int N = 400;
+  const double k = 2000.0, m = 1.5;
+  std::vector<double> q(N), previous(N, 0.0), w(N);
+  double norm = 0.0;
+  for (int i = 0; i < N; ++i) norm += (q[i] = std::sin(1.3 * i + 0.2) + 0.1);
+  norm = 0.0;
+  for (const double v : q) norm += v * v;
+  for (double &v : q) v /= std::sqrt(norm);
+  LanczosEstimate estimate;
+  double beta = 0.0;
+  int steps = 0;
+  for (bool running = true; running && steps < 400; ++steps) {
+    for (int i = 0; i < N; ++i)
+      w[i] = k / m * (2.0 * q[i] - (i > 0 ? q[i - 1] : 0.0) - (i + 1 < N ? q[i + 1] : 0.0));
+    double alpha = 0.0;
+    for (int i = 0; i < N; ++i) alpha += q[i] * w[i];
+    double residual = 0.0;
+    for (int i = 0; i < N; ++i) {
+      w[i] -= alpha * q[i] + beta * previous[i];
+      residual += w[i] * w[i];
+    }
+    beta = std::sqrt(residual);
+    running = estimate.add(alpha, beta);
+    for (int i = 0; i < N; ++i) {
+      previous[i] = q[i];
+      q[i] = w[i] / beta;
+    }
+  }
+  const double lambda = k / m * (2.0 + 2.0 * std::cos(M_PI / (N + 1)));
+  EXPECT_LT(steps, 400);                              // it converged
+  EXPECT_LE(estimate.theta, lambda * (1 + 1e-12));    // Ritz values rise to it from below
+  EXPECT_NEAR(estimate.largest(), lambda, 1e-3 * lambda);
+  EXPECT_LE(std::fabs(estimate.largest() - lambda), estimate.error * (1 + 1e-9) + 1e-12);
+}
+
+TEST(Network, OneContactIsTheTwoBodyLimit)
+{
+  const double K = 2000.0, Z = 19.0, m1 = 1.0, m2 = 3.0;
+  // one contact between two atoms: the mass-scaled stiffness matrix along the contact is
+  // K [[1/m1, -1/sqrt(m1 m2)], [-1/sqrt(m1 m2), 1/m2]], whose nonzero eigenvalue is K / mu
+  const double n[3] = {0.6, 0.0, 0.8};
+  const double s1 = 1.0 / std::sqrt(m1), s2 = 1.0 / std::sqrt(m2);
+  const double q1[3] = {n[0] * s1, n[1] * s1, n[2] * s1};    // that eigenvector
+  const double q2[3] = {-n[0] * s2, -n[1] * s2, -n[2] * s2};
+  const double u1[3] = {q1[0] * s1, q1[1] * s1, q1[2] * s1};    // u = M^-1/2 q
+  const double u2[3] = {q2[0] * s2, q2[1] * s2, q2[2] * s2};
+  double w1[3] = {0, 0, 0}, w2[3] = {0, 0, 0};
+  add_contact_image(K, n, u1, u2, w1);
+  add_contact_image(K, n, u2, u1, w2);
+  double quotient = 0.0, length = 0.0;    // q . M^-1/2 w / q . q
+  for (int a = 0; a < 3; ++a) {
+    quotient += q1[a] * w1[a] * s1 + q2[a] * w2[a] * s2;
+    length += q1[a] * q1[a] + q2[a] * q2[a];
+  }
+  const double mu = reduced_mass(m1, m2);
+  EXPECT_NEAR(quotient / length, K / mu, 1e-9 * K / mu);
+  EXPECT_DOUBLE_EQ(network_timestep(K / mu, Z / mu), critical_timestep(K, Z, mu));
+  EXPECT_TRUE(std::isinf(network_timestep(0.0, 0.0)));    // no contacts: no limit
   // a negative elastic total does not stiffen the network
   PairLaw law;
   ASSERT_TRUE(parse_law({"elastic", "-50", "1.5", "0", "1.0", "viscous", "3", "0", "1.0"}, law,

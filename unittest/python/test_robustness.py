@@ -238,6 +238,14 @@ WARNING_CASES = [
     ("size radius with atoms of radius 0",
      SPHERES + "set atom 1 diameter 0.0\nset atom 2 diameter 0.0\nfix move all nve\nrun 1",
      "size radius: 2 atoms have radius 0"),
+    # issue 31: the advice of a scene where nothing moves names why it has no limit
+    ("a time integrator on no atom",
+     ground_case("group nobody empty\nfix move nobody nve\nrun 1"),
+     "no interacting pair of types with an atom that moves, no time-step limit"),
+    # issue 31: a polydisperse bed under the default size type, whose radii are ignored
+    ("radii that size type ignores",
+     SPHERES.replace("size radius", "") + "set atom 2 diameter 1.4\nfix move all nve\nrun 1",
+     "atoms of type 1 have radii from 0.5 to 0.7, but under 'size type' (the default)"),
 ]
 
 
