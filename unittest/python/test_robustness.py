@@ -8,6 +8,7 @@ ERROR_CASES is the table: one line a case (its name, the lines after a small box
 text the ERROR line must hold).  The cases with a result to check follow it."""
 
 import math
+import pathlib
 import re
 
 import numpy as np
@@ -669,6 +670,18 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
         assert lmp.extract_global("ntimestep") == 0 and lmp.get_natoms() == 0
     finally:
         lmp.close()
+
+
+@pytest.mark.parametrize("style", ["gran", "MESO"])
+def test_the_drum_refuses_a_style_it_does_not_have(tmp_path, style):
+    """examples/drum/in.drum -var style X: a clear message, not a run of another style."""
+    drum = pathlib.Path(__file__).resolve().parents[2] / "examples/drum/in.drum"
+    result = run_lmp_meso(drum.read_text(), tmp_path,
+                          args=["-var", "style", style, "-var", "short", "1", "-var", "image",
+                                "no"])
+    out = result.stdout + (tmp_path / "log.lammps").read_text()
+    assert result.returncode != 0 and f"in.drum: style is meso or granular, not {style}" in out
+    assert "Loop time" not in out
 
 
 @pytest.mark.parametrize("argv", [["no-such-study"], ["repose", "--jobs", "many"],

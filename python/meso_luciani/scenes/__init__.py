@@ -75,6 +75,8 @@ REGISTRY = {
                            "the behaviour map's cells (the behaviour-map study)"),
     "channel": scene(None, "", "a driven 2d channel for the flow scenes and studies",
                      short=None),
+    "drum": scene(None, "", "a rotating drum whose wall of atoms fix move turns (the drum "
+                  "study)"),
     "demo": scene(None, "", "a 2d granular collapse (IP1): the README's first picture",
                   short=None),
     "fluid-properties": scene(None, "", "viscosity, equation of state and sound speed "
