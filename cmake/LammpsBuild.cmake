@@ -12,6 +12,18 @@
 set(MESO_CMAKE_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 function(meso_from_lammps_build build)
+  # An installed LAMMPS (cmake --install, what find_package(LAMMPS) finds) keeps only the
+  # headers of its library interface in include/lammps: no version.h, lammpsplugin.h or
+  # neigh_request.h, which a style needs.  So it cannot build a plugin; its build folder can.
+  file(GLOB installed "${build}/lib*/cmake/LAMMPS/LAMMPSConfig.cmake")
+  if(NOT EXISTS "${build}/CMakeCache.txt" AND installed)
+    message(FATAL_ERROR "MESO-LUCIANI: LAMMPS_BUILD_DIR='${build}' is an installed LAMMPS: its "
+                        "include/lammps has only the headers of LAMMPS's library interface, "
+                        "not version.h, lammpsplugin.h and the others a pair style or fix "
+                        "needs.  Point LAMMPS_BUILD_DIR at the folder LAMMPS was built in, or "
+                        "give its source tree with -DLAMMPS_SOURCE_DIR=.../src and "
+                        "-DLAMMPS_LIBRARY=.../liblammps.so (doc/building.md)")
+  endif()
   if(NOT EXISTS "${build}/CMakeCache.txt")
     message(FATAL_ERROR "MESO-LUCIANI: LAMMPS_BUILD_DIR='${build}' has no CMakeCache.txt: point "
                         "it at the folder where LAMMPS was configured and built with CMake")

@@ -330,16 +330,22 @@ def test_the_2024_source_is_fetched_checked_and_cached_without_shared(tmp_path):
 
 @pytest.mark.parametrize("cache,message", [
     (None, "has no CMakeCache.txt"),
+    ("installed", "is an installed LAMMPS: its include/lammps has only the headers"),
     ("BUILD_SHARED_LIBS:BOOL=OFF\nBUILD_MPI:BOOL=ON\n", "was built as a static library"),
     ("BUILD_SHARED_LIBS:BOOL=ON\nBUILD_MPI:BOOL=OFF\n", "was built without MPI")])
 def test_a_lammps_build_folder_the_plugin_cannot_use_is_refused_when_configuring(tmp_path, cache,
                                                                                 message):
-    """-DLAMMPS_BUILD_DIR= a folder with no CMake cache, a static LAMMPS, or a serial one (its
-    STUBS mpi.h against the system MPI the plugin links would be a silent ABI mismatch): the
-    configuration stops, saying which and what to do.  Fails if a serial LAMMPS configured."""
+    """-DLAMMPS_BUILD_DIR= a folder with no CMake cache, an installed LAMMPS (too few headers for
+    a plugin), a static LAMMPS, or a serial one (its STUBS mpi.h against the system MPI the
+    plugin links would be a silent ABI mismatch): the configuration stops, saying which and
+    what to do.  Fails if a serial LAMMPS configured."""
     lammps_build = tmp_path / "lammps-build"
     lammps_build.mkdir()
-    if cache is not None:
+    if cache == "installed":    # what cmake --install writes, and find_package(LAMMPS) finds
+        config = lammps_build / "lib" / "cmake" / "LAMMPS"
+        config.mkdir(parents=True)
+        (config / "LAMMPSConfig.cmake").write_text("")
+    elif cache is not None:
         (lammps_build / "CMakeCache.txt").write_text(
             f"lammps_SOURCE_DIR:STATIC={tmp_path / 'lammps' / 'cmake'}\n" + cache)
     result = subprocess.run(["cmake", "-S", str(ROOT), "-B", str(tmp_path / "build"),
