@@ -22,7 +22,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # The studies' sections, after the scenes', in order.  The long studies (5-45 minutes each)
 # give theirs from their committed CSVs; their own commands rerun them.  force-chains reruns
 # (20 s), and the 3D silo measures itself.
-STUDIES = ["behaviour-map", "silo-3d", "repose", "force-chains", "drum", "avalanches",
+STUDIES = ["behaviour-map", "silo-3d", "repose", "force-chains", "moist-frictional", "drum",
+           "avalanches",
            "material-map",
            "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",
            "jet-into-medium"]

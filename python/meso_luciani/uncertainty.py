@@ -18,3 +18,17 @@ def confidence_interval(values, level=0.95):
         return float(values.mean()), math.nan
     return float(values.mean()), float(stats.t.ppf(0.5 + level / 2, len(values) - 1) *
                                        stats.sem(values))
+
+
+def difference_interval(a, b, level=0.95):
+    """Mean of a minus mean of b and the half-width of its Welch interval (unequal variances;
+    NaN with fewer than two values on a side).  At level 0.90 the interval inside (-m, m) is
+    the two one-sided tests' verdict of equivalence within m, each at 5%."""
+    a = np.asarray([v for v in a if math.isfinite(v)], float)
+    b = np.asarray([v for v in b if math.isfinite(v)], float)
+    if len(a) < 2 or len(b) < 2:
+        return math.nan, math.nan
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    dof = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    return (float(a.mean() - b.mean()),
+            float(stats.t.ppf(0.5 + level / 2, dof) * math.sqrt(va + vb)))

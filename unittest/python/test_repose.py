@@ -15,7 +15,7 @@ import pytest
 
 from meso_luciani import repose
 from meso_luciani.granular import repose_angle
-from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.uncertainty import confidence_interval, difference_interval
 
 from conftest import measurement, open_lammps, version_independent
 
@@ -98,14 +98,32 @@ def test_size_dispersity_sets_the_angle():
     assert np.mean(steep) > np.mean(flat) + 8.0
 
 
+EQUIVALENCE_SEEDS = (4767, 5113, 6271, 7919, 8629, 9311, 1013, 2357)
+MARGIN = 3.0    # degrees: a K that moved the angle by less is "does not set it"
+
+
 @measurement
 def test_K_at_a_fixed_damping_ratio_does_not_set_the_angle():
     """The paper's map has sand at high K and fluid at low K.  At a fixed damping ratio, a
-    hundredfold K changes the angle of a pile at rest by less than the seeds resolve: the
-    measured fact, which contradicts K as the material's angle."""
-    soft, stiff = interval(piles(K=300)), interval(piles(K=30000))
-    assert abs(soft[0] - stiff[0]) < soft[1] + stiff[1]
-    assert min(soft[0], stiff[0]) > 3.0
+    hundredfold K (300 against 30000) changes the angle of a pile at rest by less than 3
+    degrees: an equivalence test, two one-sided Welch tests at 5% each over 8 seeds a K (the
+    90% interval of the difference inside +-3 degrees).  Measured (29Aug2024): soft minus
+    stiff -0.9 degrees, 90% interval -2.4 to +0.6, standard deviations 1.3 and 2.0 degrees a
+    pile (0.83 for the difference): 2 degrees is not established by 8 seeds, 3 is.  Power
+    with that spread: a true difference of 0 passes with a probability of about 0.94, one of
+    0.9 (the measured one) about 0.78, one of 3 degrees 5% at most.  Fails for a model in
+    which K sets the angle by 3 degrees or more (Z held at the stiff K's value for both, which
+    overdamps the soft piles)."""
+    soft = [repose.run_pile(dict(SHORT, seed=s, K=300), open_lammps=lammps_with)
+            for s in EQUIVALENCE_SEEDS]
+    stiff = [repose.run_pile(dict(SHORT, seed=s, K=30000), open_lammps=lammps_with)
+             for s in EQUIVALENCE_SEEDS]
+    assert all(r["at_rest"] for r in soft + stiff)
+    # the two one-sided tests at 5% each: the 90% Welch interval inside (-MARGIN, MARGIN)
+    difference, half = difference_interval([r["angle"] for r in soft],
+                                           [r["angle"] for r in stiff], level=0.90)
+    assert -MARGIN < difference - half and difference + half < MARGIN, (difference, half)
+    assert min(r["angle"] for r in soft + stiff) > 3.0
 
 
 @measurement

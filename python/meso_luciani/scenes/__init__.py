@@ -89,6 +89,8 @@ REGISTRY = {
                            short=None),
     "material-map": scene(None, "section 5.1.8", "the behaviour map at a fixed damping ratio "
                           "(the material-map study)", inputs=("in.compression",), short=None),
+    "moist-frictional": scene(None, "beyond the paper", "frictional grains with viscous links "
+                              "beyond contact (the moist-frictional study)"),
     "quickstart-3d": scene(None, "", "a 3d pour on the ground: the README's shortest input",
                            short=None),
     "repose": scene(None, "section 5.1.2", "the angle of a poured pile (the repose study)",

@@ -34,6 +34,8 @@ REGISTRY = {
     "behaviour-map": ("behaviour_map", "behaviour-map", "the paper's Figure 13, classified"),
     "silo-3d": ("silo_3d", "silo-3d", "a 3D silo's discharge beside gran/hooke/history"),
     "drum": ("drum", "drum", "a rotating drum: the surface angle against Fr, the wall's grip"),
+    "moist-frictional": ("moist_frictional", "moist-frictional",
+                         "frictional piles with Luciani's viscous links (hybrid/overlay)"),
 }
 
 _SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[3]

@@ -38,7 +38,7 @@ from meso_luciani.granular import surface_profile
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import Study
-from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.uncertainty import confidence_interval, difference_interval
 
 HERE = scene_folder("drum")
 CSV = HERE / "drum.csv"
@@ -228,16 +228,9 @@ def gallery_lines(rows, elapsed=None):
     meso, smooth, rough = at("meso", 0.0), at("granular", 0.0), at("granular", 0.5)
 
     def welch(a, b):
-        """The difference of two points' mean angles and its 95% half-width (Welch)."""
-        ra = np.array([r["angle"] for r in rows
-                       if (r["style"], r["mu"], r["froude"], r["spacing"]) == a])
-        rb = np.array([r["angle"] for r in rows
-                       if (r["style"], r["mu"], r["froude"], r["spacing"]) == b])
-        if len(ra) < 2 or len(rb) < 2:
-            return math.nan, math.nan
-        va, vb = ra.var(ddof=1) / len(ra), rb.var(ddof=1) / len(rb)
-        dof = (va + vb) ** 2 / (va ** 2 / (len(ra) - 1) + vb ** 2 / (len(rb) - 1))
-        return float(ra.mean() - rb.mean()), float(stats.t.ppf(0.975, dof) * math.sqrt(va + vb))
+        return difference_interval(
+            [r["angle"] for r in rows if (r["style"], r["mu"], r["froude"], r["spacing"]) == a],
+            [r["angle"] for r in rows if (r["style"], r["mu"], r["froude"], r["spacing"]) == b])
 
     same = [(fr, welch(("meso", 0.0, fr, BASE["spacing"]), ("granular", 0.0, fr, BASE["spacing"])))
             for fr in FROUDE]
