@@ -65,11 +65,12 @@ case "$styles" in
   *) echo "build-lammps-intree: MESO_INTREE_STYLES is used or all, not '$styles'" >&2
      exit 1 ;;
 esac
-# (LAMMPS's style testers read in.fourmol, atom_style full: atom_vec_full_kokkos stays.)
+# (LAMMPS's style testers read in.fourmol, atom_style full: atom_vec_full_kokkos stays; so do
+# pair_hybrid and pair_hybrid_overlay, for examples/moist-frictional's overlay under -sf kk.)
 unused_kokkos_styles="pair_lj_charmm_coul_charmm pair_lj_charmm_coul_charmm_implicit pair_table
  pair_buck pair_buck_coul_cut pair_zbl pair_coul_cut pair_coul_debye pair_coul_dsf pair_coul_wolf
- pair_lj_cut_coul_cut pair_soft pair_yukawa pair_morse pair_lj_expand pair_lj_cut pair_hybrid
- pair_hybrid_overlay dihedral_harmonic dihedral_charmm dihedral_charmmfsw dihedral_opls
+ pair_lj_cut_coul_cut pair_soft pair_yukawa pair_morse pair_lj_expand pair_lj_cut
+ dihedral_harmonic dihedral_charmm dihedral_charmmfsw dihedral_opls
  dihedral_hybrid improper_harmonic improper_hybrid angle_harmonic angle_charmm angle_cosine
  angle_hybrid bond_fene bond_harmonic bond_hybrid atom_vec_angle atom_vec_charge
  atom_vec_molecular atom_vec_hybrid compute_orientorder_atom compute_coord_atom fix_spring_self
