@@ -672,15 +672,19 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
         lmp.close()
 
 
-@pytest.mark.parametrize("style", ["gran", "MESO"])
-def test_the_drum_refuses_a_style_it_does_not_have(tmp_path, style):
-    """examples/drum/in.drum -var style X: a clear message, not a run of another style."""
-    drum = pathlib.Path(__file__).resolve().parents[2] / "examples/drum/in.drum"
-    result = run_lmp_meso(drum.read_text(), tmp_path,
-                          args=["-var", "style", style, "-var", "short", "1", "-var", "image",
+@pytest.mark.parametrize("scene,variable,value,expected", [
+    ("drum", "style", "gran", "in.drum: style is meso or granular, not gran"),
+    ("drum", "style", "MESO", "in.drum: style is meso or granular, not MESO"),
+    ("repose", "floor", "wall", "in.repose: floor is ground or grains, not wall")])
+def test_a_scene_refuses_a_setting_it_does_not_have(tmp_path, scene, variable, value, expected):
+    """examples/<scene>/in.<scene> -var NAME X for an X the scene has not: a clear message, not
+    a run of another setting."""
+    script = pathlib.Path(__file__).resolve().parents[2] / f"examples/{scene}/in.{scene}"
+    result = run_lmp_meso(script.read_text(), tmp_path,
+                          args=["-var", variable, value, "-var", "short", "1", "-var", "image",
                                 "no"])
     out = result.stdout + (tmp_path / "log.lammps").read_text()
-    assert result.returncode != 0 and f"in.drum: style is meso or granular, not {style}" in out
+    assert result.returncode != 0 and expected in out
     assert "Loop time" not in out
 
 

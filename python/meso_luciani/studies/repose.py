@@ -33,21 +33,29 @@ HERE = scene_folder("repose")
 
 SEEDS = (4767, 5113, 6271, 7919, 8629)
 BASE = {2: {"dim": 2, "style": "meso", "grains": 300, "dispersity": 0.2, "spacing": 0.5,
-            "K": 3000, "zeta": 0.3, "Rs": 1.0, "ambient": 0.0},
+            "K": 3000, "zeta": 0.3, "Rs": 1.0, "ambient": 0.0, "floor": "ground"},
         3: {"dim": 3, "style": "meso", "grains": 800, "dispersity": 0.2, "spacing": 0.5,
-            "K": 3000, "zeta": 0.3, "Rs": 1.0, "ambient": 0.0}}
+            "K": 3000, "zeta": 0.3, "Rs": 1.0, "ambient": 0.0, "floor": "ground"}}
 # (variable, values) swept one at a time from the base; "style" gran is the reference.
 SWEEPS = {2: [("dispersity", [0.0, 0.1, 0.2, 0.3]), ("spacing", [0.25, 0.5, 0.75, 1.0]),
               ("K", [300, 3000, 30000]), ("Rs", [1.0, 1.1, 1.2, 1.3]),
-              ("ambient", [0.0, 0.5, 2.0]), ("style", ["gran"])],
+              ("ambient", [0.0, 0.5, 2.0]), ("floor", ["ground", "grains"]),
+              ("style", ["gran"])],
           3: [("dispersity", [0.0, 0.2]), ("spacing", [0.5, 1.0]), ("K", [300, 3000, 30000]),
               ("Rs", [1.0, 1.2]), ("ambient", [0.0, 2.0]), ("style", ["gran"])]}
 FRICTIONLESS_LITERATURE = math.degrees(math.atan(0.1))
 CSV = HERE / "repose.csv"
 COLUMNS = ["dim", "style", "grains", "dispersity", "spacing", "K", "zeta", "Rs", "ambient",
-           "seed", "angle", "slope_a", "slope_b", "apex", "at_rest", "ke_per_grain", "max_move",
+           "floor", "seed", "angle", "slope_a", "slope_b", "apex", "at_rest", "ke_per_grain", "max_move",
            "settle_time", "grains_kept", "wall_s"]
-PARAMS = COLUMNS[:10]
+PARAMS = COLUMNS[:11]
+TEXT = ("style", "floor")
+# The floor a pile stands on: fix meso/ground for meso unless -var floor grains; the frozen
+# grains of diameter 1 for gran (in.repose), whatever the row says.
+
+
+def floor_of(p):
+    return p.get("floor", "ground") if p["style"] == "meso" else "grains"
 
 
 def points(dims=(2, 3)):
@@ -57,7 +65,7 @@ def points(dims=(2, 3)):
         for variable, values in SWEEPS[dim]:
             for value in values:
                 p = dict(BASE[dim], **{variable: value})
-                found.setdefault(tuple(p[k] for k in PARAMS[:9]), p)
+                found.setdefault(key(p), p)
     return list(found.values())
 
 
@@ -72,15 +80,17 @@ def one_run(params):
 
 
 def key(row):
-    return tuple(float(row[k]) if k not in ("style",) else row[k] for k in PARAMS[:9])
+    return tuple(floor_of(row) if k == "floor" else row[k] if k in TEXT else float(row[k])
+                 for k in PARAMS[:10])
 
 
 def read_csv(path=CSV):
     with open(path) as f:
         rows = list(csv.DictReader(f))
     for row in rows:
+        row["floor"] = floor_of(row)    # rows from before the floor was a parameter
         for k in COLUMNS:
-            if k != "style":
+            if k not in TEXT:
                 row[k] = float(row[k])
     return rows
 
@@ -109,8 +119,7 @@ def summary(rows):
 def sweep_points(stats, dim, variable, values):
     base = dict(BASE[dim])
     for value in values:
-        p = dict(base, **{variable: value})
-        k = tuple(float(p[n]) if n != "style" else p[n] for n in PARAMS[:9])
+        k = key(dict(base, **{variable: value}))
         if k in stats:
             yield value, stats[k]
 
@@ -177,6 +186,10 @@ def draw(rows, shapes, out=HERE):
         plt.close(fig)
 
 
+def shown(value):
+    return value if isinstance(value, str) else f"{value:g}"
+
+
 def gallery_lines(rows, elapsed=None):
     stats = summary(rows)
     table = ["| dim | varied | value | angle (deg, mean +- 95%) | seeds at rest | s per pile |",
@@ -184,7 +197,7 @@ def gallery_lines(rows, elapsed=None):
     for dim in (2, 3):
         for variable, values in SWEEPS[dim]:
             for value, (mean, half, n, rest, wall) in sweep_points(stats, dim, variable, values):
-                label = "gran/hooke/history mu 0.5" if variable == "style" else f"{value:g}"
+                label = "gran/hooke/history mu 0.5" if variable == "style" else shown(value)
                 table.append(f"| {dim}d | {variable} | {label} | {mean:.1f} +- {half:.1f} | "
                              f"{rest}/{n} | {wall:.0f} |")
 
@@ -204,8 +217,8 @@ def gallery_lines(rows, elapsed=None):
             resolved = high[1][0] - high[1][1] > low[1][0] + low[1][1]
             effects.append((high[1][0] - low[1][0], dim, variable, low, high, resolved))
     effects.sort(reverse=True)
-    findings = [f"* {dim}d, {variable}: {low[1][0]:.1f} +- {low[1][1]:.1f} deg at {low[0]:g}, "
-                f"{high[1][0]:.1f} +- {high[1][1]:.1f} deg at {high[0]:g} "
+    findings = [f"* {dim}d, {variable}: {low[1][0]:.1f} +- {low[1][1]:.1f} deg at {shown(low[0])}, "
+                f"{high[1][0]:.1f} +- {high[1][1]:.1f} deg at {shown(high[0])} "
                 f"({'resolved' if resolved else 'within the intervals'})"
                 for _, dim, variable, low, high, resolved in effects]
     headlines = []
@@ -238,8 +251,11 @@ def gallery_lines(rows, elapsed=None):
         "radial profile in 3d).  Each point: 5 seeds, mean with its 95% Student-t interval.  "
         "Base: 2d 300 grains (3d 800), d = 0.2, ground spacing 0.5, K = 3000, damping ratio "
         "0.3, Rs = 1, no ambient viscosity.  Beside it: LAMMPS's `gran/hooke/history` "
-        "(friction 0.5, same K and normal damping, `fix wall/gran` floor, `fix nve/sphere`) on "
-        "the same pour, and the frictionless literature value "
+        "(friction 0.5, same K and normal damping, `fix nve/sphere`) on the same pour, on a "
+        "floor of frozen grains of diameter 1 side by side (not `fix wall/gran`: on it the "
+        "spheres roll away); the floor row puts the meso piles on that same floor, which "
+        "tells the floor's share of the gap from the friction's; and the frictionless "
+        "literature value "
         f"{FRICTIONLESS_LITERATURE:.1f} deg (macroscopic friction 0.1 of frictionless spheres, "
         "Peyneau and Roux, Phys. Rev. E 78, 011307, 2008).", "",
         "![repose](../examples/repose/repose.png)", "",
@@ -251,6 +267,11 @@ def gallery_lines(rows, elapsed=None):
         "first):", "", *findings, ""])
 
 
+def committed(done):
+    """The rows of `done`: [] without --missing, read()'s (rows, shapes) with it."""
+    return done[0] if isinstance(done, tuple) else done
+
+
 class Repose(Study):
     """Its rows are (the piles' rows, the shapes of the piles piles.png draws: none from the
     CSV)."""
@@ -260,8 +281,9 @@ class Repose(Study):
         parser.add_argument("--dims", default="2,3")
 
     def jobs(self, args, done):
-        """Every point of the sweeps over the seeds, except the (point, seed) pairs in `done`."""
-        skip = {(key(r), int(r["seed"])) for r in done}
+        """Every point of the sweeps over the seeds, except the (point, seed) pairs in `done`
+        (under --missing: what read() gives, the committed rows and no shapes)."""
+        skip = {(key(r), int(r["seed"])) for r in committed(done)}
         dims = tuple(int(d) for d in args.dims.split(","))
         return [dict(p, seed=s) for p in points(dims) for s in SEEDS[:args.seeds]
                 if (key(p), s) not in skip]
@@ -273,6 +295,7 @@ class Repose(Study):
         row = result[0]
         print(f"{done}/{total} {row['dim']}d {row['style']} disp {row['dispersity']} "
               f"spacing {row['spacing']} K {row['K']} Rs {row['Rs']} ambient {row['ambient']} "
+              f"floor {floor_of(row)} "
               f"seed {row['seed']}: {row['angle']:.2f} deg, at rest {row['at_rest']}", flush=True)
 
     def rows(self, results, done, args):
@@ -283,7 +306,7 @@ class Repose(Study):
             if key(params) not in shapes:
                 pile = repose.run_pile(dict(params, seed=SEEDS[0]))
                 shapes[key(params)] = (pile["x"], pile["radius"])
-        return list(done) + [row for row, _ in results], shapes
+        return list(committed(done)) + [row for row, _ in results], shapes
 
     def read(self):
         return read_csv(), {}
