@@ -96,8 +96,28 @@ def test_ip2_viscosity_is_its_dashpots_at_every_shear_rate():
         assert row["eta"] == pytest.approx(expected, rel=0.1), row
 
 
+@measurement
+def test_a_fresh_shear_run_gives_the_studys_viscosity_and_dashpot_share():
+    """The study's key facts on fresh output, not its CSV: IP1 in homogeneous shear at
+    T = 0.1 (400 time units, one seed) has the viscosity the committed study fitted at that
+    temperature, within 10% (measured: 0.46 - 0.48 against 0.470); and IP4, whose dashpots
+    reach only to Dv 0.8 inside its springs' 1.2, gets under 5% of its viscosity from them
+    (measured: 0.3%).  Fails for a pair style whose force changed (the viscosity moves), or
+    for a viscous piece acting beyond its Dv (the dashpots' share grows: Dv = 1.2 gives
+    14%)."""
+    command, env = lammps_command()
+    committed = STUDY.summary(STUDY.read_csv())["ip1"]["eta_T"]
+    ip1 = STUDY.measure("ip1", "shear", 4767, {"T": 0.1, "rate": STUDY.SHEAR_RATE}, command,
+                        env, duration=400)
+    assert ip1["T"] == pytest.approx(0.1, rel=0.05), ip1
+    assert ip1["eta"] == pytest.approx(committed, rel=0.10), (ip1, committed)
+    ip4 = STUDY.measure("ip4", "shear", 4767, {"T": 0.1, "rate": STUDY.SHEAR_RATE}, command,
+                        env, duration=400)
+    assert 0.0 < ip4["eta_dashpots"] < 0.05 * ip4["eta"], ip4
+
+
 def test_the_study_shows_the_methods_agree():
-    """The committed study: every Green-Kubo (IP1) and Muller-Plathe (IP1, IP4) viscosity
+    """(A test of the analysis of the committed CSV.)  The committed study: every Green-Kubo (IP1) and Muller-Plathe (IP1, IP4) viscosity
     within 15% of the homogeneous-shear viscosity at its own temperature; shear rate 0.01 to
     0.03 changes the Langevin-held viscosity by less than 15%; IP4's dashpots carry under 5%
     of its viscosity; IP2's viscosity is its g = 1 dashpots' within 10%."""
