@@ -150,6 +150,12 @@ GRANULAR_HISTORY = ("pair_style granular\npair_coeff * * hooke 200000.0 50.0 tan
                     "linear_history 57142.857 0.5 0.5 damping mass_velocity")
 GRANULAR_NORMAL = ("pair_style granular\npair_coeff * * hooke 200000.0 50.0 tangential "
                    "linear_nohistory 0 0 damping mass_velocity")
+# Frictional grains with Luciani's viscous link beyond contact (examples/moist-frictional): the
+# frictional granular style of (a) overlaid with this style's piecewise link from contact to 1.2
+# grain diameters, Z the contacts' own normal damping (doc/pair_meso_visco_elastic.rst).
+OVERLAY = ("pair_style hybrid/overlay granular meso/visco-elastic dtcheck no\n"
+           "pair_coeff * * granular hooke 200000.0 50.0 tangential linear_history 57142.857 "
+           f"0.5 0.5 damping mass_velocity\npair_coeff * * meso/visco-elastic viscous {Z} 1.0 1.2")
 
 # --- LAMMPS's bench/in.lj melt, for the simplest pair styles -------------------------------
 
@@ -299,6 +305,11 @@ def plan():
          (new, "(a)"), "29Aug2024"),
         (new, "meso/visco-elastic IP3 / granular without tangential force", None, 1,
          (new, "granular hooke, no"), "29Aug2024"),
+    ]
+    runs += [
+        ("overlay", "granular hooke, linear_history tangential", chute(GRANULAR_HISTORY), 1, None),
+        ("overlay", "the same + meso/visco-elastic viscous link to 1.2 (hybrid/overlay)",
+         chute(OVERLAY), 1, ("overlay", "granular hooke")),
     ]
     runs += accelerator_runs()
     for n in ((32_000,) if QUICK else (32_000, 256_000)):
