@@ -98,6 +98,20 @@ def test_granular_column_runout_rises_with_the_aspect_ratio(tmp_path):
     assert np.all(np.diff(runout) > 0), runout
 
 
+@measurement
+def test_granular_column_runout_exponent_over_seeds(tmp_path):
+    """The informative number of the collapse: the run-out exponent p of dL/L0 ~ a^p, over
+    the 5 seeds of the gallery (the full scene, a = 1 to 8).  Measured (29Aug2024): 0.498 +-
+    0.018 (95%); the 2d experiments' is 2/3 above a of about 3 (Lube et al. 2005; Lajeunesse
+    et al. 2005).  Asserted: the interval inside 0.50 +- 0.05, so below 2/3.  Fails for grains
+    that are damped (Z = 30: 0.74 +- 0.06) or soft (K = 100: 0.65 +- 0.04), both checked."""
+    from meso_luciani.scenes import granular_column
+    from meso_luciani.uncertainty import confidence_interval
+    exponents = granular_column.seeded_exponents(tmp_path)    # the lane's LAMMPS
+    mean, half = confidence_interval(exponents)
+    assert 0.45 < mean - half and mean + half < 0.55, exponents
+
+
 def test_paste_thread_holds_together_and_folds(tmp_path):
     from meso_luciani.granular import fold_count, thread_gaps
     gaps, folds = {}, {}
