@@ -33,11 +33,11 @@ import pathlib
 import numpy as np
 from scipy import stats
 
-from meso_luciani.docs import read_rows, run_time, section, write_rows
+from meso_luciani.docs import run_time, section
 from meso_luciani.granular import surface_profile
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import scene_folder
-from meso_luciani.studies.runner import Study
+from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
 
 HERE = scene_folder("drum")
@@ -272,8 +272,10 @@ def gallery_lines(rows, elapsed=None):
         *table, "", *findings, ""])
 
 
-class Drum(Study):
+class Drum(CsvStudy):
     name, missing, seeds = "drum", True, len(SEEDS)
+    csv, columns, text = CSV, COLUMNS, ("style",)
+    drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
     def jobs(self, args, done):
         skip = {(r["style"], r["mu"], r["froude"], r["spacing"], int(r["seed"])) for r in done}
@@ -290,18 +292,6 @@ class Drum(Study):
     def rows(self, results, done, args):
         draw_beds(self.command, self.env)
         return list(done) + list(results)
-
-    def read(self):
-        return read_rows(CSV, text=("style",))
-
-    def write(self, rows):
-        write_rows(CSV, COLUMNS, rows)
-
-    def draw(self, rows):
-        draw(rows)
-
-    def section(self, rows, elapsed):
-        return gallery_lines(rows, elapsed)
 
 
 STUDY = Drum()

@@ -23,9 +23,9 @@ import numpy as np
 
 from meso_luciani import repose
 from meso_luciani.studies.repose import BASE, SEEDS
-from meso_luciani.docs import read_rows, run_time, section, write_rows
+from meso_luciani.docs import run_time, section
 from meso_luciani.studies import scene_folder
-from meso_luciani.studies.runner import Study
+from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
 
 HERE = scene_folder("moist-frictional")
@@ -119,8 +119,10 @@ def gallery_lines(rows, elapsed=None):
         *table, "", *findings, ""])
 
 
-class MoistFrictional(Study):
+class MoistFrictional(CsvStudy):
     name, missing, seeds, processes = "moist-frictional", True, len(SEEDS), True
+    csv, columns, text = CSV, COLUMNS, ("style",)
+    drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
     def jobs(self, args, done):
         skip = {(r["style"], r["Rs"], int(r["seed"])) for r in done}
@@ -133,18 +135,6 @@ class MoistFrictional(Study):
     def report(self, done, total, job, row):
         print(f"{done}/{total} {row['style']} Rs {row['Rs']:g} seed {row['seed']}: "
               f"{row['angle']:.2f} deg, at rest {row['at_rest']}", flush=True)
-
-    def read(self):
-        return read_rows(CSV, text=("style",))
-
-    def write(self, rows):
-        write_rows(CSV, COLUMNS, rows)
-
-    def draw(self, rows):
-        draw(rows)
-
-    def section(self, rows, elapsed):
-        return gallery_lines(rows, elapsed)
 
 
 STUDY = MoistFrictional()

@@ -17,7 +17,7 @@ import sys
 import time
 
 from . import gallery_page, lammps
-from ..docs import publish
+from ..docs import publish, read_rows, write_rows
 
 
 def arguments(doc, missing=False, seeds=None):
@@ -174,3 +174,24 @@ class Study:
         rows, elapsed = self.measure(self.parse(list(argv)))
         self.draw(rows)
         return self.section(rows, elapsed)
+
+
+class CsvStudy(Study):
+    """A study whose rows are those of one CSV, drawn and written up by two functions of its
+    module: it sets `csv` (the path), `columns` (their order), `text` (the columns read back
+    as strings; the others are numbers), and `drawing` and `writing`, the module's
+    draw(rows) and gallery_lines(rows, elapsed)."""
+    csv, columns, text = None, (), ()
+    drawing = writing = None
+
+    def read(self):
+        return read_rows(self.csv, text=self.text)
+
+    def write(self, rows):
+        write_rows(self.csv, self.columns, rows)
+
+    def draw(self, rows):
+        self.drawing(rows)
+
+    def section(self, rows, elapsed):
+        return self.writing(rows, elapsed)
