@@ -90,7 +90,7 @@ def test_the_measured_viscosity_holds_the_base_flow(tmp_path):
 
 
 def test_the_committed_growth_rates_are_modal_growth():
-    """The committed runs, refitted from their mode series: every law's mean growth rate is
+    """(A test of the analysis of the committed CSV.)  The committed runs, refitted from their mode series: every law's mean growth rate is
     positive and below the inviscid tanh layer's 0.19 U / delta, which no modal growth can
     exceed; the Orr-Sommerfeld rate at each run's Re is below that bound too."""
     summary = STUDY.growth_summary(STUDY.refit(STUDY.read(STUDY.GROWTH_CSV)))
@@ -100,7 +100,7 @@ def test_the_committed_growth_rates_are_modal_growth():
 
 
 def test_the_committed_growth_rates_agree_with_orr_sommerfeld():
-    """The committed runs (kicked at KICK U, both layers of every seed): for each law the 95%
+    """(A test of the analysis of the committed CSV.)  The committed runs (kicked at KICK U, both layers of every seed): for each law the 95%
     interval of the runs' growth rates includes the Orr-Sommerfeld rate of the tanh layer at
     the run's Re, and it is narrower than the theory itself (a test that could fail)."""
     summary = STUDY.growth_summary(STUDY.refit(STUDY.read(STUDY.GROWTH_CSV)))
@@ -110,8 +110,24 @@ def test_the_committed_growth_rates_agree_with_orr_sommerfeld():
         assert mean - half <= s["theory"] <= mean + half, (law, s)
 
 
+@measurement
+def test_a_fresh_ip2_layer_cools_to_hypersonic_and_does_not_roll_up():
+    """The IP2 question on fresh output, not the CSV: one periodic layer of the sweep's first
+    point (rho 1, T0 0.01, Z 0.1, Dv 1.5; about 20 s) beside its IP1 control.  The IP2 gas's
+    dashpots take its thermal energy: it ends colder than 0.005 (Mach above 10 against its
+    sqrt(T)); the IP1 control, whose collisions keep theirs, ends warmer than 0.1 and rolls
+    up, the IP2 layer's wave ending at less than half of the control's.  Fails for an IP2
+    law whose dashpots did not dissipate (it would stay warm and roll up like IP1)."""
+    command, env = lammps_command()
+    ip2 = STUDY.layer_run("ip2", 1.0, 0.01, 0.1, 1.5, command, env)
+    ip1 = STUDY.layer_run("ip1", 1.0, 0.01, 0.0, 0.0, command, env)
+    assert ip2["T_end"] < 0.005 and ip2["Ma"] > 10, ip2
+    assert ip1["T_end"] > 0.1, ip1
+    assert ip2["wave"] < 0.5 * ip1["wave"], (ip2, ip1)
+
+
 def test_the_ip2_sweep_ends_hypersonic():
-    """The committed IP2 sweep: every IP2 layer ends colder than 0.005 (Mach above 10 against
+    """(A test of the analysis of the committed CSV.)  The committed IP2 sweep: every IP2 layer ends colder than 0.005 (Mach above 10 against
     its sqrt(T)), while the IP1 controls end warmer than 0.1; IP2 passes the roll-up
     criterion at no more than one point in eight."""
     rows = STUDY.read(STUDY.IP2_CSV)
