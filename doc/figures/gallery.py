@@ -23,7 +23,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # give theirs from their committed CSVs; their own commands rerun them.  force-chains reruns
 # (20 s), and the 3D silo measures itself.
 STUDIES = ["behaviour-map", "silo-3d", "repose", "force-chains", "moist-frictional", "drum",
-           "avalanches",
+           "segregation", "avalanches",
            "material-map",
            "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",
            "jet-into-medium"]

@@ -91,6 +91,8 @@ REGISTRY = {
                           "(the material-map study)", inputs=("in.compression",), short=None),
     "moist-frictional": scene(None, "beyond the paper", "frictional grains with viscous links "
                               "beyond contact (the moist-frictional study)"),
+    "segregation": scene(None, "section 4.4", "a large intruder in a shaken container (the "
+                         "segregation study)"),
     "quickstart-3d": scene(None, "", "a 3d pour on the ground: the README's shortest input",
                            short=None),
     "repose": scene(None, "section 5.1.2", "the angle of a poured pile (the repose study)",

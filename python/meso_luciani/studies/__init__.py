@@ -36,6 +36,7 @@ REGISTRY = {
     "drum": ("drum", "drum", "a rotating drum: the surface angle against Fr, the wall's grip"),
     "moist-frictional": ("moist_frictional", "moist-frictional",
                          "frictional piles with Luciani's viscous links (hybrid/overlay)"),
+    "segregation": ("segregation", "segregation", "a large intruder in shaken grains"),
 }
 
 _SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[3]
