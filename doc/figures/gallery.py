@@ -65,6 +65,9 @@ def main():
             "  high K.  Each claim of the paper's Figure 13 is checked there, with the numbers.",
             "* Dry frictionless 3d piles spread almost flat (repose), lower than the literature's 5.7",
             '  degrees for frictionless spheres on a rough base.',
+            "* Shaken grains (section 4.4): a large intruder rises in LAMMPS's frictional grains and",
+            "  not in the model's within 150 cycles (segregation).  Frictional grains with Luciani's",
+            "  thresholds are LAMMPS's granular style overlaid with this one (moist-frictional).",
             ""]
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md")
