@@ -314,6 +314,7 @@ void PairMesoViscoElastic::init_style()
   MesoCompat::request_half_list(neighbor, this, instance_me);
   if (setting.size_by_radius) find_largest_radii();
   zero_radius_warned = false;
+  sizes_checked_natoms = -1.0;
   crossing_margin = 0.5 * neighbor->skin;
   crossing_warned = false;
   neighbor_warned = false;
@@ -442,6 +443,7 @@ void PairMesoViscoElastic::check_radii()
 // the same distance whatever their sizes.  Said once, when such atoms are first there.
 void PairMesoViscoElastic::check_sizes_ignored()
 {
+  sizes_checked_natoms = double(atom->natoms);    // the same on every rank
   const int n = atom->ntypes;
   std::vector<double> local(2 * (n + 1), -INFINITY), global(2 * (n + 1));
   for (int i = 0; i < atom->nlocal; i++) {
@@ -893,7 +895,10 @@ void PairMesoViscoElastic::prepare_compute()
   if (setting.crossing_resolved && neighbor->ago == 0) check_crossing_margin();
   if (neighbor->ago == 0) check_neighbor_settings();
   if (setting.size_by_radius && neighbor->ago == 0) check_radii();
-  if (!setting.size_by_radius && atom->radius_flag && !sizes_warned && neighbor->ago == 0)
+  // radii change where atoms arrive (fix pour, fix deposit) or between runs (set): looked at
+  // when the atom count changes at a rebuild, and at a run's start (init_style resets it)
+  if (!setting.size_by_radius && atom->radius_flag && !sizes_warned && neighbor->ago == 0 &&
+      double(atom->natoms) != sizes_checked_natoms)
     check_sizes_ignored();
   if (setting.dtcheck.network_due(lmp)) advise_network();
 }

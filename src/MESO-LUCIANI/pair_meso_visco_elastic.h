@@ -122,8 +122,10 @@ class PairMesoViscoElastic : public Pair {
   void find_largest_radii();
   void check_radii();
   bool zero_radius_warned = false;    // atoms of radius 0 under size radius (said once a run)
-  // Atoms of one type with different radii under size type, which ignores them (said once).
+  // Atoms of one type with different radii under size type, which ignores them (said once);
+  // the atom count it last looked at.
   bool sizes_warned = false;
+  double sizes_checked_natoms = -1.0;
   void check_sizes_ignored();
 
   // The force evaluation (pair_meso_visco_elastic_kernel.h): what precedes the pair loop, and

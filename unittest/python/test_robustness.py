@@ -247,6 +247,18 @@ WARNING_CASES = [
     ("radii that size type ignores",
      SPHERES.replace("size radius", "") + "set atom 2 diameter 1.4\nfix move all nve\nrun 1",
      "atoms of type 1 have radii from 0.5 to 0.7, but under 'size type' (the default)"),
+    ("poured radii that size type ignores",    # they arrive during the run
+     box(1, 0.0, 20.0, "p f p", atom_style="sphere", dimension=2,
+         region="0 20 0 20 -0.5 0.5") + """region ins block 1 19 10 19 -0.5 0.5 units box
+pair_style meso/visco-elastic
+pair_coeff * * 2000 1.0 10 1.0
+fix g all gravity 1 vector 0 -1 0
+fix pour all pour 50 1 4767 region ins diam range 0.8 1.2 vol 0.2 100
+fix n all nve
+fix flat all enforce2d
+fix wall all wall/reflect ylo EDGE
+timestep 0.002
+run 300""", "have radii from 0.4"),
 ]
 
 
