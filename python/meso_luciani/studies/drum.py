@@ -25,6 +25,7 @@ Writes examples/drum/{drum.csv,drum.png,beds.png} and the drum section of doc/ga
 """
 
 import math
+import re
 import subprocess
 import tempfile
 import time
@@ -33,7 +34,7 @@ import pathlib
 import numpy as np
 from scipy import stats
 
-from meso_luciani.docs import run_time, section
+from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.granular import surface_profile
 from meso_luciani.readers import read_dump
 from meso_luciani.studies import scene_folder
@@ -48,8 +49,7 @@ FROUDE = (0.003, 0.01, 0.03)
 SPACINGS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0)
 BASE = {"froude": 0.01, "spacing": 1.0}
 GRIPS = 0.75    # a wall "holds" the bed when the grip is above this within its interval
-RADIUS, TURNS, FRAMES_PER_TURN, WALL_LAYER, DT = 12.5, 3, 24, 1.2, 0.003
-SHORT_RADIUS = 6.0    # in.drum's short mode
+RADIUS, TURNS, FRAMES_PER_TURN, WALL_LAYER = 12.5, 3, 24, 1.2    # in.drum's radius
 COLUMNS = ["style", "mu", "froude", "spacing", "seed", "angle", "angle_sd", "grip", "frames",
            "wall_s"]
 
@@ -80,37 +80,40 @@ def frame_angle(frame):
     return math.degrees(math.atan(stats.linregress(centres[band], tops[band]).slope))
 
 
-def frame_grip(frame, omega):
+def frame_grip(frame, omega, radius):
     """Mean tangential speed of the grains at the wall over the wall's speed there."""
     x, y, vx, vy = frame["x"], frame["y"], frame["vx"], frame["vy"]
     r = np.hypot(x, y)
-    at_wall = r > RADIUS - WALL_LAYER
+    at_wall = r > radius - WALL_LAYER
     if not at_wall.any():
         return math.nan
     tangential = (x * vy - y * vx)[at_wall] / r[at_wall]
     return float(tangential.mean() / (omega * r[at_wall].mean()))
 
 
-def measure(frames, froude, first_step):
-    """(mean angle, its sd over frames, mean grip, frames used) of the frames from first_step."""
-    omega = math.sqrt(froude / RADIUS)
-    used = [frames[s] for s in sorted(frames) if s >= first_step]
+def measure(frames, drum):
+    """(mean angle, its sd over frames, mean grip, frames used) of the frames after the first
+    turn; `drum` is what in.drum printed (run_drum)."""
+    first = drum["settle_steps"] + drum["turn_steps"]
+    used = [frames[s] for s in sorted(frames) if s >= first]
     angles = np.array([frame_angle(f) for f in used])
-    grips = np.array([frame_grip(f, omega) for f in used])
+    grips = np.array([frame_grip(f, drum["omega"], drum["radius"]) for f in used])
     return (float(np.nanmean(angles)), float(np.nanstd(angles)), float(np.nanmean(grips)),
             len(used))
 
 
-def run_drum(command, env, style, mu, froude, spacing, seed, workdir, short=False):
-    """One drum: its frames, and the step from which they count (after the first turn)."""
+DRUM_LINE = re.compile(r"^drum: turns from step (\d+), (\d+) steps a turn, omega (\S+), "
+                       r"radius (\S+)$", re.M)
+
+
+def run_drum(command, env, style, mu, froude, spacing, seed, workdir):
+    """One drum: its frames, and what in.drum printed of itself (the step its turns start at,
+    the steps of a turn, omega and the radius)."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     args = ["-var", "style", style, "-var", "mu", str(mu), "-var", "froude", str(froude),
             "-var", "spacing", str(spacing), "-var", "seed", str(seed), "-var", "image", "no",
-            "-var", "turns", str(TURNS), "-var", "frames_per_turn", str(FRAMES_PER_TURN),
-            "-var", "dt", str(DT)]
-    if short:
-        args += ["-var", "short", "1"]
+            "-var", "turns", str(TURNS), "-var", "frames_per_turn", str(FRAMES_PER_TURN)]
     done = subprocess.run(command + ["-in", str(HERE / "in.drum"), "-log", "log.lammps",
                                      "-screen", "none", "-nocite", *args],
                           cwd=workdir, env=env, capture_output=True, text=True)
@@ -118,20 +121,18 @@ def run_drum(command, env, style, mu, froude, spacing, seed, workdir, short=Fals
     if done.returncode != 0:
         raise RuntimeError(f"drum: {style} mu {mu} Fr {froude} seed {seed} failed:\n"
                            f"{log[-2000:]}{done.stderr[-2000:]}")
-    frames = read_dump(workdir / "drum.dump")
-    # in.drum's steps: 60 time units of pouring and settling, then the turns (the first is
-    # discarded)
-    settle = round(60 / DT)
-    turn = round(2 * math.pi / math.sqrt(froude / (SHORT_RADIUS if short else RADIUS)) / DT)
-    return frames, settle + turn
+    settle, turn, omega, radius = DRUM_LINE.search(log).groups()
+    return read_dump(workdir / "drum.dump"), {
+        "settle_steps": int(settle), "turn_steps": int(turn), "omega": float(omega),
+        "radius": float(radius)}
 
 
 def one_run(job, command, env):
     style, mu, froude, spacing, seed = job
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        frames, first = run_drum(command, env, style, mu, froude, spacing, seed, tmp)
-    angle, spread, grip, used = measure(frames, froude, first)
+        frames, drum = run_drum(command, env, style, mu, froude, spacing, seed, tmp)
+    angle, spread, grip, used = measure(frames, drum)
     return {"style": style, "mu": mu, "froude": froude, "spacing": spacing, "seed": seed,
             "angle": angle, "angle_sd": spread, "grip": grip, "frames": used,
             "wall_s": time.time() - start}
@@ -267,19 +268,18 @@ def gallery_lines(rows, elapsed=None):
         "Each point: 3 seeds, mean with its 95% Student-t interval.", "",
         "![drum](../examples/drum/drum.png)", "",
         "![beds](../examples/drum/beds.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies drum` (" + took +
-        "; `--from-csv` redraws this from `examples/drum/drum.csv`).", "",
+        rerun_line("drum", took, CSV), "",
         *table, "", *findings, ""])
 
 
 class Drum(CsvStudy):
-    name, missing, seeds = "drum", True, len(SEEDS)
+    name, missing = "drum", True
     csv, columns, text = CSV, COLUMNS, ("style",)
+    keys, seed_values = ("style", "mu", "froude", "spacing"), SEEDS
     drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
-    def jobs(self, args, done):
-        skip = {(r["style"], r["mu"], r["froude"], r["spacing"], int(r["seed"])) for r in done}
-        return [p + (s,) for p in points() for s in SEEDS[:args.seeds] if p + (s,) not in skip]
+    def points(self):
+        return points()
 
     def run(self, job):
         return one_run(job, self.command, self.env)

@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from meso_luciani.docs import run_time, section
+from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
@@ -40,7 +40,6 @@ SEEDS = (4767, 5113, 6271)
 GAMMAS = (1.5, 2.25, 3.0)
 STYLES = {"meso": "meso/visco-elastic (no friction)",
           "gran": "gran/hooke/history, friction 0.5"}
-SETTLE = 40.0    # in.segregation: the pour settles for 40 time units before the shaking
 COLUMNS = ["style", "gamma", "seed", "start", "rise", "depth", "wall_s"]
 
 
@@ -56,11 +55,11 @@ def one_run(job, command, env):
         if done.returncode != 0:
             raise RuntimeError(f"segregation {job}: {done.stdout[-2000:]}{done.stderr[-500:]}")
         record = np.loadtxt(f"{tmp}/segregation.height")
+    # in.segregation starts the record with the shaking: its first row is the shaking's start
     t, y, top = record[:, 0], record[:, 1], record[:, 2]
-    shaken = t >= SETTLE
-    span = t[shaken][-1] - SETTLE
-    early = shaken & (t < SETTLE + 0.1 * span)
-    late = t >= SETTLE + 0.8 * span
+    span = t[-1] - t[0]
+    early = t < t[0] + 0.1 * span
+    late = t >= t[0] + 0.8 * span
     return {"style": style, "gamma": gamma, "seed": seed, "start": float(y[early].mean()),
             "rise": float(y[late].mean() - y[early].mean()),
             "depth": float(y[late].mean() / top[late].mean()), "wall_s": time.time() - start}
@@ -140,20 +139,18 @@ def gallery_lines(rows, elapsed=None):
         "its end height over the bed's top (1: at the surface).  Each point: 3 seeds, mean "
         "with its 95% Student-t interval.", "",
         "![segregation](../examples/segregation/segregation.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies segregation` (" + took +
-        "; `--from-csv` redraws this from `examples/segregation/segregation.csv`).", "",
+        rerun_line("segregation", took, CSV), "",
         *table, "", *findings, ""])
 
 
 class Segregation(CsvStudy):
-    name, missing, seeds = "segregation", True, len(SEEDS)
+    name, missing = "segregation", True
     csv, columns, text = CSV, COLUMNS, ("style",)
+    keys, seed_values = ("style", "gamma"), SEEDS
     drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
-    def jobs(self, args, done):
-        skip = {(r["style"], r["gamma"], int(r["seed"])) for r in done}
-        return [(style, g, s) for style in STYLES for g in GAMMAS for s in SEEDS[:args.seeds]
-                if (style, g, s) not in skip]
+    def points(self):
+        return [(style, g) for style in STYLES for g in GAMMAS]
 
     def run(self, job):
         return one_run(job, self.command, self.env)
