@@ -39,6 +39,12 @@ def run_time(elapsed, run_seconds, cores=2):
     return f"{run_seconds / 60 / cores:.0f} min on {cores} cores, from the CSV's wall_s"
 
 
+def rerun_line(name, took, csv):
+    """The sentence of a study's section that says how it was made and how to redraw it."""
+    return (f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies {name}` ({took}; "
+            f"`--from-csv` redraws this from `examples/{csv.parent.name}/{csv.name}`).")
+
+
 def publish(lines, gallery, name):
     """Print a study's section, and put it in the page `gallery` (a path; empty: nowhere)."""
     import pathlib

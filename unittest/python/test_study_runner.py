@@ -166,3 +166,23 @@ def test_a_study_puts_its_section_in_the_page_between_its_markers(tmp_path):
     text = page.read_text()
     assert "rows [0, 1, 4, 9]" in text and "old" not in text
     assert text.startswith("# Gallery") and text.endswith("## Where this differs from the paper\n")
+
+
+def test_a_csv_study_runs_the_points_and_seeds_its_csv_lacks():
+    """CsvStudy.jobs: every point over the first --seeds seeds, in order, less the (point,
+    seed) of a committed row (read back as floats, the seed too).  Fails if a done run were run
+    again, a missing one skipped, or --seeds ignored."""
+    from meso_luciani.studies.runner import CsvStudy
+
+    class Grid(CsvStudy):
+        keys, seed_values = ("style", "x"), (11, 12, 13)
+
+        def points(self):
+            return [("a", 1.0), ("b", 2.0)]
+
+    study = Grid()
+    done = [{"style": "a", "x": 1.0, "seed": 12.0}]
+    assert study.seeds == 3
+    assert study.jobs(study.parse(["--seeds", "2"]), done) == [("a", 1.0, 11), ("b", 2.0, 11),
+                                                               ("b", 2.0, 12)]
+    assert len(study.jobs(study.parse([]), [])) == 6

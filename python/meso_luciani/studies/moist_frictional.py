@@ -23,7 +23,7 @@ import numpy as np
 
 from meso_luciani import repose
 from meso_luciani.studies.repose import BASE, SEEDS
-from meso_luciani.docs import run_time, section
+from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
@@ -113,21 +113,18 @@ def gallery_lines(rows, elapsed=None):
         "mean with its 95% Student-t interval; piles run until at rest "
         "(`meso_luciani.repose`).", "",
         "![moist-frictional](../examples/moist-frictional/moist-frictional.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies moist-frictional` (" +
-        took + "; `--from-csv` redraws this from "
-        "`examples/moist-frictional/moist-frictional.csv`).", "",
+        rerun_line("moist-frictional", took, CSV), "",
         *table, "", *findings, ""])
 
 
 class MoistFrictional(CsvStudy):
-    name, missing, seeds, processes = "moist-frictional", True, len(SEEDS), True
+    name, missing, processes = "moist-frictional", True, True
     csv, columns, text = CSV, COLUMNS, ("style",)
+    keys, seed_values = ("style", "Rs"), SEEDS
     drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
-    def jobs(self, args, done):
-        skip = {(r["style"], r["Rs"], int(r["seed"])) for r in done}
-        return [(style, Rs, s) for style, Rs in POINTS for s in SEEDS[:args.seeds]
-                if (style, Rs, s) not in skip]
+    def points(self):
+        return POINTS
 
     def run(self, job):
         return one_run(job)

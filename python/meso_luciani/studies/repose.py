@@ -24,7 +24,7 @@ import numpy as np
 
 from meso_luciani import repose
 from meso_luciani.uncertainty import confidence_interval
-from meso_luciani.docs import run_time, section
+from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.studies import scene_folder
 
 from meso_luciani.studies.runner import Study
@@ -260,8 +260,7 @@ def gallery_lines(rows, elapsed=None):
         "Peyneau and Roux, Phys. Rev. E 78, 011307, 2008).", "",
         "![repose](../examples/repose/repose.png)", "",
         "![piles](../examples/repose/piles.png)", "",
-        "`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies repose` (" + took +
-        "; `--from-csv` redraws this from `examples/repose/repose.csv`).", "",
+        rerun_line("repose", took, CSV), "",
         *table, "",
         headline, "", "Each variable, from its lowest to its highest mean angle (largest effect "
         "first):", "", *findings, ""])

@@ -177,12 +177,27 @@ class Study:
 
 
 class CsvStudy(Study):
-    """A study whose rows are those of one CSV, drawn and written up by two functions of its
-    module: it sets `csv` (the path), `columns` (their order), `text` (the columns read back
-    as strings; the others are numbers), and `drawing` and `writing`, the module's
-    draw(rows) and gallery_lines(rows, elapsed)."""
-    csv, columns, text = None, (), ()
+    """A study whose rows are those of one CSV, one row a run, drawn and written up by two
+    functions of its module.  It sets `csv` (the path), `columns` (their order), `text` (the
+    columns read back as strings; the others are numbers), `keys` (the columns that name a
+    run's point), `seed_values` (its seeds, which --seeds cuts), `drawing` and `writing` (its
+    module's draw(rows) and gallery_lines(rows, elapsed)), and defines points() (every point,
+    a tuple of the `keys`' values).  A job is a point and a seed: (point..., seed)."""
+    csv, columns, text, keys, seed_values = None, (), (), (), ()
     drawing = writing = None
+
+    @property
+    def seeds(self):
+        return len(self.seed_values)
+
+    def points(self):
+        raise NotImplementedError
+
+    def jobs(self, args, done):
+        """Every point over the first --seeds seeds, but the (point, seed) of a row in `done`."""
+        skip = {tuple(r[k] for k in self.keys) + (int(r["seed"]),) for r in done}
+        return [tuple(p) + (s,) for p in self.points() for s in self.seed_values[:args.seeds]
+                if tuple(p) + (s,) not in skip]
 
     def read(self):
         return read_rows(self.csv, text=self.text)
