@@ -64,11 +64,17 @@ def stable(tmp_path, name, Z, dt):
                 ke.max() < 10.0 * ke[0])
 
 
+def advice_log(script, workdir, nprocs=1):
+    """The log of a run that must succeed."""
+    result = run_lmp_meso(script, workdir, nprocs=nprocs)
+    log = (workdir / "log.lammps").read_text()
+    assert result.returncode == 0, log[-2000:]
+    return log
+
+
 def printed_network_dt(tmp_path, name, Z):
     work = tmp_path / "advice"
-    result = run_lmp_meso(packing(name, Z, 1e-4, 0), work)
-    log = (work / "log.lammps").read_text()
-    assert result.returncode == 0, log[-2000:]
+    log = advice_log(packing(name, Z, 1e-4, 0), work)
     return float(re.search(r"contact network's critical time step dt_c = (\S+)", log).group(1))
 
 
@@ -155,9 +161,7 @@ def test_the_printed_limit_is_that_of_the_assembled_network(tmp_path, nprocs, Z_
     never above, the one computed from the eigenvalues of the matrices assembled here.
     Counting a frozen obstacle as a moving atom, dropping the damping, a wrong mass scaling or
     the Gershgorin bound each fail it."""
-    result = run_lmp_meso(polydisperse_packing(Z_wall), tmp_path, nprocs=nprocs)
-    log = (tmp_path / "log.lammps").read_text()
-    assert result.returncode == 0, log[-2000:]
+    log = advice_log(polydisperse_packing(Z_wall), tmp_path, nprocs=nprocs)
     lines = (tmp_path / "atoms.txt").read_text().splitlines()
     box_length = np.ptp([float(v) for v in lines[5].split()])
     rows = np.loadtxt(lines[9:])
@@ -195,9 +199,7 @@ fix move grains nve
 timestep 0.001
 run 0
 """
-    result = run_lmp_meso(script, tmp_path)
-    log = (tmp_path / "log.lammps").read_text()
-    assert result.returncode == 0, log[-2000:]
+    log = advice_log(script, tmp_path)
     line = re.search(r"velocity-Verlet time step dt_c = (\S+) \((.*)\)", log)
     assert float(line.group(1)) == pytest.approx(critical_timestep(8000.0, 0.0, 2.0), rel=1e-5)
     assert line.group(2).startswith("types 1 2:") and "against type 2, which no integrator" \
@@ -213,9 +215,7 @@ fix move all nve
 timestep 0.001
 run 0
 """
-    result = run_lmp_meso(script, tmp_path)
-    log = (tmp_path / "log.lammps").read_text()
-    assert result.returncode == 0, log[-2000:]
+    log = advice_log(script, tmp_path)
     two = float(re.search(r"velocity-Verlet time step dt_c = (\S+)", log).group(1))
     network = float(re.search(r"network's critical time step dt_c = (\S+)", log).group(1))
     # one contact, in any direction: the network's one mode is the two-body one
