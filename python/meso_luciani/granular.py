@@ -156,33 +156,42 @@ def contact_force_statistics(force, tail_from=1.0, tail_to=3.0):
     return out
 
 
-def fold_count(ids, x, amplitude=2.0):
-    """Folds of an extruded thread: the reversals of its horizontal direction along the
-    centreline, which is the particles in ID order (the order they left the nozzle).
+def fold_turns(ids, x, amplitude=2.0):
+    """The turning points of an extruded thread: the x of each reversal of its horizontal
+    direction along the centreline, which is the particles in ID order (the order they left
+    the nozzle).
 
     A reversal counts once the thread has come back by more than `amplitude` (distance units)
     from its last turning point, so the jitter of neighbouring particles does not count."""
     order = np.argsort(np.asarray(ids))
     x = np.asarray(x, float)[order]
+    turns = []
     if len(x) == 0:
-        return 0
-    folds, direction, high, low, extreme = 0, 0, x[0], x[0], x[0]
+        return np.array(turns)
+    direction, high, low, extreme = 0, x[0], x[0], x[0]
     for value in x[1:]:
         if direction == 0:             # until the thread first moves by `amplitude`
             high, low = max(high, value), min(low, value)
             if high - low > amplitude:
                 direction, extreme = (1 if value == high else -1), value
-        elif direction > 0:
-            if value > extreme:
-                extreme = value
-            elif value < extreme - amplitude:
-                folds, direction, extreme = folds + 1, -1, value
-        else:
-            if value < extreme:
-                extreme = value
-            elif value > extreme + amplitude:
-                folds, direction, extreme = folds + 1, 1, value
-    return folds
+        elif direction * (value - extreme) > 0:
+            extreme = value
+        elif direction * (extreme - value) > amplitude:
+            turns.append(extreme)
+            direction, extreme = -direction, value
+    return np.array(turns)
+
+
+def fold_count(ids, x, amplitude=2.0):
+    """Folds of an extruded thread: its reversals (fold_turns)."""
+    return len(fold_turns(ids, x, amplitude))
+
+
+def fold_span(ids, x, amplitude=2.0):
+    """The folds' horizontal size: the median distance between consecutive turning points of
+    the thread (fold_turns); NaN with fewer than two."""
+    turns = fold_turns(ids, x, amplitude)
+    return float(np.median(np.abs(np.diff(turns)))) if len(turns) > 1 else float("nan")
 
 
 def thread_gaps(ids, x, y):

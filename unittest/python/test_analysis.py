@@ -74,6 +74,19 @@ def test_fold_count_counts_reversals_beyond_the_amplitude():
     np.testing.assert_allclose(gaps, [1.0, 1.0])
 
 
+def test_fold_span_is_the_distance_between_turning_points():
+    """A thread folded back and forth over 5 (a sine of amplitude 2.5, turning points at
+    +-2.5) then over 3 has spans 5 and 3: their median, whatever the jitter below the
+    amplitude."""
+    from meso_luciani.granular import fold_span, fold_turns
+    t = np.linspace(0, 6 * np.pi, 600)
+    np.testing.assert_allclose(fold_span(np.arange(600), 2.5 * np.sin(t)), 5.0, atol=1e-3)
+    wide_then_narrow = np.concatenate([5 * np.sin(t[:300]), 1.5 * np.sin(t[300:])])
+    turns = fold_turns(np.arange(600), wide_then_narrow)
+    assert np.abs(np.diff(turns)).min() == pytest.approx(3.0, abs=0.2)
+    assert np.isnan(fold_span(np.arange(10), np.arange(10.0)))
+
+
 def test_avalanches_finds_bursts_over_a_noisy_baseline():
     from meso_luciani.granular import avalanches
     rng = np.random.default_rng(5)
@@ -179,6 +192,24 @@ def test_channel_measures_of_known_flows(tmp_path):
     np.testing.assert_allclose(y, [0.5, 1.5])
     np.testing.assert_allclose(count, [4, 6])
     np.testing.assert_allclose(vx, [-1.0, 1.0])
+
+
+def test_size_law_tells_a_power_law_from_an_exponential():
+    """Sizes drawn from a discrete power law (scipy.stats.zipf, alpha 2.5, kept from 2 up) and
+    from a geometric law: the fit gives alpha back within 0.1, favours the power law for the
+    first and the exponential for the second (p < 1e-3 both), and says how many decades each
+    spans.  Fails if the zeta normalisation or the sign of the ratio is wrong."""
+    from scipy import stats
+    from meso_luciani.clusters import size_law
+    drawn = stats.zipf.rvs(2.5, size=20000, random_state=1)
+    power = size_law(drawn[drawn >= 2][:2000], smallest=2)
+    assert power["alpha"] == pytest.approx(2.5, abs=0.1)
+    assert power["ratio"] > 0 and power["p"] < 1e-3 and power["decades"] > 1.5
+    rng = np.random.default_rng(1)
+    geometric = size_law(1 + rng.geometric(0.4, size=2000), smallest=2)
+    assert geometric["q"] == pytest.approx(0.6, abs=0.03)
+    assert geometric["ratio"] < 0 and geometric["p"] < 1e-3
+    assert np.isnan(size_law([2, 3, 2], smallest=2)["alpha"])     # too few to say
 
 
 def test_rigid_clusters_find_a_sliding_block_among_scattered_grains():

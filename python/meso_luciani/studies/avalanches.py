@@ -29,7 +29,7 @@ import numpy as np
 from scipy import ndimage
 
 
-from meso_luciani.clusters import rigid_clusters
+from meso_luciani.clusters import frame_blocks, rigid_clusters
 from meso_luciani.readers import read_dump
 from meso_luciani.uncertainty import confidence_interval
 from meso_luciani.docs import run_time, section
@@ -86,20 +86,12 @@ def subpiles(point, seed, workdir):
     (row of statistics, the frame pair with the largest block)."""
     params, _, wall = run(point, seed, workdir, feed_time=SUBPILE_FEED, dump_every=SUBPILE_EVERY)
     frames = read_dump(workdir / "avalanches.dump")
-    steps = sorted(frames)
     largest_fraction, blocks, best = [], [], (0, None)
-    for a, b in zip(steps, steps[1:]):
-        ids = np.intersect1d(frames[a]["id"], frames[b]["id"])
-        pick = [np.isin(frames[s]["id"], ids) for s in (a, b)]
-        before = np.column_stack([frames[a]["x"][pick[0]], frames[a]["y"][pick[0]]])
-        after = np.column_stack([frames[b]["x"][pick[1]], frames[b]["y"][pick[1]]])
-        sizes, moving = rigid_clusters(before, after, frames[a]["radius"][pick[0]])
-        if moving < MOVING_FRAME:
-            continue
+    for _, sizes, moving, grains in frame_blocks(frames, MOVING_FRAME):
         largest_fraction.append(sizes[0] / moving)
         blocks += [int(n) for n in sizes if n >= 2]
         if sizes[0] > best[0]:
-            best = (int(sizes[0]), (before, after, frames[a]["radius"][pick[0]]))
+            best = (int(sizes[0]), grains)
     row = {"point": point_label(params), "seed": seed, "frames": len(largest_fraction),
            "largest_fraction": float(np.mean(largest_fraction)) if largest_fraction else 0.0,
            "largest_block": best[0], "blocks": len(blocks),

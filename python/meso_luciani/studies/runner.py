@@ -182,9 +182,11 @@ class CsvStudy(Study):
     columns read back as strings; the others are numbers), `keys` (the columns that name a
     run's point), `seed_values` (its seeds, which --seeds cuts), `drawing` and `writing` (its
     module's draw(rows) and gallery_lines(rows, elapsed)), and defines points() (every point,
-    a tuple of the `keys`' values).  A job is a point and a seed: (point..., seed)."""
+    a tuple of the `keys`' values).  A job is a point and a seed: (point..., seed).  A run
+    gives one row, or with `rows_per_run` a list of them (a frame, a size a row)."""
     csv, columns, text, keys, seed_values = None, (), (), (), ()
     drawing = writing = None
+    rows_per_run = False
 
     @property
     def seeds(self):
@@ -204,6 +206,11 @@ class CsvStudy(Study):
 
     def write(self, rows):
         write_rows(self.csv, self.columns, rows)
+
+    def rows(self, results, done, args):
+        if self.rows_per_run:
+            results = [row for rows in results for row in rows]
+        return list(done) + list(results)
 
     def draw(self, rows):
         self.drawing(rows)
