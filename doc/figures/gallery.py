@@ -15,15 +15,15 @@ import os
 import pathlib
 import tempfile
 
-from meso_luciani import scenes, studies
+from meso_luciani import claims, scenes, studies
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 # The studies' sections, after the scenes', in order.  The long studies (5-45 minutes each)
 # give theirs from their committed CSVs; their own commands rerun them.  force-chains reruns
-# (20 s), and the 3D silo measures itself.
+# (20 s).
 STUDIES = ["behaviour-map", "silo-3d", "repose", "force-chains", "moist-frictional", "drum",
-           "segregation", "avalanches",
+           "segregation", "paste-folds", "avalanches", "subpiles",
            "material-map",
            "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",
            "jet-into-medium"]
@@ -51,6 +51,8 @@ def main():
         out += scenes.gallery_sections(tmp, figures)
     for name in STUDIES:
         out += studies.module(name).gallery_section() + [""]
+    # the claims table reads the sections above
+    out += claims.table("\n".join(out))[0] + [""]
     out += ["## Where this differs from the paper", "",
             "* The model has no tangential friction: heaps stand on the ground's roughness, the",
             "  packing and the ambient damping (`fix viscous`).  Each scene states all three.",

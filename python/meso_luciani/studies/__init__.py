@@ -37,6 +37,9 @@ REGISTRY = {
     "moist-frictional": ("moist_frictional", "moist-frictional",
                          "frictional piles with Luciani's viscous links (hybrid/overlay)"),
     "segregation": ("segregation", "segregation", "a large intruder in shaken grains"),
+    "subpiles": ("subpiles", "avalanches", "whether an avalanche's sliding blocks are self-similar"),
+    "paste-folds": ("paste_folds", "paste-on-ground",
+                    "whether an extruded paste's folds regress after the feed stops"),
 }
 
 _SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[3]

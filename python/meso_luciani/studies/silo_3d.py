@@ -1,206 +1,300 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
-"""The 3D silo, meso against LAMMPS's gran/hooke/history: runs in.silo-3d for both styles and
-several seeds, measures the discharge rate, and draws the discharge curves and the silo with
-its floors.
+"""The 3D silo and Beverloo's law: four models, three orifices, three seeds.
 
-    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d [--short] [--seeds N]
+examples/silo-3d/in.silo-3d: about 6750 grains of two sizes (De 0.8 and 1.0, half each) settle
+in a silo 16 wide onto a plate, whose round orifice then opens; a run stops when 40% of the
+grains have drained.  Models: pair_style meso/visco-elastic (central forces, no friction) on a
+fix meso/ground plate and on a plate of frozen grains; on that plate, LAMMPS's gran/hooke with
+no friction (the meso model's normal force alone) and gran/hooke/history with friction 0.5.
+Orifice diameters D = 5, 6.5 and 8 mean grain diameters d = 0.9.  So each pair of models
+differs in one thing: the floor, the code (the same normal force), or friction.
 
-Writes examples/silo-3d/{discharge.png,silo.png} and the silo section of doc/gallery.md (also
-made by doc/figures/gallery.py).  Full: 3 seeds x 2 styles, about 2 minutes on 2 cores.
+Measured per run: the discharge rate Q, grain volume per unit time, a straight line fitted to
+the drained volume between 10% drained and the end (the flow's start-up left out; the bed is
+about 16 tall when the orifice opens and 10 at the end, in a silo 16 wide); the solid
+fraction phi of the settled bed.  Per model, Beverloo's law Q = C phi sqrt(g) (D - k d)^(5/2)
+fitted over all its runs (scipy.optimize.curve_fit) for C and k with 95% intervals; per
+orifice, the ratio of one model's rate to another's, with Welch's 95% interval of the
+difference.
+
+    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d            # ~25 min
+    PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d --from-csv # redraw
+
+Writes examples/silo-3d/{silo.csv,discharge.png,silo.png} and the silo section of
+doc/gallery.md.
 """
 
+import math
 import pathlib
+import re
 import subprocess
 import tempfile
+import time
 
 import numpy as np
+from scipy import optimize, stats
 
 from meso_luciani.readers import read_dump
-from meso_luciani.docs import section
+from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.ground import ground_points
-from meso_luciani.studies import lammps, scene_folder
-from meso_luciani.studies.runner import Study
-from meso_luciani.uncertainty import confidence_interval
+from meso_luciani.studies import scene_folder
+from meso_luciani.studies.runner import CsvStudy
+from meso_luciani.uncertainty import confidence_interval, difference_interval
 
 HERE = scene_folder("silo-3d")
+CSV = HERE / "silo.csv"
+SEEDS = (4767548, 4768548, 4769548)
+MEAN_DIAMETER = 0.9                       # half 0.8, half 1.0 (set type/fraction 0.5)
+ORIFICES = (5.0, 6.5, 8.0)                # in mean grain diameters
+PICTURE_ORIFICE = 6.5
+WIDTH, PLATE = 16.0, 8.0                  # in.silo-3d's defaults
+START = 0.1                               # the rate's fit starts when this fraction drained
+# model: (what it is, in.silo-3d's style and plate_kind)
+MODELS = {"meso": ("pair_style meso/visco-elastic (no friction), fix meso/ground plate",
+                   "meso", "ground"),
+          "meso_grains": ("pair_style meso/visco-elastic (no friction), frozen-grain plate",
+                          "meso", "grains"),
+          "gran_normal": ("gran/hooke, no friction (the meso normal force alone), frozen-grain "
+                          "plate", "gran_normal", "grains"),
+          "gran": ("gran/hooke/history, friction 0.5, frozen-grain plate", "gran", "grains")}
+COLUMNS = ["model", "orifice", "seed", "rate", "phi", "grains", "wall_s"]
+GRAIN_VOLUME = np.pi / 6 * np.array([0.8, 1.0]) ** 3     # small, large (diameters De)
+SILO_LINE = re.compile(r"^silo: (\d+) grains, orifice diameter (\S+), width (\S+)$", re.M)
 
-WIDTH, PLATE, HOLE = 10.0, 8.0, 1.8          # in.silo-3d's defaults
-SHORT = ["-var", "grains", "150", "-var", "fill", "6000", "-var", "drain", "4000"]
-STYLES = {"meso": "pair_style meso/visco-elastic, fix meso/ground floors (no friction)",
-          "gran": "pair_style gran/hooke/history (friction 0.5), frozen-grain floor"}
 
-
-def run(style, seed, workdir, short=False):
-    """One run: (time, grains drained) from its fix print file, and its dump frames."""
+def run(model, orifice, seed, workdir, extra=()):
+    """One run: its discharge curve (time, small and large grains drained), its dump frames
+    (the orifice opening, the end) and the grain count in.silo-3d printed."""
+    from meso_luciani.studies import lammps
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     command, env = lammps()
+    _, style, plate = MODELS[model]
     cmd = [*command, "-in", str(HERE / "in.silo-3d"), "-var", "style", style,
-           "-var", "seed", str(seed), "-log", "log.lammps", "-screen", "none", "-nocite",
-           *(SHORT if short else [])]
-    subprocess.run(cmd, cwd=workdir, check=True, env=env)
+           "-var", "plate_kind", plate, "-var", "orifice", f"{orifice * MEAN_DIAMETER:.6g}", "-var", "seed", str(seed),
+           "-log", "log.lammps", "-screen", "none", "-nocite", *extra]
+    done = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True)
+    log = (workdir / "log.lammps").read_text() if (workdir / "log.lammps").exists() else ""
+    if done.returncode != 0:
+        raise RuntimeError(f"silo-3d: {model} orifice {orifice} seed {seed} failed:\n"
+                           f"{log[-2000:]}{done.stderr[-2000:]}")
+    grains = int(SILO_LINE.search(log).group(1))
     curve = np.loadtxt(workdir / f"discharge.{style}.txt")
-    log = (workdir / "log.lammps").read_text()
-    return curve, read_dump(workdir / f"silo.{style}.dump"), log
+    return curve, read_dump(workdir / f"silo.{style}.dump"), grains
 
 
-GRAIN_VOLUME = np.pi / 6 * np.array([0.8, 1.0]) ** 3     # small, large (diameters De)
-
-
-def discharge_rate(curve):
-    """Grain volume per unit time: the slope of a straight-line fit, over the last three
-    quarters of the drain (the first quarter is the start-up of the flow), of the volume of the
-    grains drained."""
+def discharge_rate(curve, grains):
+    """Grain volume per unit time: the slope of a line fitted to the drained volume from the
+    moment START of the grains have drained (the flow's start-up left out) to the end."""
     t, volume = curve[:, 0], curve[:, 1:3] @ GRAIN_VOLUME
-    steady = t >= 0.25 * t[-1]
-    return np.polyfit(t[steady], volume[steady], 1)[0]
+    steady = curve[:, 1:3].sum(axis=1) >= START * grains
+    return float(np.polyfit(t[steady], volume[steady], 1)[0])
 
 
-def beverloo(frame):
-    """Beverloo et al. (1961): a volume rate C phi sqrt(g) (D - k d)^(5/2), with C = 0.58,
-    k = 1.5, the orifice diameter D, the grains' mean diameter d, and the solid fraction phi
-    of the packing above the plate at the start of the drain (from the dump: the grains'
-    volume over the volume they fill; fix wall/reflect holds their centres in [0, W], so the
-    packing is W + d wide).  Returns (rate, phi)."""
+def solid_fraction(frame):
+    """The settled bed's solid fraction: the grains' volume over the volume they fill above
+    the plate (fix wall/reflect holds their centres in [0, W], so the bed is W + d wide; its
+    top is the highest grain's top)."""
     above = frame["z"] > PLATE
     kind = frame["type"][above].astype(int) - 1
-    d = np.array([0.8, 1.0])[kind].mean()
-    height = frame["z"][above].max() + 0.5 - (PLATE + 0.0)
-    phi = GRAIN_VOLUME[kind].sum() / ((WIDTH + d) ** 2 * height)
-    return 0.58 * phi * (2 * HOLE - 1.5 * d) ** 2.5, phi
+    d = np.array([0.8, 1.0])[kind]
+    height = (frame["z"][above] + 0.5 * d).max() - PLATE
+    return float(GRAIN_VOLUME[kind].sum() / ((WIDTH + d.mean()) ** 2 * height))
 
 
-def draw_silo(ax, frame, style, title):
+def points():
+    return [(model, orifice) for model in MODELS for orifice in ORIFICES]
+
+
+def one_run(job):
+    model, orifice, seed = job
+    start = time.time()
+    with tempfile.TemporaryDirectory() as tmp:
+        curve, frames, grains = run(model, orifice, seed, tmp)
+    return {"model": model, "orifice": orifice, "seed": seed,
+            "rate": discharge_rate(curve, grains), "phi": solid_fraction(frames[min(frames)]),
+            "grains": grains, "wall_s": time.time() - start}
+
+
+def beverloo(D, C, k, phi):
+    """Beverloo et al. (1961): the volume rate C phi sqrt(g) (D - k d)^(5/2), g = 1."""
+    return C * phi * np.clip(D - k * MEAN_DIAMETER, 0.0, None) ** 2.5
+
+
+def beverloo_fit(rows, style):
+    """(C, its 95% half-width, k, its half-width, phi) of one model's runs: a least-squares fit
+    of Q over the orifice diameters D (in length units), every seed a point."""
+    mine = [r for r in rows if r["model"] == style]
+    D = np.array([r["orifice"] * MEAN_DIAMETER for r in mine])
+    Q = np.array([r["rate"] for r in mine])
+    phi = float(np.mean([r["phi"] for r in mine]))
+    (C, k), cov = optimize.curve_fit(lambda d, C, k: beverloo(d, C, k, phi), D, Q, p0=(0.58, 1.5))
+    t = stats.t.ppf(0.975, len(Q) - 2) if len(Q) > 2 else math.nan
+    half = t * np.sqrt(np.diag(cov))
+    return C, half[0], k, half[1], phi
+
+
+def rates(rows, style, orifice):
+    return [r["rate"] for r in rows if r["model"] == style and r["orifice"] == orifice]
+
+
+def draw_silo(ax, frame, model, orifice, title):
     """A cut through the middle of the silo (|y - W/2| < 1.5): grains by size, and the floors."""
     cut = lambda y: np.abs(y - WIDTH / 2) < 1.5
     grains = (frame["type"] <= 2) & cut(frame["y"])
     colours = np.where(frame["type"][grains] == 1, "tab:orange", "tab:blue")
     sizes = np.where(frame["type"][grains] == 1, 0.8, 1.0)
-    ax.scatter(frame["x"][grains], frame["z"][grains], c=colours, s=30 * sizes ** 2, lw=0)
-    if style == "meso":   # the floors are the fixes' virtual points: drawn from their lattice
-        outside = lambda p: np.hypot(p[:, 0] - WIDTH / 2, p[:, 1] - WIDTH / 2) > HOLE
+    ax.scatter(frame["x"][grains], frame["z"][grains], c=colours, s=12 * sizes ** 2, lw=0)
+    basin = PLATE - 20
+    if MODELS[model][2] == "ground":  # the fixes' virtual points: drawn from their lattice
+        hole = 0.5 * orifice * MEAN_DIAMETER
+        outside = lambda p: np.hypot(p[:, 0] - WIDTH / 2, p[:, 1] - WIDTH / 2) > hole
         floor = np.vstack([ground_points("z", PLATE, 0.5, (0, 0), (WIDTH, WIDTH), keep=outside),
-                           ground_points("z", 0.0, 0.5, (0, 0), (WIDTH, WIDTH))])
-    else:                 # the frozen grains of the plate, and fix wall/gran's plane z = 0
+                           ground_points("z", basin, 0.5, (0, 0), (WIDTH, WIDTH))])
+    else:                 # the frozen grains of the plate, and the floor's plane
         frozen = frame["type"] == 3
         floor = np.vstack([np.column_stack([frame["x"][frozen], frame["y"][frozen],
                                             frame["z"][frozen]]),
-                           ground_points("z", 0.0, 0.5, (0, 0), (WIDTH, WIDTH))])
+                           ground_points("z", basin, 0.5, (0, 0), (WIDTH, WIDTH))])
     floor = floor[cut(floor[:, 1])]
-    ax.scatter(floor[:, 0], floor[:, 2], c="0.2", s=3, marker="s", lw=0)
-    ax.set_title(title, fontsize=9)
+    ax.scatter(floor[:, 0], floor[:, 2], c="0.2", s=2, marker="s", lw=0)
+    ax.set_title(title, fontsize=8)
     ax.set_xlim(0, WIDTH)
-    ax.set_ylim(-1, 26)
+    ax.set_ylim(basin - 1, PLATE + 20)
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
 
 
-def draw(results, out):
-    """The discharge curves of every run, and each style's first run at the orifice's opening
-    and at the end of the drain."""
+COLOURS = {"meso": "tab:red", "meso_grains": "tab:orange", "gran_normal": "tab:blue",
+           "gran": "tab:green"}
+
+
+def draw(rows, out=HERE):
+    """discharge.png: each run's rate against the orifice, with its model's Beverloo fit, and
+    Q^(2/5) against D, where Beverloo's law is a straight line crossing zero at D = k d."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for style, colour in (("meso", "tab:red"), ("gran", "tab:green")):
-        for k, (curve, _) in enumerate(results[style]):
-            ax.plot(curve[:, 0], curve[:, 1:3] @ GRAIN_VOLUME, color=colour, alpha=0.8,
-                    label=STYLES[style] if k == 0 else None)
-    ax.set_xlabel("time since the orifice opened (lj time)")
-    ax.set_ylabel("volume of grains drained below the plate")
-    ax.legend(fontsize=7)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
+    D = np.linspace(min(ORIFICES) * 0.9, max(ORIFICES) * 1.05, 100) * MEAN_DIAMETER
+    for style in MODELS:
+        mine = [r for r in rows if r["model"] == style]
+        if len({r["orifice"] for r in mine}) < 2:
+            continue
+        x = np.array([r["orifice"] * MEAN_DIAMETER for r in mine])
+        q = np.array([r["rate"] for r in mine])
+        C, _, k, _, phi = beverloo_fit(rows, style)
+        for ax, f in ((left, lambda v: v), (right, lambda v: v ** 0.4)):
+            ax.plot(x, f(q), "o", color=COLOURS[style], alpha=0.7,
+                    label=f"{style}: C = {C:.2f}, k = {k:.2f}" if ax is left else None)
+            ax.plot(D, f(beverloo(D, C, k, phi)), "-", color=COLOURS[style], lw=1)
+    left.set_xlabel("orifice diameter D")
+    left.set_ylabel("discharge rate Q (grain volume / time)")
+    left.legend(fontsize=7)
+    right.set_xlabel("orifice diameter D")
+    right.set_ylabel("Q^(2/5): Beverloo's law is a line")
     fig.tight_layout()
-    fig.savefig(out / "discharge.png", dpi=100)
+    fig.savefig(out / "discharge.png", dpi=90)
     plt.close(fig)
-    fig, axes = plt.subplots(1, 4, figsize=(9, 6))
-    for n, style in enumerate(STYLES):
-        frames = results[style][0][1]
+
+
+def draw_silos(out=HERE):
+    """silo.png: one run a model (the first seed, the middle orifice), when the orifice opens
+    and when 40% of the grains have drained."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2 * len(MODELS), figsize=(14, 5))
+    for n, style in enumerate(MODELS):
+        with tempfile.TemporaryDirectory() as tmp:
+            _, frames, _ = run(style, PICTURE_ORIFICE, SEEDS[0], tmp)
         for m, step in enumerate(sorted(frames)):
-            draw_silo(axes[2 * n + m], frames[step], style,
-                      f"{style}: {'orifice opens' if m == 0 else 'end of drain'}")
+            draw_silo(axes[2 * n + m], frames[step], style, PICTURE_ORIFICE,
+                      f"{style}: {'opens' if m == 0 else '40% drained'}")
     fig.tight_layout()
-    fig.savefig(out / "silo.png", dpi=100)
+    fig.savefig(out / "silo.png", dpi=80)
     plt.close(fig)
 
 
-def gallery_lines(results, short=False):
-    """The silo's section: each style's discharge rate over its seeds, beside Beverloo's."""
-    rows, measured, expected = [], {}, {}
-    for style in STYLES:
-        rates = [discharge_rate(curve) for curve, _ in results[style]]
-        predicted = [beverloo(frames[min(frames)]) for _, frames in results[style]]
-        mean, half = confidence_interval(rates)
-        measured[style] = mean
-        expected[style] = np.mean([p[0] for p in predicted])
-        rows.append(f"| {style} | {STYLES[style]} | {len(rates)} | {mean:.2f} +- {half:.2f} | "
-                    f"{np.mean([p[1] for p in predicted]):.3f} | {expected[style]:.2f} |")
-    against = "; ".join(f"{style} {measured[style] / expected[style]:.2f}" for style in STYLES)
-    mode = " (short mode)" if short else ""
+def gallery_lines(rows, elapsed=None):
+    """The silo's section: the rates, the Beverloo fits, and the models against each other."""
+    table = ["| model | D / d | seeds | discharge rate Q (mean +- 95%) | solid fraction |",
+             "|---|---|---|---|---|"]
+    for style, orifice in points():
+        q = rates(rows, style, orifice)
+        if not q:
+            continue
+        mean, half = confidence_interval(q)
+        phi = np.mean([r["phi"] for r in rows if r["model"] == style and r["orifice"] == orifice])
+        table.append(f"| {style} | {orifice:g} | {len(q)} | {mean:.2f} +- {half:.2f} | "
+                     f"{phi:.3f} |")
+    fits = ["| model | C | k | phi |", "|---|---|---|---|"]
+    for style in MODELS:
+        if len({r["orifice"] for r in rows if r["model"] == style}) >= 2:
+            C, Ch, k, kh, phi = beverloo_fit(rows, style)
+            fits.append(f"| {style}: {MODELS[style][0]} | {C:.2f} +- {Ch:.2f} | {k:.2f} +- {kh:.2f} | "
+                        f"{phi:.3f} |")
+
+    def against(style, base="meso"):
+        parts = []
+        for orifice in ORIFICES:
+            a, b = rates(rows, style, orifice), rates(rows, base, orifice)
+            if a and b:
+                diff, half = difference_interval(a, b)
+                parts.append(f"{np.mean(a) / np.mean(b):.2f} ({diff:+.2f} +- {half:.2f}) at "
+                             f"D = {orifice:g} d")
+        return ", ".join(parts)
+
+    took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     return section("silo-3d", "python/meso_luciani/studies/silo_3d.py", [
-            "## silo-3d", "",
-            "A 3D silo of two grain sizes (De 0.8 and 1.0 in the meso model) poured with "
-            "`fix pour` onto a plate with a round orifice (radius 1.8, a `fix meso/ground ... "
-            "region`), drained onto a second floor; beside it the same scene in LAMMPS's "
-            "`gran/hooke/history` with friction 0.5.  The floors are drawn from their lattice "
-            "(`meso_luciani.ground.ground_points`): `dump image` cannot show the virtual points.",
-            "", "![silo](../examples/silo-3d/silo.png)", "",
-            "![discharge](../examples/silo-3d/discharge.png)", "",
-            f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies silo-3d`{mode}; "
-            "the scene alone: `build/lmp-meso -in examples/silo-3d/in.silo-3d [-var style gran]`.",
-            "",
-            "| style | model | seeds | discharge rate (grain volume / time, mean +- 95%) | "
-            "solid fraction phi | Beverloo C phi sqrt(g) (D - 1.5 d)^2.5 |",
-            "|---|---|---|---|---|---|", *rows, "",
-            f"The frictionless meso grains drain {measured['meso'] / measured['gran']:.2f} times "
-            "as fast as the frictional gran grains.  Measured over Beverloo's rate (C = 0.58, "
-            f"k = 1.5, fitted to real frictional grains): {against}.", ""])
+        "## silo-3d: Beverloo's law, four models", "",
+        f"`examples/silo-3d/in.silo-3d`: about {int(np.mean([r['grains'] for r in rows]))} "
+        "grains of two sizes (De 0.8 and 1.0, half each, mean d = 0.9) settle from a loose "
+        f"lattice in a silo {WIDTH:g} wide (`fix wall/reflect` sides) onto a plate with a round "
+        "orifice, which then opens; a run stops (`fix halt`) when 40% of the grains have "
+        "drained onto a floor 20 below.  Four models: meso on a `fix meso/ground` plate "
+        "whose region cuts the orifice out (`meso`), meso on a plate of frozen grains 0.5 "
+        "apart (`meso_grains`), and on that plate `gran/hooke` with no friction (the meso "
+        "model's normal force alone: K (De - r) and a dashpot, `gran_normal`) and "
+        "`gran/hooke/history` with friction 0.5 (`gran`).  Q: the slope of the drained volume "
+        f"from {START:.0%} drained to the end; Beverloo's law Q = C phi sqrt(g) "
+        "(D - k d)^(5/2) fitted per model (`scipy.optimize.curve_fit`, 95% "
+        "intervals), beside the values fitted to real grains, C = 0.58 and k = 1.5 (Beverloo, "
+        "Leniger and van de Velde 1961; Nedderman 1992).", "",
+        "![silo](../examples/silo-3d/silo.png)", "",
+        "![discharge](../examples/silo-3d/discharge.png)", "",
+        rerun_line("silo-3d", took, CSV), "",
+        *table, "", *fits, "",
+        "Each ratio below is one model's rate over another's at each orifice, with the "
+        "difference of the rates and its Welch 95% interval:", "",
+        f"* The same normal force on the same plate, `gran_normal` over `meso_grains`: "
+        f"{against('gran_normal', 'meso_grains')}.",
+        f"* The floor alone, `meso` (ground points) over `meso_grains`: "
+        f"{against('meso', 'meso_grains')}.",
+        f"* Friction alone, `gran` over `gran_normal`: {against('gran', 'gran_normal')}.", ""])
 
 
-class Silo(Study):
-    """Its rows are each style's runs, (discharge curve, dump frames) a seed; it keeps no CSV,
-    so its section comes from its runs (a few minutes)."""
-    name = "silo-3d"
+class Silo(CsvStudy):
+    name, missing = "silo-3d", True
+    csv, columns, text = CSV, COLUMNS, ("model",)
+    keys, seed_values = ("model", "orifice"), SEEDS
+    drawing, writing = staticmethod(draw), staticmethod(gallery_lines)
 
-    def options(self, parser):
-        parser.add_argument("--short", action="store_true",
-                            help="150 grains of each size, short runs")
-        parser.add_argument("--seeds", type=int, default=None,
-                            help="seeds per style (3; short: 1)")
-        parser.add_argument("--out", default=str(HERE), help="where the pictures go")
-
-    def jobs(self, args, done):
-        seeds = args.seeds or (1 if args.short else 3)
-        return [(style, 4767548 + 1000 * k) for style in STYLES for k in range(seeds)]
+    def points(self):
+        return points()
 
     def run(self, job):
-        style, seed = job
-        with tempfile.TemporaryDirectory() as tmp:
-            curve, frames, _ = run(style, seed, pathlib.Path(tmp) / f"{style}{seed}",
-                                   self.args.short)
-        return curve, frames
+        return one_run(job)
+
+    def report(self, done, total, job, row):
+        print(f"{done}/{total} {row['model']} D {row['orifice']:g} d seed {row['seed']}: "
+              f"Q {row['rate']:.2f}, phi {row['phi']:.3f}, {row['wall_s']:.0f} s", flush=True)
 
     def rows(self, results, done, args):
-        by_style = {style: [] for style in STYLES}
-        for (style, _), result in zip(self.jobs(args, done), results):
-            by_style[style].append(result)
-        return by_style
-
-    def read(self):
-        raise SystemExit("silo-3d keeps no CSV: its section comes from its runs")
-
-    def write(self, rows):
-        pass
-
-    def draw(self, rows):
-        draw(rows, pathlib.Path(self.args.out))
-
-    def section(self, rows, elapsed):
-        return gallery_lines(rows, self.args.short)
-
-    def gallery_section(self):
-        return self.rerun_section()
+        draw_silos()
+        return list(done) + list(results)
 
 
 STUDY = Silo()
