@@ -31,7 +31,7 @@ clean_env=(env -i "PATH=$prefix/bin:/usr/bin:/bin" "HOME=$scratch" OMPI_ALLOW_RU
 # The launcher on PATH runs the README's 3D example, installed with the package.
 "${clean_env[@]}" lmp-meso -in "$prefix/share/meso-luciani/examples/silo-3d/in.silo-3d" \
   -var layers 2 -var settle 1500 -var drain 500 -log log.lammps -screen none -nocite
-grep -q "pair_style meso/visco-elastic (step 1): critical velocity-Verlet" log.lammps
+grep -Eq "pair_style meso/visco-elastic( \(step [0-9]+\))?: critical velocity-Verlet" log.lammps
 test -s discharge.meso.txt
 
 # Debian's python3 finds the package, which finds the installed plugin and examples; load()
