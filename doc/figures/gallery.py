@@ -22,7 +22,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # The studies' sections, after the scenes', in order.  The long studies (5-45 minutes each)
 # give theirs from their committed CSVs; their own commands rerun them.  force-chains reruns
 # (20 s).
-STUDIES = ["behaviour-map", "silo-3d", "repose", "force-chains", "moist-frictional", "drum",
+STUDIES = ["behaviour-map", "silo-3d", "silo-arches", "repose", "force-chains", "moist-frictional", "drum",
            "segregation", "paste-folds", "avalanches", "subpiles",
            "material-map",
            "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",

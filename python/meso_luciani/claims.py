@@ -346,6 +346,19 @@ def _(text, h):
             "real grains C 0.58, k 1.5"), verdict
 
 
+@claim("(beyond the paper) Arches of grains clog a small orifice, as real grains do",
+       "4.3 (arches)", "silo-arches",
+       T + "test_grain_studies.py::test_an_arch_clogs_a_small_orifice_in_frictional_grains_"
+       "not_in_the_model")
+def _(text, h):
+    found = {m: v for m, v in re.findall(r"^\* (\w+): (.+)$", text, re.M)}
+    if not {"meso_grains", "gran"} <= set(found):
+        raise Unreadable(f"section '{h}' no longer gives each model's finding")
+    verdict = CONTRADICTED if found["meso_grains"].startswith("no arch") else REPRODUCED
+    return (f"meso: {found['meso_grains']}; frictionless gran: {found.get('gran_normal', '?')}; "
+            f"frictional gran: {found['gran']}"), verdict
+
+
 @claim("(beyond the paper) Frictional grains with Luciani's viscous links stand steeper",
        "-", "moist-frictional", "none")
 def _(text, h):

@@ -42,7 +42,7 @@ def test_the_readme_gives_the_tables_counts():
     _, counts = claims.table(PAGE)
     readme = (ROOT / "README.md").read_text()
     expected = ", ".join(f"{counts[v]} {v}" for v in claims.VERDICTS)
-    assert f"{len(claims.CLAIMS)} claims of the paper: {expected}" in readme
+    assert f"{len(claims.CLAIMS)} claims: {expected}" in " ".join(readme.split())
 
 
 def test_a_missing_section_is_unreadable_not_a_silent_row():

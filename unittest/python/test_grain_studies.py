@@ -53,3 +53,18 @@ def test_a_shaken_intruder_rises_in_frictional_grains_not_in_the_model(launcher)
             for style in ("meso", "gran")}
     assert rise["gran"] - rise["meso"] > 2.0, rise
     assert rise["meso"] < 2.0, rise
+
+
+def test_an_arch_clogs_a_small_orifice_in_frictional_grains_not_in_the_model():
+    """A silo orifice of 2 mean grain diameters, the study's first seed (the silo-arches
+    study: frictional grains clog 4 of 4 runs at 2, 2.5 and 3 d, the model's 0 of 4 at every
+    orifice): the frictional grains (gran/hooke/history, friction 0.5) clog, fewer than 3
+    grains passing in the run's last 30 time units, under an arch of 3 grains or more, while
+    the model's grains keep passing.  Fails when friction does not reach the gran pair: the
+    same run in gran/hooke without friction keeps passing (32 grains in its last 30 time
+    units, arches.csv)."""
+    from meso_luciani.studies import silo_arches
+    runs = {model: silo_arches.one_run((model, 2.0, silo_arches.SEEDS[0]))
+            for model in ("meso_grains", "gran")}
+    assert runs["gran"]["clogged"] and runs["gran"]["arch"] >= 3, runs
+    assert not runs["meso_grains"]["clogged"], runs

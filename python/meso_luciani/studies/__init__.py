@@ -33,6 +33,7 @@ REGISTRY = {
                         "a jet's spreading against the plane-jet similarity laws"),
     "behaviour-map": ("behaviour_map", "behaviour-map", "the paper's Figure 13, classified"),
     "silo-3d": ("silo_3d", "silo-3d", "a 3D silo's discharge beside gran/hooke/history"),
+    "silo-arches": ("silo_arches", "silo-3d", "arches that clog a silo's small orifices"),
     "drum": ("drum", "drum", "a rotating drum: the surface angle against Fr, the wall's grip"),
     "moist-frictional": ("moist_frictional", "moist-frictional",
                          "frictional piles with Luciani's viscous links (hybrid/overlay)"),
