@@ -233,12 +233,13 @@ def _(text, h):
        "the_model")
 def _(text, h):
     (meso,) = find(text, r"beyond the seeds' interval: meso/visco-elastic at ([^;]+);", h)
-    (difference,) = find(text, r"Frictional minus frictionless rise \(Welch 95%\): ([^.]+\.\d+ "
-                               r"\+- [0-9.]+ d at gamma [0-9.]+)", h)
+    (differences,) = find(text, r"Frictional minus frictionless rise \(Welch 95%\): ([^\n]+)\.\n", h)
+    apart = re.findall(r"([-+][0-9.]+) \+- ([0-9.]+) d at gamma ([0-9.]+)", differences)
+    d, half, gamma = max(apart, key=lambda a: float(a[0]))
     gammas = re.findall(r"gamma ([0-9.]+)", meso)
     verdict = PARTIAL if gammas else CONTRADICTED
     return (f"the model's intruder rises at gamma {', '.join(gammas) or 'none'} only; "
-            f"frictional minus model: {difference}"), verdict
+            f"frictional minus model, at most {d} +- {half} d (gamma {gamma})"), verdict
 
 
 @claim("A mixing layer forms between fluid layers, neither in grains nor in gases", "4.4",

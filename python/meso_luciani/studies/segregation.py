@@ -7,7 +7,7 @@ container of frozen grains (floor and side walls) shaken up and down by fix move
 (period 4, peak acceleration gamma g), under about 300 poured grains of diameters 0.8 - 1.2.
 Two models on the same scene and seeds: pair_style meso/visco-elastic (no friction, by design)
 and LAMMPS's gran/hooke/history with the same K and normal damping and friction 0.5.  Swept:
-gamma = 1.5, 2.25, 3; 3 seeds each; 150 cycles (600 time units) a run.  (At gamma 4.5 a grain
+gamma = 1, 1.5, 2.25, 3 and 4; 3 seeds each; 150 cycles (600 time units) a run.  (At gamma 4.5 a grain
 leaves the container now and then, through its walls or over them.)
 
 Measured per run, from the intruder's height and the bed's top every quarter period: the rise,
@@ -37,7 +37,7 @@ from meso_luciani.uncertainty import confidence_interval, difference_interval
 HERE = scene_folder("segregation")
 CSV = HERE / "segregation.csv"
 SEEDS = (4767, 5113, 6271)
-GAMMAS = (1.5, 2.25, 3.0)
+GAMMAS = (1.0, 1.5, 2.25, 3.0, 4.0)
 STYLES = {"meso": "meso/visco-elastic (no friction)",
           "gran": "gran/hooke/history, friction 0.5"}
 COLUMNS = ["style", "gamma", "seed", "start", "rise", "depth", "wall_s"]
@@ -109,7 +109,7 @@ def gallery_lines(rows, elapsed=None):
                   confidence_interval(values(rows, "gran", g, "rise"))[0] -
                   confidence_interval(values(rows, "gran", g, "rise"))[1] > 0]
     gran_means = [confidence_interval(values(rows, "gran", g, "rise"))[0] for g in GAMMAS]
-    gran_trend = np.polyfit(GAMMAS, gran_means, 1)[0]
+    peak = GAMMAS[int(np.argmax(gran_means))]
     findings = [
         "* The intruder rises beyond the seeds' interval: meso/visco-elastic at gamma " +
         (", ".join(f"{g:g}" for g in meso_rises) or "none") + "; gran/hooke/history at gamma "
@@ -121,11 +121,15 @@ def gallery_lines(rows, elapsed=None):
         "the shaking above gamma of about 1 (Knight, Jaeger and Nagel, Phys. Rev. Lett. 70, "
         "3728, 1993).  Frictionless grains have no wall friction to drive those rolls; what "
         "rises here rises by the reorganisation of the grains under it alone.",
-        "* Here the frictional rise " + ("grows" if gran_trend > 0 else "falls") +
-        " with gamma (" + ", ".join(f"{m:.2f}" for m in gran_means) + " d at gamma " +
-        ", ".join(f"{g:g}" for g in GAMMAS) + ") over a fixed 150 cycles: " +
-        ("as the literature's" if gran_trend > 0 else "against the literature's rate, "
-         "which was measured over many more cycles, in deeper 3d beds") + "."]
+        "* Here the frictional rise over a fixed 150 cycles is " +
+        ", ".join(f"{m:.2f}" for m in gran_means) + " d at gamma " +
+        ", ".join(f"{g:g}" for g in GAMMAS) + ": " +
+        (f"it grows from gamma {GAMMAS[0]:g} to its largest at gamma {peak:g} and falls beyond, "
+         "where the literature's rate keeps growing (measured over many more cycles, in "
+         "deeper 3d beds)." if GAMMAS[0] < peak < GAMMAS[-1] else
+         "it grows with gamma, as the literature's." if peak == GAMMAS[-1] else
+         "it falls with gamma, against the literature's rate (measured over many more "
+         "cycles, in deeper 3d beds).")]
     took = run_time(elapsed, sum(r["wall_s"] for r in rows))
     return section("segregation", "python/meso_luciani/studies/segregation.py", [
         "## segregation: does a large intruder rise in shaken grains?", "",
