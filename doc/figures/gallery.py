@@ -70,6 +70,9 @@ def main():
             "* Shaken grains (section 4.4): a large intruder rises in LAMMPS's frictional grains and",
             "  not in the model's within 150 cycles (segregation).  Frictional grains with Luciani's",
             "  thresholds are LAMMPS's granular style overlaid with this one (moist-frictional).",
+            "* No arch clogs a silo of the model's frictionless grains, down to an orifice of 2",
+            "  grain diameters; LAMMPS's frictional grains clog up to 3 (silo-arches).  The claims",
+            "  table above gives every claim's verdict.",
             ""]
     (ROOT / "doc" / "gallery.md").write_text("\n".join(out))
     print("wrote doc/gallery.md")
