@@ -25,7 +25,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 STUDIES = ["behaviour-map", "silo-3d", "silo-arches", "repose", "force-chains", "moist-frictional", "drum",
            "segregation", "paste-folds", "avalanches", "subpiles",
            "material-map",
-           "fluid-properties", "kelvin-helmholtz", "flow-numbers", "von-karman",
+           "fluid-properties", "kelvin-helmholtz", "mixing-layer", "flow-numbers", "von-karman",
            "jet-into-medium"]
 
 

@@ -243,12 +243,17 @@ def _(text, h):
 
 
 @claim("A mixing layer forms between fluid layers, neither in grains nor in gases", "4.4",
-       "kelvin-helmholtz", "none")
+       "mixing-layer", T + "test_kelvin_helmholtz_theory.py::test_a_sheared_gas_mixes_far_more_"
+       "than_a_fluid_or_grains")
 def _(text, h):
-    (ip1,) = find(text, r"IP1, collisions only \(K 5, De 1.2\): the no-viscosity control \| "
-                        r"([0-9.]+)", h)
-    return (f"marker mixing thickness measured for the fluid laws (IP1 {ip1:g}); no granular "
-            "or gas counterpart measured"), MISSING
+    rows = re.findall(r"^\| (\w+)[^|]*\| \d+ \| ([0-9.]+) \+- [0-9.]+ \| ([0-9.]+) \| "
+                      r"([a-z ]+) \|", text, re.M)
+    if len(rows) < 3:
+        raise Unreadable(f"section '{h}' has no table of states")
+    (holds,) = find(text, r"The paper's claim (holds|does not hold as a whole)", h)
+    numbers = "; ".join(f"{state}: {fraction} of complete mixing ({what})"
+                        for state, _, fraction, what in rows)
+    return numbers, REPRODUCED if holds == "holds" else PARTIAL
 
 
 @claim("Pure thresholded viscosity (IP2) makes Kelvin-Helmholtz eddies", "5.1.4, Fig. 7",

@@ -135,3 +135,26 @@ def test_the_ip2_sweep_ends_hypersonic():
     assert all(r["T_end"] < 0.005 and r["Ma"] > 10 for r, _ in verdicts)
     assert all(r["T_end"] > 0.1 for r in control.values())
     assert sum(rolls for _, rolls in verdicts) <= len(verdicts) / 8
+
+
+@measurement
+def test_a_sheared_gas_mixes_far_more_than_a_fluid_or_grains(tmp_path):
+    """The mixing-layer study's established fact on fresh short runs (80 x 40, 40 time units):
+    the dilute IP1 gas spreads the marker over most of the box (over 0.7 of an even spread;
+    the study, 160 x 80 for 160: 0.94), while the IP4 fluid and the stiff grains mix less than
+    half as far as the gas (the study: 0.34 and 0.28 +- 0.30).  Fails when the gas is not
+    dilute: the same IP1 at density 1 (-var density 1.0) spreads it to 12.0 of 20 (measured),
+    under 0.7 of an even spread."""
+    from meso_luciani.flow import marker_mixing
+    from meso_luciani.readers import read_dump
+    from meso_luciani.scenes.common import run_example
+    from meso_luciani.studies import mixing_layer
+    thickness = {}
+    for state, (_, variables) in mixing_layer.STATES.items():
+        run_example("kelvin-helmholtz", tmp_path / state, *variables, "-var", "image", "no",
+                    "-var", "short", "1", "-var", "dump_count", "4")
+        frames = read_dump(tmp_path / state / "kelvin-helmholtz.dump")
+        last = frames[max(frames)]
+        thickness[state] = marker_mixing(last["type"], last["y"], 40.0)
+    assert thickness["gas"] > 0.7 * 20.0, thickness
+    assert max(thickness["fluid"], thickness["grains"]) < 0.5 * thickness["gas"], thickness

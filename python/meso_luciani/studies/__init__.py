@@ -28,6 +28,8 @@ REGISTRY = {
     "flow-numbers": ("flow_numbers", "fluid-properties", "Re and Ma of every flow scene"),
     "kelvin-helmholtz": ("kelvin_helmholtz", "kelvin-helmholtz",
                          "shear-layer growth against Orr-Sommerfeld, and the IP2 question"),
+    "mixing-layer": ("mixing_layer", "kelvin-helmholtz",
+                     "whether fluids, gases and grains form a mixing layer when sheared"),
     "von-karman": ("von_karman", "von-karman", "the Strouhal number against Re"),
     "jet-into-medium": ("jet_into_medium", "jet-into-medium",
                         "a jet's spreading against the plane-jet similarity laws"),
