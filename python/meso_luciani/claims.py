@@ -10,7 +10,8 @@ what a claim reads fails here, not silently.
 
     PYTHONPATH=python /usr/bin/python3 -m meso_luciani.claims     # rewrite the table in place
 
-doc/figures/gallery.py writes it too, after every other section.
+doc/figures/gallery.py writes it too, after every other section, and a study that puts its
+section in the page writes it again (meso_luciani.docs.publish).
 """
 
 import pathlib
@@ -394,11 +395,20 @@ def table(page):
         "|---|---|---|---|---|---|", *rows, ""]), counts
 
 
+def refresh(page_path):
+    """Write the claims table of the page at `page_path` again from its sections, where the
+    page has one; returns its lines (None: no table there)."""
+    page = pathlib.Path(page_path).read_text()
+    if "<!-- claims: written by" not in page:
+        return None
+    lines, _ = table(page)
+    replace_section(pathlib.Path(page_path), "claims", lines)
+    return lines
+
+
 def main():
-    page_path = pathlib.Path(__file__).resolve().parents[2] / "doc" / "gallery.md"
-    lines, counts = table(page_path.read_text())
-    replace_section(page_path, "claims", lines)
-    print("\n".join(lines))
+    lines = refresh(pathlib.Path(__file__).resolve().parents[2] / "doc" / "gallery.md")
+    print("\n".join(lines or ["doc/gallery.md has no claims table"]))
 
 
 if __name__ == "__main__":

@@ -46,11 +46,14 @@ def rerun_line(name, took, csv):
 
 
 def publish(lines, gallery, name):
-    """Print a study's section, and put it in the page `gallery` (a path; empty: nowhere)."""
+    """Print a study's section, and put it in the page `gallery` (a path; empty: nowhere),
+    whose claims table (where it has one) then reads the new numbers."""
     import pathlib
     print("\n".join(lines))
     if gallery:
         replace_section(pathlib.Path(gallery), name, lines)
+        from meso_luciani import claims
+        claims.refresh(pathlib.Path(gallery))
 
 
 def write_rows(path, columns, rows):

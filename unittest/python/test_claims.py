@@ -51,3 +51,19 @@ def test_a_missing_section_is_unreadable_not_a_silent_row():
         claims.CLAIMS[0].row(page)
     with pytest.raises(claims.Unreadable):
         claims.CLAIMS[0].row(PAGE.replace("the gas in the middle has KS", "the gas has KS"))
+
+
+def test_a_study_that_publishes_its_section_rewrites_the_table(tmp_path, capsys):
+    """A study's section changed (its pile rising instead of sinking) and published into a
+    copy of the page: the copy's claims row reads the new number.  Fails if publish leaves the
+    table stale, which the test above would then report on the real page."""
+    from meso_luciani.docs import publish
+    page = tmp_path / "gallery.md"
+    page.write_text(PAGE)
+    start = PAGE.index("<!-- paste-folds: written by")
+    end = PAGE.index("<!-- /paste-folds -->") + len("<!-- /paste-folds -->")
+    lines = re.sub(r"(\| pile height \| [0-9.]+ \| )-", r"\1+", PAGE[start:end]).split("\n")
+    publish(lines, str(page), "paste-folds")
+    row = next(line for line in page.read_text().split("\n")
+               if line.startswith("| The folds regress"))
+    assert "height +" in row and "height -" not in row, row
