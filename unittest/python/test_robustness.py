@@ -689,7 +689,8 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
     ("drum", "style", "MESO", "in.drum: style is meso or granular, not MESO"),
     ("repose", "floor", "wall", "in.repose: floor is ground or grains, not wall"),
     ("segregation", "style", "granular", "in.segregation: style is meso or gran, not granular"),
-    ("silo-3d", "style", "hooke", "in.silo-3d: style is meso, gran or gran_normal, not hooke")])
+    ("silo-3d", "style", "hooke", "in.silo-3d: style is meso, gran or gran_normal, not hooke"),
+    ("silo-3d", "plate_kind", "wall", "in.silo-3d: plate_kind is ground or grains, not wall")])
 def test_a_scene_refuses_a_setting_it_does_not_have(tmp_path, scene, variable, value, expected):
     """examples/<scene>/in.<scene> -var NAME X for an X the scene has not: a clear message, not
     a run of another setting."""

@@ -14,18 +14,22 @@ from .. import studies
 from ..flow import velocity_field, vorticity
 
 
-def run_example(scene, workdir, *variables, script=None):
+def run_example(scene, workdir, *variables, script=None, launcher=None):
     """Run examples/<scene>/in.<scene> (or the named script there) in `workdir` (made if
-    needed) with -var NAME VALUE pairs, in the LAMMPS the studies launch (studies.lammps);
-    returns (log text, its time step)."""
+    needed) with -var NAME VALUE pairs, in `launcher` (command, environment) or the LAMMPS
+    the studies launch (studies.lammps); returns (log text, its time step).  A failed run
+    raises RuntimeError with the ends of its log and its error output."""
     workdir = pathlib.Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     script = studies.scene_folder(scene) / (script or f"in.{scene}")
-    command, env = studies.lammps()
+    command, env = launcher or studies.lammps()
     cmd = [*command, "-in", str(script), "-var", "scenes", str(studies.examples()),
            "-log", "log.lammps", "-screen", "none", "-nocite", *variables]
-    subprocess.run(cmd, cwd=workdir, check=True, env=env)
-    log = (workdir / "log.lammps").read_text()
+    done = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True)
+    log = (workdir / "log.lammps").read_text() if (workdir / "log.lammps").exists() else ""
+    if done.returncode != 0:
+        raise RuntimeError(f"{script.name} {' '.join(variables)} failed:\n{log[-2000:]}"
+                           f"{done.stderr[-2000:]}")
     return log, float(re.search(r"^timestep\s+([0-9.eE+-]+)\s*$", log, re.M).group(1))
 
 

@@ -26,7 +26,6 @@ Writes examples/drum/{drum.csv,drum.png,beds.png} and the drum section of doc/ga
 
 import math
 import re
-import subprocess
 import tempfile
 import time
 import pathlib
@@ -37,6 +36,7 @@ from scipy import stats
 from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.granular import surface_profile
 from meso_luciani.readers import read_dump
+from meso_luciani.scenes.common import run_example
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
@@ -110,17 +110,10 @@ def run_drum(command, env, style, mu, froude, spacing, seed, workdir):
     """One drum: its frames, and what in.drum printed of itself (the step its turns start at,
     the steps of a turn, omega and the radius)."""
     workdir = pathlib.Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
     args = ["-var", "style", style, "-var", "mu", str(mu), "-var", "froude", str(froude),
             "-var", "spacing", str(spacing), "-var", "seed", str(seed), "-var", "image", "no",
             "-var", "turns", str(TURNS), "-var", "frames_per_turn", str(FRAMES_PER_TURN)]
-    done = subprocess.run(command + ["-in", str(HERE / "in.drum"), "-log", "log.lammps",
-                                     "-screen", "none", "-nocite", *args],
-                          cwd=workdir, env=env, capture_output=True, text=True)
-    log = (workdir / "log.lammps").read_text() if (workdir / "log.lammps").exists() else ""
-    if done.returncode != 0:
-        raise RuntimeError(f"drum: {style} mu {mu} Fr {froude} seed {seed} failed:\n"
-                           f"{log[-2000:]}{done.stderr[-2000:]}")
+    log, _ = run_example("drum", workdir, *args, launcher=(command, env))
     settle, turn, omega, radius = DRUM_LINE.search(log).groups()
     return read_dump(workdir / "drum.dump"), {
         "settle_steps": int(settle), "turn_steps": int(turn), "omega": float(omega),

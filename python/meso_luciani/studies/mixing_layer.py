@@ -30,7 +30,6 @@ section of doc/gallery.md.
 import tempfile
 import time
 
-import numpy as np
 
 from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.flow import marker_mixing

@@ -23,13 +23,13 @@ Writes examples/segregation/{segregation.csv,segregation.png} and the segregatio
 doc/gallery.md.
 """
 
-import subprocess
 import tempfile
 import time
 
 import numpy as np
 
 from meso_luciani.docs import rerun_line, run_time, section
+from meso_luciani.scenes.common import run_example
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
@@ -47,13 +47,8 @@ def one_run(job, command, env):
     style, gamma, seed = job
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        done = subprocess.run(command + ["-in", str(HERE / "in.segregation"), "-var", "style",
-                                         style, "-var", "gamma", str(gamma), "-var", "seed",
-                                         str(seed), "-var", "image", "no", "-log",
-                                         "log.lammps", "-screen", "none", "-nocite"],
-                              cwd=tmp, env=env, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError(f"segregation {job}: {done.stdout[-2000:]}{done.stderr[-500:]}")
+        run_example("segregation", tmp, "-var", "style", style, "-var", "gamma", str(gamma),
+                    "-var", "seed", str(seed), "-var", "image", "no", launcher=(command, env))
         record = np.loadtxt(f"{tmp}/segregation.height")
     # in.segregation starts the record with the shaking: its first row is the shaking's start
     t, y, top = record[:, 0], record[:, 1], record[:, 2]

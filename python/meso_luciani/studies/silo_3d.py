@@ -28,7 +28,6 @@ doc/gallery.md.
 import math
 import pathlib
 import re
-import subprocess
 import tempfile
 import time
 
@@ -38,6 +37,7 @@ from scipy import optimize, stats
 from meso_luciani.readers import read_dump
 from meso_luciani.docs import rerun_line, run_time, section
 from meso_luciani.ground import ground_points
+from meso_luciani.scenes.common import run_example
 from meso_luciani.studies import scene_folder
 from meso_luciani.studies.runner import CsvStudy
 from meso_luciani.uncertainty import confidence_interval, difference_interval
@@ -66,19 +66,11 @@ SILO_LINE = re.compile(r"^silo: (\d+) grains, orifice diameter (\S+), width (\S+
 def run(model, orifice, seed, workdir, extra=()):
     """One run: its discharge curve (time, small and large grains drained), its dump frames
     (the orifice opening, the end) and the grain count in.silo-3d printed."""
-    from meso_luciani.studies import lammps
-    workdir = pathlib.Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    command, env = lammps()
     _, style, plate = MODELS[model]
-    cmd = [*command, "-in", str(HERE / "in.silo-3d"), "-var", "style", style,
-           "-var", "plate_kind", plate, "-var", "orifice", f"{orifice * MEAN_DIAMETER:.6g}", "-var", "seed", str(seed),
-           "-log", "log.lammps", "-screen", "none", "-nocite", *extra]
-    done = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True)
-    log = (workdir / "log.lammps").read_text() if (workdir / "log.lammps").exists() else ""
-    if done.returncode != 0:
-        raise RuntimeError(f"silo-3d: {model} orifice {orifice} seed {seed} failed:\n"
-                           f"{log[-2000:]}{done.stderr[-2000:]}")
+    log, _ = run_example("silo-3d", workdir, "-var", "style", style, "-var", "plate_kind", plate,
+                         "-var", "orifice", f"{orifice * MEAN_DIAMETER:.6g}", "-var", "seed",
+                         str(seed), *extra)
+    workdir = pathlib.Path(workdir)
     grains = int(SILO_LINE.search(log).group(1))
     curve = np.loadtxt(workdir / f"discharge.{style}.txt")
     return curve, read_dump(workdir / f"silo.{style}.dump"), grains
@@ -122,10 +114,10 @@ def beverloo(D, C, k, phi):
     return C * phi * np.clip(D - k * MEAN_DIAMETER, 0.0, None) ** 2.5
 
 
-def beverloo_fit(rows, style):
+def beverloo_fit(rows, model):
     """(C, its 95% half-width, k, its half-width, phi) of one model's runs: a least-squares fit
     of Q over the orifice diameters D (in length units), every seed a point."""
-    mine = [r for r in rows if r["model"] == style]
+    mine = [r for r in rows if r["model"] == model]
     D = np.array([r["orifice"] * MEAN_DIAMETER for r in mine])
     Q = np.array([r["rate"] for r in mine])
     phi = float(np.mean([r["phi"] for r in mine]))
@@ -135,8 +127,8 @@ def beverloo_fit(rows, style):
     return C, half[0], k, half[1], phi
 
 
-def rates(rows, style, orifice):
-    return [r["rate"] for r in rows if r["model"] == style and r["orifice"] == orifice]
+def rates(rows, model, orifice):
+    return [r["rate"] for r in rows if r["model"] == model and r["orifice"] == orifice]
 
 
 def draw_silo(ax, frame, model, orifice, title):
