@@ -8,26 +8,20 @@ CSVs are checked for what they established."""
 import math
 
 import numpy as np
-import pytest
 
-from conftest import TARGET, lammps_command, version_independent
+from conftest import lammps_command, version_independent
 
 pytestmark = version_independent
 
 from meso_luciani.studies import jet_into_medium as JET
 from meso_luciani.studies import von_karman as KARMAN
-# The studies' inlet thermostat (examples/channel, inlet_T > 0) needs LAMMPS 29Aug2024: in
-# Debian's 29Sep2021 its noise heats the fringe without bound
-needs_2024 = pytest.mark.skipif(TARGET != "plugin", reason="the inlet thermostat needs the "
-                                "29Aug2024 lane (Debian's 29Sep2021 heats without bound)")
-
-
-@needs_2024
 def test_a_disk_at_re_near_50_sheds_a_street_that_the_empty_channel_does_not():
     """The smallest geometry of the sweep's design (d 12, inflow T 0.2: Re ~46 at the disk's
     temperature): the centre probe's transverse velocity has a spectral peak far above the empty
     channel's, at a cylinder-like Strouhal number, and the wake is a street: the side probes'
-    vx in opposition, their vy together."""
+    vx in opposition, their vy together.  Runs in both lanes; in Debian's 29Sep2021 it fails
+    without examples/channel's per-step neighbour check (its default delay 10 lets grains into
+    the disk unseen: the wake heats to T 30, St 3.1)."""
     command, env = lammps_command()
     wake = KARMAN.run(("sweep", 12, 12, 0.2, KARMAN.IP1, KARMAN.DT, KARMAN.WIDTH, KARMAN.TIME),
                       command, env)
@@ -150,21 +144,23 @@ def test_the_long_records_locate_the_onset_between_a_noise_driven_and_a_self_sus
     assert all(r["noise_share"] < 0.3 for r in runs), runs   # the wake, not the probe's noise
 
 
-@needs_2024
 def test_an_equilibrated_medium_takes_a_jet_that_spreads_slows_and_loses_momentum():
     """A short jet (box 144 x 96, t 800): the medium settles at the thermostat's temperature
     before the jet starts; over its first 10 widths the jet widens while its centreline excess
-    speed falls, and its mean flow's momentum flux falls by more than the study's 25%, as in
-    the full study (where neither similarity law applies for that reason)."""
+    speed falls, and by 15 widths its mean flow's momentum flux int U_excess^2 dy has fallen
+    to below half, far beyond the study's 25% (in the full study's three seeds it is 0.79 -
+    0.91 of the first station's at 5 widths and 0.28 - 0.45 at 15: within 10 widths one seed's
+    fall is chance, so the test reads it further on).  Runs in both lanes."""
     command, env = lammps_command()
     row, st = JET.run(5, command, env, time_=800, Lx=144, Ly=96)
     assert abs(row["settle_T"] / JET.T - 1) < 0.05, row
     near = st[:, 0] <= 10 * JET.W
-    x, uc, b, flux = st[near, 0], st[near, 1], st[near, 2], st[near, 3]
+    x, uc, b = st[near, 0], st[near, 1], st[near, 2]
     assert len(x) >= 5, st
     assert np.polyfit(x, b, 1)[0] > 0 and np.polyfit(x, uc, 1)[0] < 0, st
     assert b[-1] > 2 * b[0] and uc[-1] < 0.5 * uc[0], st
-    assert flux[-1] < (1 - JET.MOMENTUM) * flux[0], st
+    flux = st[st[:, 0] <= 15 * JET.W, 3]
+    assert flux[-1] < 0.5 * flux[0], st
 
 
 def test_the_jet_study_established_which_similarity_law_holds():
