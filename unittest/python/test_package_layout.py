@@ -231,6 +231,23 @@ def test_every_scene_is_registered_once_with_its_inputs_and_readme():
 
 @pytest.mark.parametrize("script", EXAMPLE_INPUTS,
                          ids=[str(p.relative_to(ROOT / "examples")) for p in EXAMPLE_INPUTS])
+def test_every_example_input_checks_its_neighbour_list_every_step(script):
+    """Every input, itself or through the scene it includes, sets `neigh_modify delay 0 every 1
+    check yes`, 29Aug2024's default, so that both LAMMPS versions run the same scene: under
+    Debian 29Sep2021's delay 10 the channel's wake heated from T 0.2 to 30, and the
+    Kelvin-Helmholtz scene had 394 dangerous builds in 399.  An input that leaves it to the
+    version's default fails."""
+    def sets_it(path):
+        text = path.read_text()
+        if re.search(r"^neigh_modify\s.*\bdelay 0 every 1 check yes", text, re.M):
+            return True
+        included = re.findall(r"^include\s+\$\{scenes\}/(\S+)", text, re.M)
+        return any(sets_it(ROOT / "examples" / name) for name in included)
+    assert sets_it(script), script.name
+
+
+@pytest.mark.parametrize("script", EXAMPLE_INPUTS,
+                         ids=[str(p.relative_to(ROOT / "examples")) for p in EXAMPLE_INPUTS])
 def test_every_example_input_has_a_log_of_the_version_it_names(script):
     name = script.name[len("in."):]
     logs = sorted(script.parent.glob(f"log.*.{name}.g++.*"))
