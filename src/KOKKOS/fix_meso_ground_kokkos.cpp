@@ -89,6 +89,14 @@ FixMesoGroundKokkos<DeviceType>::FixMesoGroundKokkos(LAMMPS *lmp, int narg, char
 
 template <class DeviceType> FixMesoGroundKokkos<DeviceType>::~FixMesoGroundKokkos() = default;
 
+// The count of atoms gone through the ground reads their positions on the host, as the
+// per-atom ground force already comes back there every step.
+template <class DeviceType> void FixMesoGroundKokkos<DeviceType>::end_of_step()
+{
+  atomKK->sync(Host, X_MASK | MASK_MASK);
+  FixMesoGround::end_of_step();
+}
+
 template <class DeviceType> void FixMesoGroundKokkos<DeviceType>::post_force(int vflag)
 {
   // A region is a host object: with one, the plain fix's walk runs on the host.

@@ -34,6 +34,7 @@ template <class DeviceType> class FixMesoGroundKokkos : public FixMesoGround {
   FixMesoGroundKokkos(class LAMMPS *, int, char **);
   ~FixMesoGroundKokkos() override;
   void post_force(int) override;
+  void end_of_step() override;
 
  protected:
   // The table and the per-atom results on the device (defined in the .cpp, so that

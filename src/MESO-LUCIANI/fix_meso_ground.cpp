@@ -44,7 +44,8 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
     // Two floors are two fixes: every message says which one speaks.
     label(fmt::format("fix meso/ground {}", id)),
     setting(label, MesoSettings::DTCHECK | MesoSettings::CROSSING), energy_local(0.0),
-    dissipated_local(0.0), dissipated_total(0.0), sums_current(false), ground_force(nullptr)
+    dissipated_local(0.0), dissipated_total(0.0), sums_current(false), ground_force(nullptr),
+    home_side(nullptr), through_depth(0.0), passed_local(0.0), passed_total(0.0)
 {
   const char *const STYLE = label.c_str();
   if (narg < 7)
@@ -129,6 +130,10 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
   ground->table.build(
       1, {MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), MesoLuciani::PairLaw(), ground->law});
   cut = ground->law.cutoff();
+  for (const MesoLuciani::Piece &piece : ground->law.pieces)
+    if (piece.kind == MesoLuciani::PieceKind::Elastic && piece.k != 0.0)
+      through_depth = std::max(through_depth, piece.hi);
+  if (through_depth == 0.0) through_depth = cut;    // a ground that only drags
   const double across = 2.0 * cut / spacing + 1.0;
   const double points =
       domain->dimension == 2 ? across : across * across * (hex ? 2.0 / std::sqrt(3.0) : 1.0);
@@ -140,10 +145,12 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
 
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extscalar = 1;
-  extvector = 1;
+  // a count of atoms is not divided by the atoms in the box under thermo_modify norm yes
+  extvector = -1;
+  extlist = new int[6]{1, 1, 1, 1, 1, 0};
   energy_global_flag = 1;
   virial_global_flag = virial_peratom_flag = 1;
   respa_level_support = 1;
@@ -154,21 +161,26 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
 
   // The lattice sits at `origin` now; a moving ground carries it along from here.
   time_defined = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  create_attribute = 1;    // atoms inserted later (fix pour, deposit) start unseen
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
-  for (int i = 0; i < atom->nlocal; i++)
+  for (int i = 0; i < atom->nlocal; i++) {
     ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
+    home_side[i] = 0.0;
+  }
 }
 
 FixMesoGround::~FixMesoGround()
 {
   atom->delete_callback(id, Atom::GROW);
   memory->destroy(ground_force);
+  memory->destroy(home_side);
+  delete[] extlist;
 }
 
 int FixMesoGround::setmask()
 {
-  return POST_FORCE | POST_FORCE_RESPA | MIN_POST_FORCE;
+  return POST_FORCE | POST_FORCE_RESPA | MIN_POST_FORCE | END_OF_STEP;
 }
 
 void FixMesoGround::init()
@@ -288,6 +300,72 @@ void FixMesoGround::post_force(int vflag)
     if (evflag) v_tally(i, virial);
   }
   add_sums(sums);
+}
+
+// Counted every step on each rank, before an atom that has gone through can leave the box; the
+// ranks' counts are summed every PASSED_CHECK steps and at a run's last step, and the first
+// passage is said once.
+static const bigint PASSED_CHECK = 100;
+
+void FixMesoGround::end_of_step()
+{
+  count_passed();
+  if (passed_warned) return;
+  if (update->ntimestep % PASSED_CHECK != 0 && update->ntimestep != update->laststep) return;
+  MPI_Allreduce(&passed_local, &passed_total, 1, MPI_DOUBLE, MPI_SUM, world);
+  if (passed_total > 0.0) warn_about_passed();
+}
+
+void FixMesoGround::count_passed()
+{
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double height = x[i][axis] - plane;
+    if (home_side[i] == 0.0) {
+      home_side[i] = height < 0.0 ? -1.0 : 1.0;
+      continue;
+    }
+    if (home_side[i] * height >= -through_depth) continue;
+    home_side[i] = -home_side[i];    // its side now: each passage counts once
+    if (!crossed_past_a_hole(x[i])) passed_local += 1.0;
+  }
+}
+
+// Through a hole (the region keyword leaves the lattice out there), or past its rim within
+// through_depth of it, an atom falls past the ground, not through it.
+bool FixMesoGround::crossed_past_a_hole(const double *position) const
+{
+  if (!region) return false;
+  double crossing[3] = {position[0], position[1], position[2]};
+  crossing[axis] = plane;
+  if (!region->match(crossing[0], crossing[1], crossing[2])) return true;
+  for (const int d : {dir_a, dir_b}) {
+    if (d < 0) continue;
+    for (const double shift : {-through_depth, through_depth}) {
+      double probe[3] = {crossing[0], crossing[1], crossing[2]};
+      probe[d] += shift;
+      if (!region->match(probe[0], probe[1], probe[2])) return true;
+    }
+  }
+  return false;
+}
+
+void FixMesoGround::warn_about_passed()
+{
+  passed_warned = true;
+  if (comm->me != 0) return;
+  double k, z;
+  MesoLuciani::stiffest(ground->law, k, z);
+  error->warning(FLERR,
+                 "{}: {:.0f} atom(s) of group {} went through the ground (more than {:.6g} "
+                 "beyond its plane, where its elastic force ends) by step {}: the ground is too "
+                 "soft for their weight or speed.  Stiffen it (its K is {:.6g}; the atoms' own "
+                 "K is a guide), lower the time step, or make SPACING finer.  Said once; "
+                 "f_{}[6] counts them, lost to the box or not",
+                 label, passed_total, group->names[igroup], through_depth, update->ntimestep, k,
+                 id);
 }
 
 void FixMesoGround::begin_step(int vflag)
@@ -436,16 +514,17 @@ void FixMesoGround::visit_contacts(int i, double *fi, ContactSums &sums, double 
 void FixMesoGround::gather_sums()
 {
   if (sums_current) return;
-  double local[6] = {energy_local,   force_local[0], force_local[1],
-                     force_local[2], force_local[3], dissipated_local};
-  double global[6];
-  MPI_Allreduce(local, global, 6, MPI_DOUBLE, MPI_SUM, world);
+  double local[7] = {energy_local,   force_local[0],   force_local[1], force_local[2],
+                     force_local[3], dissipated_local, passed_local};
+  double global[7];
+  MPI_Allreduce(local, global, 7, MPI_DOUBLE, MPI_SUM, world);
   sums[0] = global[0];
   sums[1] = global[1];
   sums[2] = global[2];
   sums[3] = global[3];
   sums[4] = global[4];
   dissipated_total = global[5];
+  passed_total = global[6];
   sums_current = true;
 }
 
@@ -455,17 +534,19 @@ double FixMesoGround::compute_scalar()
   return sums[0];
 }
 
-// 1-3: force on the ground, 4: contacts, 5: energy dissipated by the ground so far.
+// 1-3: force on the ground, 4: contacts, 5: energy dissipated by the ground so far, 6: atoms
+// that went through it so far.
 double FixMesoGround::compute_vector(int n)
 {
   gather_sums();
   if (n < 4) return sums[n + 1];
-  return dissipated_total;
+  return n == 4 ? dissipated_total : passed_total;
 }
 
 void FixMesoGround::grow_arrays(int nmax)
 {
   memory->grow(ground_force, nmax, 3, "meso/ground:ground_force");
+  memory->grow(home_side, nmax, "meso/ground:home_side");
   array_atom = ground_force;
 }
 
@@ -474,9 +555,28 @@ void FixMesoGround::copy_arrays(int i, int j, int)
   ground_force[j][0] = ground_force[i][0];
   ground_force[j][1] = ground_force[i][1];
   ground_force[j][2] = ground_force[i][2];
+  home_side[j] = home_side[i];
+}
+
+void FixMesoGround::set_arrays(int i)
+{
+  ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
+  home_side[i] = 0.0;
+}
+
+int FixMesoGround::pack_exchange(int i, double *buf)
+{
+  buf[0] = home_side[i];
+  return 1;
+}
+
+int FixMesoGround::unpack_exchange(int nlocal, double *buf)
+{
+  home_side[nlocal] = buf[0];
+  return 1;
 }
 
 double FixMesoGround::memory_usage()
 {
-  return 3.0 * sizeof(double) * atom->nmax;
+  return 4.0 * sizeof(double) * atom->nmax;
 }

@@ -41,10 +41,14 @@ class FixMesoGround : public Fix {
   void post_force(int) override;
   void post_force_respa(int, int, int) override;
   void min_post_force(int) override;
+  void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
   double memory_usage() override;
 
   // Ground points one atom may see at most; a finer lattice is an error.
@@ -77,6 +81,17 @@ class FixMesoGround : public Fix {
   bool sums_current;
   double sums[5];
   double **ground_force;    // per-atom: force of the ground on each atom
+
+  // Atoms pressed through the ground, counted even when LAMMPS would drop them silently
+  // (thermo_modify lost ignore).  Each atom's side of the plane (+1, -1; 0 until first seen)
+  // travels with it; an atom counts when it is deeper than through_depth on the other side.
+  double *home_side;
+  double through_depth;    // where the ground's elastic pieces end (De), or its cutoff
+  double passed_local, passed_total;
+  bool passed_warned = false;
+  void count_passed();
+  bool crossed_past_a_hole(const double *position) const;
+  void warn_about_passed();
 
   // What every atom of one force evaluation shares (MesoLuciani::GroundWalk, in `ground`).
   void prepare_step();

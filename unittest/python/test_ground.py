@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
 
-from conftest import gathered, open_lammps, read_dump, run_failing, run_lmp_meso, compute_scalar, compute_vector
+from conftest import (gathered, open_lammps, read_dump, run_failing, run_lmp_meso, compute_scalar,
+                      compute_vector, thermo_blocks)
 
 GRAIN = "2000 1.0 0 0"              # IP1 between grains
 GROUND = "2000 0.75 5.0 0.75"       # IP3 between a grain and a ground point
@@ -408,3 +409,59 @@ def test_ground_points_helper_lays_out_the_fix_lattice(lattice):
     holed = ground_points("z", -1.5, 0.7, lo, hi, lattice=lattice, origin=origin,
                           keep=lambda p: np.hypot(p[:, 0] - 3, p[:, 1] - 2) > 1.0)
     assert len(holed) == int(np.sum(np.hypot(expected[:, 0] - 3, expected[:, 1] - 2) > 1.0))
+
+
+FALLING_BLOCK = """units lj
+dimension 2
+atom_style atomic
+atom_modify map array
+boundary p f p
+comm_modify vel yes
+region box block 0 20 -3 20 -0.5 0.5
+create_box 1 box
+lattice sq 1.0
+region fill block 0 20 1 10 -0.5 0.5
+create_atoms 1 region fill
+mass 1 1.0
+pair_style meso/visco-elastic
+pair_coeff * * 2000 1.0 5 1.0
+neigh_modify delay 0 every 1 check yes
+region points block 8 12 INF INF INF INF units box side out
+fix floor all meso/ground y 0.0 0.5 {K} 0.75 1 0.75 {region}
+fix gravity all gravity 20 vector 0 -1 0
+fix move all nve
+fix flat all enforce2d
+thermo_style custom step atoms f_floor[6]
+thermo_modify lost ignore
+thermo 100
+timestep 0.002
+run 3000
+"""
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+@pytest.mark.parametrize("ground_K,hole", [(30, False), (3000, False), (3000, True)])
+def test_atoms_through_the_ground_are_counted_and_said_once_even_when_lost(tmp_path, nprocs,
+                                                                           ground_K, hole):
+    """200 grains (a 20 x 10 block, K 2000) under gravity 20 on a ground at y 0 with the box's
+    face 3 below it, under `thermo_modify lost ignore`: an atom through the ground leaves the
+    box without a word from LAMMPS.  On a ground of K 30 (the issue's soft floor) all 200 go
+    through: the fix says so once, and f_floor[6] is never below the atoms the box has lost and
+    ends at all 200 of them.  On K 3000 none go through and nothing is said.  With a hole (no
+    points for 8 < x < 12) the grains over it fall out of the box through the hole, which is not
+    through the ground: the count stays 0, and nothing is said.  Fails if the count stopped
+    under lost ignore, if it were kept per rank (2 ranks), or if a hole counted."""
+    script = FALLING_BLOCK.format(K=ground_K, region="region points" if hole else "")
+    result = run_lmp_meso(script, tmp_path, nprocs=nprocs)
+    log = (tmp_path / "log.lammps").read_text()
+    assert result.returncode == 0, log[-2000:]
+    table = thermo_blocks(log)[-1]
+    lost, through = 200 - table["Atoms"], table["f_floor[6]"]
+    said = log.count("WARNING: fix meso/ground floor: ")
+    if ground_K == 30:
+        assert np.all(through >= lost) and through[-1] == 200 and lost[-1] == 200, table
+        assert said == 1 and re.search(r"\d+ atom\(s\) of group all went through the ground "
+                                       r"\(more than 0.75 beyond", log), log[-2000:]
+    else:
+        assert np.all(through == 0) and said == 0, (table, log[-2000:])
+        assert (lost[-1] > 0) == hole, table

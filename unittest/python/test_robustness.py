@@ -218,6 +218,16 @@ ERROR_CASES = [
 
 # Warnings that must appear (and runs that must go on): (name, script, text of the message).
 WARNING_CASES = [
+    # issue 33 item 7: grains pressed through a soft ground leave the box; under lost ignore
+    # LAMMPS says nothing, the ground does (a viscous-only ground holds nothing: the same)
+    ("grains through a ground too soft for them, under lost ignore",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 1 0.75 0 0\nfix g all gravity 50 vector "
+                 "0 0 -1\nfix move all nve\nthermo_modify lost ignore\nrun 2000"),
+     "8 atom(s) of group all went through the ground (more than 0.75 beyond its plane"),
+    ("grains through a ground that only drags",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 viscous 5 0 0.75\nfix g all gravity 50 "
+                 "vector 0 0 -1\nfix move all nve\nthermo_modify lost ignore\nrun 2000"),
+     "went through the ground (more than 0.75 beyond its plane"),
     ("a stiffness beyond double precision's time steps",
      ground_case("pair_coeff * * 1e308 1.0 5 1.0\ntimestep 1e-160\nfix move all nve\nrun 1"),
      "dt_c = 1.41421e-154"),    # 2 sqrt(mu / K) with mu = 1/2: tiny, not 0
