@@ -264,18 +264,26 @@ def _(text, h):
     rolls, points = find(text, r"IP2 rolls up by this criterion at (\d+) of its (\d+) points", h)
     verdict = CONTRADICTED if rolls <= points / 4 else PARTIAL
     return (f"IP2 rolls up at {rolls:g} of {points:g} points (it cools to Mach 15 or more); "
-            "IP1 and IP4 layers grow at the Orr-Sommerfeld rate"), verdict
+            "its IP1 controls roll up"), verdict
 
 
 @claim("Collisions with viscosity (IP1, IP4) shear layers grow as linear theory says",
        "5.1.4 (beyond)", "kelvin-helmholtz-theory",
-       T + "test_kelvin_helmholtz_theory.py::test_the_seeds_mean_mode_recovers_a_rate_that_"
-       "single_runs_scatter_about")
+       T + "test_kelvin_helmholtz_theory.py::test_a_fresh_fluid_at_rest_gives_the_growth_fit_a_"
+       "rate_of_the_theorys_size")
 def _(text, h):
+    """Reproduced only where the rates agree with the theory and stand above the same fit's
+    rates in the at-rest control (no shear, no instability)."""
     ip1, ip4 = find(text, r"ip1: the runs' rates are ([0-9.]+) \+- [0-9.]+ of the Orr-Sommerfeld"
                           r".*?ip4: the runs' rates are ([0-9.]+) \+-", h)
-    verdict = REPRODUCED if abs(ip1 - 1) < 0.3 and abs(ip4 - 1) < 0.3 else PARTIAL
-    return f"growth over Orr-Sommerfeld: IP1 {ip1:g}, IP4 {ip4:g}", verdict
+    rest = find(text, r"The at-rest control:.*?ip1: the fit finds a rate in \d+ of \d+ layers, "
+                      r"[0-9.]+ \+- [0-9.]+ \(([0-9.]+) of the sheared runs'.*?separated from "
+                      r"the sheared runs: (yes|no).*?ip4: .*?\(([0-9.]+) of the sheared runs'"
+                      r".*?separated from the sheared runs: (yes|no)", h)
+    agree = abs(ip1 - 1) < 0.3 and abs(ip4 - 1) < 0.3
+    verdict = REPRODUCED if agree and rest[1] == rest[3] == "yes" else PARTIAL
+    return (f"growth over Orr-Sommerfeld: IP1 {ip1:g}, IP4 {ip4:g}; an at-rest control fits "
+            f"{rest[0]:g} and {rest[2]:g} of those rates (separated: {rest[1]}, {rest[3]})"), verdict
 
 
 @claim("An object in a stream sheds von Karman paths", "5.1.4, Fig. 7",

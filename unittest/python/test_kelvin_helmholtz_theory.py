@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """python/meso_luciani/studies/kelvin_helmholtz.py (issue 18, part 3): the growth-rate fit on a series of
-known rate, the held base flow of in.kelvin-helmholtz-linear in a short run, and what the
-committed study measured."""
+known rate, the held base flow of in.kelvin-helmholtz-linear in a short run, the fit's floor
+in a fluid at rest (a short run), and what the committed study measured."""
 
 import math
 
@@ -87,6 +87,25 @@ def test_the_measured_viscosity_holds_the_base_flow(tmp_path):
     nu = STUDY.kinematic_viscosity("ip1")
     assert held_thickness(tmp_path, nu) == pytest.approx(1.0, abs=0.15)
     assert held_thickness(tmp_path, 0.0) > 1.4
+
+
+@measurement
+def test_a_fresh_fluid_at_rest_gives_the_growth_fit_a_rate_of_the_theorys_size(tmp_path):
+    """The growth study's at-rest control on fresh output, at half its layer (delta 5, a box
+    101 x 80, 400 time units, seed 2024; about 40 s): the IP1 fluid kicked as the study kicks
+    it, in antithetic pairs, but with the base flow off (shear 0), where no instability can
+    grow.  The study's fit still finds a positive rate in both layers, on average more than a
+    quarter of the Orr-Sommerfeld rate the sheared layer would have (measured, Debian's LAMMPS:
+    0.39 of it for seed 2024 and 0.81 for 2025, where the sheared layer's own fits give 0.80 and
+    0.54): the fit does not measure the instability alone, as the gallery says.  Fails for the
+    same run frozen to T 0.001, where the displacement mode never reaches k |Y| 0.03 and the fit
+    finds nothing (checked)."""
+    command, env = lammps_command()
+    rows = STUDY.growth_run("ip1", 2024, command, env, time_=400, delta=5, folder=tmp_path,
+                            shear=0)
+    rates = [r["rate"] for r in rows]
+    assert all(math.isfinite(r) and r > 0 for r in rates), rows
+    assert np.mean(rates) > 0.25 * rows[0]["theory"], rows
 
 
 def test_the_committed_growth_rates_are_modal_growth():

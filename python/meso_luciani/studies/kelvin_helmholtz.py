@@ -15,7 +15,8 @@
    thermal waves' random phases average out), with a bootstrap interval over seeds.  Theory:
    the viscous
    Orr-Sommerfeld rate at the run's Re and k, and the inviscid 0.19 U / delta of Michalke
-   (1964).
+   (1964).  The control: the same runs with the base flow off (`-var shear 0`), where no
+   instability grows, fitted the same way: what the fit finds without one.
 2. The IP2 question (in.kelvin-helmholtz, the periodic layer of the gallery, U 1): IP2 swept in
    density, starting temperature, Z and Dv, beside IP1 at each density.  For each: the marker
    mixing and the interface wave at the end, the thermal temperature the layer has then (the
@@ -23,8 +24,9 @@
    pressure is rho T), and how clumped it is (the variance of the particle count in 2 x 2 cells
    over its mean: 1 for an ideal gas).
 
-  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz            # ~40 min
-  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --growth-only  # ~20 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz            # ~60 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --growth-only  # ~40 min
+  PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --controls-only  # ~20 min
   PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz --from-csv # redraw
 
 Writes examples/kelvin-helmholtz/{kh-growth.csv,kh-ip2.csv,kh-growth.png} and the
@@ -85,10 +87,10 @@ def kinematic_viscosity(law, temperature=T):
     return eta_at(temperature) / RHO
 
 
-def plan(law):
+def plan(law, delta=DELTA):
     """(nu, Re, k delta) of a growth run: the fastest wavenumber at the law's Re."""
     nu = kinematic_viscosity(law, GROWTH_T[law])
-    reynolds = U * DELTA / nu
+    reynolds = U * delta / nu
     k, _ = fastest_mode(reynolds)
     return nu, reynolds, k
 
@@ -109,7 +111,7 @@ def run_scene(script, variables, command, env, keep=None):
         return keep(pathlib.Path(tmp), result.stdout)
 
 
-def measured_growth(modes_path, k):
+def measured_growth(modes_path, k, transient=TRANSIENT):
     """Per layer: (growth rate, its standard error, the end of the fit) from a .modes file
     (time, then the sin and cos parts of the displacement's mode at each layer; k in inverse
     length): the slope of ln |Y| from where k |Y| first exceeds EARLY after TRANSIENT, past the
@@ -120,7 +122,7 @@ def measured_growth(modes_path, k):
     out = []
     for column in (1, 3):
         kY = k * np.hypot(rows[:, column], rows[:, column + 1])
-        past = np.nonzero((kY > EARLY) & (t >= TRANSIENT))[0]
+        past = np.nonzero((kY > EARLY) & (t >= transient))[0]
         begin = past[0] if len(past) else len(t)
         beyond = np.nonzero(kY[begin:] > LINEAR)[0]
         end = begin + (beyond[0] if len(beyond) else len(t) - begin)
@@ -132,62 +134,73 @@ def measured_growth(modes_path, k):
     return out
 
 
+def modes_name(law, seed, shear=1):
+    """A run's mode series in MODES; the at-rest control's (shear 0) beside it."""
+    return f"{law}-{int(seed)}{'' if shear else '-rest'}"
+
+
 def refit(growth_rows):
     """The rates of the CSV's rows from the mode series in MODES, by measured_growth."""
     for row in growth_rows:
-        path = MODES / f"{row['law']}-{int(row['seed'])}.modes"
+        path = MODES / f"{modes_name(row['law'], row['seed'], row['shear'])}.modes"
         rate, err, t0, t1 = measured_growth(path, row["k_delta"] / DELTA)[int(row["layer"])]
         row.update(rate=rate, stderr=err, t_from=t0, t_to=t1)
     return [with_fit_thickness(row) for row in growth_rows]
 
 
-def growth_run(law, seed, command, env, time_=GROWTH_TIME, **extra):
+def growth_run(law, seed, command, env, time_=GROWTH_TIME, delta=DELTA, folder=MODES,
+               k_delta=None, shear=1, kick=KICK, **extra):
     """Rows (one per layer) of one antithetic pair of growth runs: the same seed, so the same
     thermal start, kicked at +KICK and -KICK.  Half the difference of their displacement modes
     is the kick's response alone: the long waves of the thermal motion, which live for
     1 / (nu k^2), about 2000 time units, and which the instability amplifies like the kick,
     are common to both and cancel (to linear order, until the two runs' molecular chaos
-    decorrelates their new fluctuations)."""
-    nu, reynolds, k = plan(law)
-    variables = {"law": law, "U": U, "delta": DELTA, "T": GROWTH_T[law], "k": k, "nu": nu,
-                 "seed": seed, "time": time_, "dt": GROWTH_DT, **extra}
+    decorrelates their new fluctuations).  The mode series and thickness history go to
+    `folder` (the study's MODES; a test's scratch folder), `delta` sizes the layer and the box,
+    `k_delta` replaces the fastest wavenumber and `kick` the kick's KICK.  With shear 0 the fluid is at rest and gets
+    the same kick: the control, in which the tanh layer's instability cannot grow."""
+    nu, reynolds, k = plan(law, delta)
+    k = k if k_delta is None else k_delta
+    variables = {"law": law, "U": U, "delta": delta, "T": GROWTH_T[law], "k": k, "nu": nu,
+                 "seed": seed, "time": time_, "dt": GROWTH_DT, "shear": shear, **extra}
     start = time.time()
 
-    def keep(folder, out):
+    def keep(scratch, out):
         temperature = float(out.split("kh-linear T ")[1].split()[0])
         k_run = float(out.split("k_delta ")[1].split()[0])
-        history = thickness_history(folder / "kelvin-helmholtz-linear.profile", GROWTH_DT)
-        return np.loadtxt(folder / "kelvin-helmholtz-linear.modes"), temperature, k_run, history
+        history = thickness_history(scratch / "kelvin-helmholtz-linear.profile", GROWTH_DT, delta)
+        return np.loadtxt(scratch / "kelvin-helmholtz-linear.modes"), temperature, k_run, history
 
-    plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * KICK),
+    plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * kick),
                              command, env, keep) for sign in (1, -1))
-    MODES.mkdir(exist_ok=True)
+    folder.mkdir(exist_ok=True)
     series = np.column_stack([plus[0][:, 0], (plus[0][:, 1:] - minus[0][:, 1:]) / 2])
-    path = MODES / f"{law}-{seed}.modes"
+    path = folder / f"{modes_name(law, seed, shear)}.modes"
     np.savetxt(path, series, header="time, (kicked + minus kicked - ) / 2 of: sin_lower "
                "cos_lower sin_upper cos_upper of the displacement mode")
     temperature = (plus[1] + minus[1]) / 2
     k_run, history = plus[2], (plus[3] + minus[3]) / 2
-    np.savetxt(MODES / f"{law}-{seed}.thickness", history,
+    np.savetxt(folder / f"{modes_name(law, seed, shear)}.thickness", history,
                header="time at the end of each tenth of the run, lower layer thickness / delta")
-    layers = measured_growth(path, k_run / DELTA)
+    layers = measured_growth(path, k_run / delta, 3 * delta / U)
     # the run's own Re: nu at the temperature it ran at
-    reynolds_run = U * DELTA / kinematic_viscosity(law, temperature)
-    theory = growth_rate(k_run, reynolds_run, points=160) * U / DELTA
-    rows = [{"law": law, "seed": seed, "layer": n, "nu": nu, "Re": reynolds_run,
+    reynolds_run = U * delta / kinematic_viscosity(law, temperature)
+    theory = growth_rate(k_run, reynolds_run, points=160) * U / delta
+    rows = [{"law": law, "seed": seed, "shear": shear, "layer": n, "nu": nu, "Re": reynolds_run,
              "k_delta": k_run, "T": temperature, "rate": rate, "stderr": err, "t_from": t0,
-             "t_to": t1, "theory": theory, "michalke": MICHALKE * U / DELTA,
+             "t_to": t1, "theory": theory, "michalke": MICHALKE * U / delta,
              "delta_end": float(history[-1, 1]), "wall_s": time.time() - start}
             for n, (rate, err, t0, t1) in enumerate(layers)]
-    return [with_fit_thickness(row) for row in rows]
+    return [with_fit_thickness(row, folder, delta) for row in rows]
 
 
-def with_fit_thickness(row):
+def with_fit_thickness(row, folder=MODES, delta=DELTA):
     """The row with the layer's thickness during its fit and the theory at that thickness."""
-    path = MODES / f"{row['law']}-{int(row['seed'])}.thickness"
+    path = folder / f"{modes_name(row['law'], row['seed'], row['shear'])}.thickness"
     scale = fit_thickness(np.loadtxt(path, ndmin=2), row["t_from"], row["t_to"]) \
-        if path.exists() and math.isfinite(row["t_from"]) else math.nan
-    theory = theory_at(row["k_delta"], row["Re"], scale) if math.isfinite(scale) else math.nan
+        if row["shear"] and path.exists() and math.isfinite(row["t_from"]) else math.nan
+    theory = (theory_at(row["k_delta"], row["Re"], scale, delta) if math.isfinite(scale)
+              else math.nan)
     return dict(row, delta_fit=scale, theory_fit=theory)
 
 
@@ -211,15 +224,16 @@ def thickness_history(path, dt, delta=DELTA):
     return np.array(out)
 
 
-def theory_at(k_delta, reynolds, scale):
+def theory_at(k_delta, reynolds, scale, delta=DELTA):
     """The Orr-Sommerfeld rate of the tanh layer when it has thickened to `scale` delta: k and
     Re grow with it, and the rate is in U over the layer's thickness."""
-    return growth_rate(k_delta * scale, reynolds * scale, points=160) * U / (DELTA * scale)
+    return growth_rate(k_delta * scale, reynolds * scale, points=160) * U / (delta * scale)
 
 
 def fit_thickness(history, t_from, t_to):
     """The layer's mean thickness / delta over the blocks that end within the fit's window."""
-    inside = (history[:, 0] >= t_from) & (history[:, 0] <= t_to + 0.1 * GROWTH_TIME)
+    block = np.diff(history[:, 0]).min() if len(history) > 1 else 0.1 * GROWTH_TIME
+    inside = (history[:, 0] >= t_from) & (history[:, 0] <= t_to + block)
     return float(history[inside, 1].mean()) if inside.any() else math.nan
 
 
@@ -262,7 +276,7 @@ def layer_run(law, rho, t0, Z, Dv, command, env, seed=SEEDS[0]):
     return row
 
 
-GROWTH_COLUMNS = ["law", "seed", "layer", "nu", "Re", "k_delta", "T", "rate", "stderr", "t_from",
+GROWTH_COLUMNS = ["law", "seed", "shear", "layer", "nu", "Re", "k_delta", "T", "rate", "stderr", "t_from",
                   "t_to", "theory", "michalke", "delta_end", "delta_fit", "theory_fit", "wall_s"]
 IP2_COLUMNS = ["law", "rho", "T0", "Z", "Dv", "seed", "mixing", "wave", "wave_rate", "T_end",
                "Ma", "clumping", "wall_s"]
@@ -276,32 +290,35 @@ def read(path):
     return read_rows(path, text=("law",))
 
 
-def coherent_growth(law, k_delta, seeds=GROWTH_SEEDS, rng=None, folder=MODES):
+def coherent_growth(law, k_delta, seeds=GROWTH_SEEDS, rng=None, folder=MODES, shear=1):
     """Per layer, the growth rate of the seeds' mean complex mode (sin + i cos parts of the
     antithetic half-differences): the kick has one phase in every run and so has its response,
     while the thermal waves that the instability amplifies have random phases and average out
     as 1 / sqrt(seeds).  With `rng`, the seeds are resampled with replacement (a bootstrap)."""
-    series = [np.loadtxt(folder / f"{law}-{seed}.modes") for seed in seeds]
+    series = [np.loadtxt(folder / f"{modes_name(law, seed, shear)}.modes") for seed in seeds]
     length = min(len(s) for s in series)
     pick = rng.integers(len(series), size=len(series)) if rng is not None else range(len(series))
     mean = np.mean([series[i][:length] for i in pick], axis=0)
     return [rate for rate, _, _, _ in measured_growth(mean, k_delta / DELTA)]
 
 
-def coherent_summary(law, k_delta, seeds=GROWTH_SEEDS):
+def coherent_summary(law, k_delta, seeds=GROWTH_SEEDS, shear=1):
     """The coherent rate (mean of both layers) and its bootstrap 95% interval over seeds."""
-    rate = float(np.nanmean(coherent_growth(law, k_delta, seeds)))
+    rate = float(np.nanmean(coherent_growth(law, k_delta, seeds, shear=shear)))
     rng = np.random.default_rng(1)
-    samples = [np.nanmean(coherent_growth(law, k_delta, seeds, rng)) for _ in range(BOOTSTRAP)]
+    samples = [np.nanmean(coherent_growth(law, k_delta, seeds, rng, shear=shear))
+               for _ in range(BOOTSTRAP)]
     lo, hi = np.nanpercentile(samples, [2.5, 97.5])
     return rate, (float(lo), float(hi))
 
 
 def growth_summary(rows):
+    """Per law: the sheared runs' rates and coherent rate against theory, and the same method's
+    rates in the at-rest control ("rest", "rest_coherent"), if it ran."""
     out = {}
     for law in GROWTH_LAWS:
-        mine = [r for r in rows if r["law"] == law and math.isfinite(r["rate"])]
-        out[law] = {"rate": confidence_interval([r["rate"] for r in mine]),
+        mine = [r for r in rows if r["law"] == law and r["shear"] and math.isfinite(r["rate"])]
+        out[law] = {"rate": confidence_interval([r["rate"] for r in mine]), "nu": mine[0]["nu"],
                     "theory": float(np.mean([r["theory"] for r in mine])),
                     "michalke": mine[0]["michalke"], "Re": float(np.mean([r["Re"] for r in mine])),
                     "k": mine[0]["k_delta"], "T": float(np.mean([r["T"] for r in mine])),
@@ -313,6 +330,14 @@ def growth_summary(rows):
         coherent, interval = coherent_summary(law, mine[0]["k_delta"], seeds)
         out[law].update(coherent=coherent, coherent_interval=interval, seeds=len(seeds),
                         coherent_ratio=coherent / out[law]["theory"])
+        rest = [r for r in rows if r["law"] == law and not r["shear"]]
+        if rest:
+            found = [r["rate"] for r in rest if math.isfinite(r["rate"])]
+            rest_seeds = sorted({int(r["seed"]) for r in rest})
+            out[law].update(rest=confidence_interval(found), rest_found=len(found),
+                            rest_layers=len(rest), rest_seeds=len(rest_seeds),
+                            rest_coherent=coherent_summary(law, mine[0]["k_delta"], rest_seeds,
+                                                           shear=0))
     return out
 
 
@@ -335,19 +360,28 @@ def draw(growth_rows, layer_rows):
     axes[0].axhline(MICHALKE, color="k", ls=":", lw=1, label="inviscid, Michalke (1964)")
     for index, law in enumerate(GROWTH_LAWS):
         colour = f"C{index}"
-        mine = [r for r in growth_rows if r["law"] == law and math.isfinite(r["rate"])]
+        found = [r for r in growth_rows if r["law"] == law and math.isfinite(r["rate"])]
+        mine = [r for r in found if r["shear"]]
         axes[0].errorbar([r["Re"] for r in mine], [r["rate"] * DELTA / U for r in mine],
                          yerr=[2 * r["stderr"] * DELTA / U for r in mine], fmt="o", ms=4,
                          color=colour,
                          label=f"{law}, measured (both layers, {len(GROWTH_SEEDS)} seeds)")
+        rest = [r for r in found if not r["shear"]]
+        if rest:
+            axes[0].plot([r["Re"] for r in rest], [r["rate"] * DELTA / U for r in rest], "o",
+                         ms=4, mfc="none", color=colour, label=f"{law}, the same fit at rest")
         theory = np.mean([r["theory"] for r in mine])
         k = mine[0]["k_delta"] / DELTA
-        for n, path in enumerate(sorted(MODES.glob(f"{law}-*.modes"))):
-            series = np.loadtxt(path)
-            for column in (1, 3):
-                Y = np.hypot(series[:, column], series[:, column + 1])
-                axes[2].plot(series[:, 0], k * Y, color=colour,
-                             lw=0.7, alpha=0.7, label=law if n == 0 and column == 1 else None)
+        for shear, style in ((1, "-"), (0, ":")):
+            paths = [p for p in sorted(MODES.glob(f"{law}-*.modes"))
+                     if p.stem.endswith("-rest") != bool(shear)]
+            for n, path in enumerate(paths):
+                series = np.loadtxt(path)
+                for column in (1, 3):
+                    Y = np.hypot(series[:, column], series[:, column + 1])
+                    first = n == 0 and column == 1
+                    axes[2].plot(series[:, 0], k * Y, color=colour, ls=style, lw=0.7, alpha=0.7,
+                                 label=(law if shear else f"{law} at rest") if first else None)
         t = np.linspace(0, GROWTH_TIME, 50)
         end = np.mean([r["t_to"] for r in mine])
         axes[2].plot(t, LINEAR * np.exp(theory * (t - end)), color=colour,
@@ -427,7 +461,7 @@ def gallery_lines(growth_rows, layer_rows, elapsed=None):
         "0.3 (c_T from the fluid-properties section).", "",
         "![growth against theory; IP2 sweep](../examples/kelvin-helmholtz/kh-growth.png)", "",
         f"`PYTHONPATH=python /usr/bin/python3 -m meso_luciani.studies kelvin-helmholtz` ({took}).",
-        "", *table, "", growth_paragraph(g), "",
+        "", *table, "", growth_paragraph(g), "", *control_paragraph(g),
         "The IP2 question, in the periodic layer of the kelvin-helmholtz section (U 1, 160 x 80, "
         "perturbed at wavelength 80): IP2 swept in density, starting temperature, Z and Dv, "
         "beside IP1 at each density.  'Rolls up': the interface wave at least half IP1's at the "
@@ -455,10 +489,11 @@ def growth_paragraph(g):
                    f"the theory); the seeds' mean complex mode grows at "
                    f"{s['coherent_ratio']:.2f} of it (its bootstrap interval {coherent} the "
                    "theory)")
-    closing = ("Linear theory of the tanh layer, with the viscosity measured in the "
-               "fluid-properties section, predicts the kicked mode's growth within the runs' "
-               "95% intervals for both laws." if all(agree) else
-               "So linear theory is not confirmed here for every law.")
+    closing = ("The runs' 95% intervals include the Orr-Sommerfeld rate of the tanh layer, with "
+               "the viscosity measured in the fluid-properties section, for both laws" if
+               all(agree) else "The runs' rates disagree with linear theory for some law")
+    closing += (" (the at-rest control below shows how much of the fitted rate is there without "
+                "any instability)." if all("rest" in s for s in g.values()) else ".")
     fit_span = math.log(LINEAR / EARLY) / np.mean([s["rate"][0] for s in g.values()])
     thick = "; ".join(f"{law} {s['delta_fit']:.2f} delta on average, where the theory gives "
                       f"{s['rate'][0] / s['theory_fit']:.2f} times less than measured"
@@ -478,6 +513,51 @@ def growth_paragraph(g):
             f"{max(s['delta_end'] for s in g.values()):.2f} delta thick: the body force holds an "
             "unkicked layer (test_kelvin_helmholtz_theory.py), but once the mode grows, its "
             "Reynolds stress thickens the mean flow.")
+
+
+def separated(s):
+    """Whether the sheared runs' 95% interval lies wholly above the at-rest control's."""
+    (mean, half), (rest, rest_half) = s["rate"], s["rest"]
+    return mean - half > rest + rest_half
+
+
+def control_paragraph(g):
+    """The at-rest control, if it ran: what the same fit finds where no instability can grow,
+    and whether the sheared runs stand above it."""
+    if not all("rest" in s for s in g.values()):
+        return []
+    parts = []
+    for law, s in g.items():
+        rest, half = s["rest"]
+        coherent, (lo, hi) = s["rest_coherent"]
+        parts.append(f"{law}: the fit finds a rate in {s['rest_found']} of {s['rest_layers']} "
+                     f"layers, {rest:.4f} +- {half:.4f} ({rest / s['rate'][0]:.2f} of the "
+                     f"sheared runs'; coherent {coherent:.4f}, bootstrap {lo:.4f}-{hi:.4f}); "
+                     f"separated from the sheared runs: {'yes' if separated(s) else 'no'}")
+    # the time over which a fluid at rest damps the kick's velocity at the wavenumber
+    damping = max(1.0 / (s["nu"] * (s["k"] / DELTA) ** 2) for s in g.values())
+    apart = [law for law, s in g.items() if separated(s)]
+    within = [law for law in g if law not in apart]
+    floor = min(s["rest"][0] / s["rate"][0] for s in g.values())
+    if not within:
+        verdict = ("The sheared runs' rates stand above the control's for both laws, but the "
+                   f"control's are {floor:.2f} of them or more: ")
+    else:
+        verdict = (f"The sheared runs' rates stand above the control's for "
+                   f"{' and '.join(apart) or 'neither law'}, not beyond the intervals for "
+                   f"{' and '.join(within)}; the control's are {floor:.2f} of the sheared ones "
+                   "or more: ")
+    verdict += ("in a fluid at rest |Y| too rises from 0.03 to 0.3 within the run, because the "
+                "displacement integrates the kick's own velocity, which viscosity damps only "
+                f"over 1 / (nu k^2), up to {damping:.0f} time units here, and the antithetic "
+                "pair's runs drift apart besides.  So the fitted rate is the instability on top "
+                "of a floor of the same size, and its agreement with Orr-Sommerfeld above is no "
+                "measurement of the instability's rate: that needs the mode to outgrow the floor "
+                "by several e-foldings (a larger Re, or a kick shaped as the eigenmode), which "
+                "was not run.")
+    return ["The at-rest control: the same runs (seeds, kick, fit) with the base flow and its "
+            "body force off (`-var shear 0`), where the tanh layer's instability cannot grow.  "
+            + "; ".join(parts) + ".  " + verdict, ""]
 
 
 def ip2_paragraph(verdicts, control):
@@ -518,24 +598,32 @@ class KelvinHelmholtz(Study):
     def options(self, parser):
         parser.add_argument("--growth-only", action="store_true",
                             help="rerun the growth runs only; the IP2 sweep is the committed CSV's")
+        parser.add_argument("--controls-only", action="store_true",
+                            help="rerun the at-rest controls only; the rest is the committed CSVs'")
 
     def jobs(self, args, done):
-        growth = [(growth_run, (law, seed)) for law in GROWTH_LAWS for seed in GROWTH_SEEDS]
-        layers = [] if args.growth_only else (
+        controls = [(growth_run, (law, seed), {"shear": 0}) for law in GROWTH_LAWS
+                    for seed in GROWTH_SEEDS]
+        growth = controls if args.controls_only else (
+            [(growth_run, (law, seed)) for law in GROWTH_LAWS for seed in GROWTH_SEEDS] + controls)
+        layers = [] if args.growth_only or args.controls_only else (
             [(layer_run, ("ip2", *point)) for point in IP2_SWEEP] +
             [(layer_run, ("ip1", rho, 0.01, 0, 0)) for rho in (1.0, 2.0)])
         self.growth_jobs = len(growth)
         return growth + layers
 
     def run(self, job):
-        return job[0](*job[1], self.command, self.env)
+        return job[0](*job[1], self.command, self.env, **(job[2] if len(job) > 2 else {}))
 
     def rows(self, results, done, args):
         growth_rows = [row for rows in results[:self.growth_jobs] for row in rows]
-        return growth_rows, read(IP2_CSV) if args.growth_only else results[self.growth_jobs:]
+        if args.controls_only:
+            growth_rows = [r for r in read(GROWTH_CSV) if r["shear"]] + growth_rows
+        partial = args.growth_only or args.controls_only
+        return growth_rows, read(IP2_CSV) if partial else results[self.growth_jobs:]
 
     def partial(self, args, done):   # the run time is then the CSVs' (the sweep's was not rerun)
-        return args.growth_only
+        return args.growth_only or args.controls_only
 
     def read(self):
         return refit(read(GROWTH_CSV)), read(IP2_CSV)
