@@ -180,9 +180,16 @@ _INCLUDE = re.compile(r"^\s*include\s+(\S+)")
 
 def scene_variables(path):
     """The index variables a scene file declares, with those of the scenes it includes: the
-    names `lmp -var NAME VALUE` and run_scene() can set.  An include of ${scenes}/... is looked
-    for among the shipped examples, as the scenes' own default for `scenes` says."""
-    names, seen, todo = [], set(), [os.path.normpath(path)]
+    names `lmp -var NAME VALUE` and run_scene() can set."""
+    return list(scene_defaults(path))
+
+
+def scene_defaults(path):
+    """{name: the text of its first value} of every index variable a scene file declares, with
+    those of the scenes it includes (the first declaration holds, as for LAMMPS's index
+    variables).  An include of ${scenes}/... is looked for among the shipped examples, as the
+    scenes' own default for `scenes` says."""
+    values, seen, todo = {}, set(), [os.path.normpath(path)]
     while todo:
         current = todo.pop()
         if current in seen or not os.path.isfile(current):
@@ -191,15 +198,16 @@ def scene_variables(path):
         with open(current, encoding="utf-8") as text:
             for line in text:
                 declared = _INDEX_VARIABLE.match(line)
-                if declared and declared.group(1) not in names:
-                    names.append(declared.group(1))
+                if declared and declared.group(1) not in values:
+                    words = line.split("#", 1)[0].split()
+                    values[declared.group(1)] = words[3] if len(words) > 3 else ""
                 included = _INCLUDE.match(line)
                 if included:
                     target = included.group(1).replace("${scenes}", examples_dir())
                     if not os.path.isabs(target):
                         target = os.path.join(os.path.dirname(current), target)
                     todo.append(os.path.normpath(target))
-    return names
+    return values
 
 
 def run_scene(lmp, scene, **variables):

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-2.0-only
 // MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 // End-to-end test of the explorer in a real browser: Debian's chromium, driven by
-// playwright-core.  It starts the server, picks the granular column, checks that the canvas
-// moves, lowers K with the slider and sees the heap flatten (from the server's /api/state),
-// provokes a blow-up with a huge K and a big time step, sees the explanation and the scene
-// running again, and saves screenshots into $OUT (default: ./explorer-e2e).
+// playwright-core.  It starts the server, colours by speed and picks the granular column,
+// checks that the menu and the frames agree on the colouring and that the canvas moves,
+// lowers K with the slider and sees the heap flatten (from the server's /api/state), provokes
+// a blow-up with a huge K and a big time step, sees the explanation and the scene running
+// again, and saves screenshots into $OUT (default: ./explorer-e2e).
 // Exit codes: 0 passed, 1 failed, 77 skipped (no chromium).
 
 import { spawn } from "node:child_process";
@@ -67,11 +68,18 @@ try {
   check(["A1", "A2", "A3", "B1", "B2"].every((zone) => legend.includes(`${zone}: `)) &&
         /granular/.test(legend), "the map legend says what each zone code means");
 
-  // pick the granular column (the server started with the pour, so this is a fresh start)
+  // colour by speed, then pick the granular column (the server started with the pour, so this
+  // is a fresh start): the new scene's frames keep the colouring the menu shows
+  await page.selectOption("#colour", "speed");
+  await sleep(300);
   await page.selectOption("#scene", "granular-column");
   await page.waitForFunction(() => /granular-column: \d+ particles/.test(
     document.getElementById("status").textContent));
-  await sleep(300);
+  await sleep(1500);
+  const shown = await page.evaluate(() => document.getElementById("colour").value);
+  const served = (await state()).status.colour;
+  check(shown === "speed" && served === "speed",
+        `after a scene change the menu and the frames agree: menu ${shown}, frames ${served}`);
   const pixels = () => page.evaluate(() => {
     const c = document.getElementById("canvas");
     const data = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
@@ -136,6 +144,33 @@ try {
   const fourth = await pixels();
   check(third !== atBlowup && third !== fourth, "the canvas shows the scene moving again");
   await page.screenshot({ path: path.join(out, "4-running-again.png") });
+
+  // every slider says in plain words what it is, its unit and what raising it does
+  const explained = await page.evaluate(() => ["K", "Z", "De", "Dv", "ambient", "gravity", "dt"]
+    .map((name) => document.getElementById(`${name}-explain`)?.textContent || ""));
+  check(explained.every((text) => /unit/.test(text) && /Raise it/.test(text)),
+        "every slider has an explanation with its unit and what raising it does");
+  // the map's axes are labelled with the value of every column and row
+  const axes = await page.evaluate(() => ({ ...document.getElementById("map").dataset }));
+  check(axes.columns === "30 119 475 1893 7536 30000" && axes.rows === "1 1.32 1.74 2.3 3.03 4",
+        `the map labels its columns (K ${axes.columns}) and rows (Rs ${axes.rows})`);
+  // a click on a cell sets every parameter the map was measured with (Z 3, not the scene's 20)
+  const box = await page.evaluate(() => {
+    const c = document.getElementById("map");
+    return { w: (c.width - 34) / 6, h: (c.height - 36) / 6 };
+  });
+  await page.click("#map", { position: { x: 34 + 0.5 * box.w, y: 0.5 * box.h } });
+  let clicked = (await state()).status.params || {};
+  for (let k = 0; k < 30 && clicked.Z !== 3; k++) {
+    await sleep(200);
+    clicked = (await state()).status.params || {};
+  }
+  check(clicked.K === 30 && clicked.Z === 3 && clicked.De === 1 && clicked.Dv === 4 &&
+        clicked.ambient === 0.5 && clicked.gravity === 1 && Math.abs(clicked.dt / 0.0016131 - 1) < 1e-3,
+        `a click on the map's K 30, Rs 4 cell sets K ${clicked.K}, Z ${clicked.Z}, ` +
+        `De ${clicked.De}, Dv ${clicked.Dv}, ambient ${clicked.ambient}, gravity ${clicked.gravity}, ` +
+        `dt ${clicked.dt}`);
+
 
   // a page of another origin, even one that knows the token, cannot connect or read
   const foreign = await browser.newPage();

@@ -39,14 +39,19 @@ import aiohttp
 from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
-from .. import examples_dir
+from .. import examples_dir, scene_defaults
 from ..granular import ZONE_MEANINGS
+from ..timestep import critical_timestep
 from . import protocol, worker
 from .scenes import SCENES
 
 STATIC = pathlib.Path(__file__).resolve().parent / "static"
 MAP_CSV = pathlib.Path(examples_dir()) / "behaviour-map" / "behaviour-map.csv"
 MAP_PNG = pathlib.Path(examples_dir()) / "behaviour-map" / "behaviour-map.png"
+MAP_INPUT = pathlib.Path(examples_dir()) / "behaviour-map" / "in.behaviour-map"
+# the materials each zone of the map looks like, in everyday words, beside the classifier's
+EVERYDAY = {"A1": "a slurry", "A2": "water, runny honey", "A3": "dry sand",
+            "B1": "mousse, foam", "B2": "dough, toothpaste"}
 HOST = "127.0.0.1"
 MAX_CLIENTS = 8                     # websockets at once
 GLOBAL_RATE = (120.0, 240)          # messages per second and burst, all clients together
@@ -254,6 +259,8 @@ class Explorer:
         self.frames_from_worker = 0
         self.frames_sent = 0
         self.client_fps = 0.0
+        # what the frames are coloured by outlives a worker: a new scene keeps the page's choice
+        self.colour = "type"
         self.expected_exit = False
         self.worker_count = 0
         self.log_path = None
@@ -319,6 +326,7 @@ class Explorer:
             child.close()
         self.conn = parent
         self.tell_worker_if_watched()
+        self.send({"cmd": "colour", "value": self.colour})
         self.expected_exit = False
         self.status = {"scene": self.scene}
         self.loop.add_reader(parent.fileno(), self.on_worker_data)
@@ -529,6 +537,8 @@ class Explorer:
             return None
         if kind == "record":
             return await self.start_recording(command)
+        if kind == "colour":
+            self.colour = command["value"]
         self.send(command)
         return {"type": "ok", "cmd": kind}
 
@@ -710,14 +720,27 @@ def scene_list():
             for s in SCENES.values()]
 
 
-def read_map(path=MAP_CSV):
-    """The behaviour map's cells: K and Rs of each, and its zone."""
+def read_map(path=MAP_CSV, script=MAP_INPUT):
+    """The behaviour map's cells (K and Rs of each, and its zone), what its zones mean (the
+    classifier's words, then everyday ones), and the parameters every cell was measured with,
+    read from the map's own input: a click on a cell sets them all."""
+    zones = {zone: f"{meaning} (like {EVERYDAY[zone]})" if zone in EVERYDAY else meaning
+             for zone, meaning in ZONE_MEANINGS.items()}
+    defaults = scene_defaults(script)
+    number = {name: float(defaults[name]) for name in
+              ("K_first", "K_last", "Z_first", "Z_last", "De", "ambient", "gravity", "dt_fraction")}
+    # every lane ran at one time step: dt_fraction of the stiffest, most damped lane's critical
+    # step (examples/lanes/in.lanes), far below the soft lanes' own
+    dt = number["dt_fraction"] * critical_timestep(max(number["K_first"], number["K_last"]),
+                                                   max(number["Z_first"], number["Z_last"]), 0.5)
+    measured_with = {"Z": number["Z_first"], "De": number["De"], "ambient": number["ambient"],
+                     "gravity": number["gravity"], "dt": float(dt)}
     if not pathlib.Path(path).is_file():
-        return {"cells": [], "zones": ZONE_MEANINGS}
+        return {"cells": [], "zones": zones, "measured_with": measured_with}
     with open(path) as handle:
         cells = [{"K": float(row["K"]), "Rs": float(row["Rs"]), "zone": row["zone"]}
                  for row in csv.DictReader(handle)]
-    return {"cells": cells, "zones": ZONE_MEANINGS}
+    return {"cells": cells, "zones": zones, "measured_with": measured_with}
 
 
 def last_error(log_path):

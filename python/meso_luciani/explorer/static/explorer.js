@@ -58,8 +58,10 @@ for (const name of PARAMS) {
 
 document.getElementById("scene").addEventListener("change", (e) =>
   send({ cmd: "scene", name: e.target.value }));
-document.getElementById("colour").addEventListener("change", (e) =>
-  send({ cmd: "colour", value: e.target.value }));
+document.getElementById("colour").addEventListener("change", (e) => {
+  state.sent.colour = performance.now();
+  send({ cmd: "colour", value: e.target.value });
+});
 document.getElementById("pause").addEventListener("click", () => {
   state.paused = !state.paused;
   send({ cmd: "pause", value: state.paused });
@@ -147,6 +149,9 @@ function onStatus(s) {
     toSlider(input, state.params[name]);
     show(name, state.params[name]);
   }
+  // the menu shows what the frames are coloured by, unless the page has just changed it
+  const colour = document.getElementById("colour");
+  if (s.colour && performance.now() - (state.sent.colour || 0) > 1000) colour.value = s.colour;
   const a = s.advice || {};
   document.getElementById("advice").textContent =
     `dt = ${(a.dt || 0).toPrecision(3)}, critical dt_c = ${(a.dt_c || 0).toPrecision(3)}` +
@@ -170,6 +175,10 @@ const mapCanvas = document.getElementById("map");
 const mapCtx = mapCanvas.getContext("2d");
 fetch(`/api/map?token=${token}`).then((r) => r.json()).then((data) => {
   state.map = data.cells;
+  state.mapMeasuredWith = data.measured_with || {};
+  const m = state.mapMeasuredWith;
+  document.getElementById("map-title").textContent =
+    `Behaviour map: measured at Z ${m.Z}, De ${m.De}, ambient ${m.ambient}, gravity ${m.gravity}`;
   drawMap();
   drawZoneLegend(data.zones || {});
 });
@@ -188,33 +197,57 @@ function drawZoneLegend(zones) {
   }
 }
 
+// the cells sit right of the Rs labels and above the K labels and the axis titles
+const MAP_LEFT = 34, MAP_BOTTOM = 36;
 function mapAxes() {
   const Ks = [...new Set(state.map.map((c) => c.K))].sort((a, b) => a - b);
   const Rss = [...new Set(state.map.map((c) => c.Rs))].sort((a, b) => a - b);
-  return { Ks, Rss, w: mapCanvas.width / Ks.length, h: (mapCanvas.height - 20) / Rss.length };
+  return { Ks, Rss, w: (mapCanvas.width - MAP_LEFT) / Ks.length,
+           h: (mapCanvas.height - MAP_BOTTOM) / Rss.length };
+}
+
+function label(value) {
+  return value >= 100 ? value.toFixed(0) : String(Number(value.toPrecision(3)));
 }
 
 function drawMap() {
   if (!state.map.length) return;
   const { Ks, Rss, w, h } = mapAxes();
   mapCtx.clearRect(0, 0, mapCanvas.width, mapCanvas.height);
+  mapCtx.font = "10px sans-serif";
   for (const cell of state.map) {
     const i = Ks.indexOf(cell.K), j = Rss.indexOf(cell.Rs);
     mapCtx.fillStyle = ZONE_COLOURS[cell.zone] || "#ccc";
-    mapCtx.fillRect(i * w, (Rss.length - 1 - j) * h, w - 1, h - 1);
+    mapCtx.fillRect(MAP_LEFT + i * w, (Rss.length - 1 - j) * h, w - 1, h - 1);
     mapCtx.fillStyle = "#222";
-    mapCtx.font = "10px sans-serif";
-    mapCtx.fillText(cell.zone, i * w + 3, (Rss.length - 1 - j) * h + 12);
+    mapCtx.fillText(cell.zone, MAP_LEFT + i * w + 3, (Rss.length - 1 - j) * h + 12);
   }
-  mapCtx.fillText(`K ${Ks[0].toFixed(0)} .. ${Ks[Ks.length - 1].toFixed(0)} (log)   Rs up`, 2,
-                  mapCanvas.height - 5);
+  // the value of every column and row, and what the axes are
+  mapCtx.fillStyle = "#222";
+  mapCtx.textAlign = "center";
+  Ks.forEach((K, i) => mapCtx.fillText(label(K), MAP_LEFT + (i + 0.5) * w,
+                                       Rss.length * h + 12));
+  mapCtx.fillText("K, elasticity (log scale)", MAP_LEFT + 0.5 * Ks.length * w,
+                  mapCanvas.height - 6);
+  mapCtx.textAlign = "right";
+  Rss.forEach((Rs, j) => mapCtx.fillText(label(Rs), MAP_LEFT - 4,
+                                         (Rss.length - 1 - j + 0.5) * h + 4));
+  mapCtx.save();
+  mapCtx.translate(9, 0.5 * Rss.length * h);
+  mapCtx.rotate(-Math.PI / 2);
+  mapCtx.textAlign = "center";
+  mapCtx.fillText("Rs = Dv / De", 0, 0);
+  mapCtx.restore();
+  mapCtx.textAlign = "start";
+  mapCanvas.dataset.columns = Ks.map(label).join(" ");   // the labels drawn, for tests
+  mapCanvas.dataset.rows = Rss.map(label).join(" ");
   const p = state.params;
   if (p.K && p.De) {
     const logK = Math.log10(p.K), lo = Math.log10(Ks[0]), hi = Math.log10(Ks[Ks.length - 1]);
     const fi = (logK - lo) / (hi - lo) * (Ks.length - 1);
     const rs = p.Dv / p.De;
     const fj = (rs - Rss[0]) / (Rss[Rss.length - 1] - Rss[0]) * (Rss.length - 1);
-    const cx = (Math.max(-0.5, Math.min(Ks.length - 0.5, fi)) + 0.5) * w;
+    const cx = MAP_LEFT + (Math.max(-0.5, Math.min(Ks.length - 0.5, fi)) + 0.5) * w;
     const cy = (Rss.length - 1 - Math.max(-0.5, Math.min(Rss.length - 0.5, fj)) + 0.5) * h;
     mapCtx.strokeStyle = "black";
     mapCtx.lineWidth = 2;
@@ -228,12 +261,19 @@ mapCanvas.addEventListener("click", (event) => {
   if (!state.map.length) return;
   const { Ks, Rss, w, h } = mapAxes();
   const rect = mapCanvas.getBoundingClientRect();
-  const i = Math.floor((event.clientX - rect.left) * mapCanvas.width / rect.width / w);
+  const i = Math.floor(((event.clientX - rect.left) * mapCanvas.width / rect.width - MAP_LEFT) /
+                       w);
   const j = Rss.length - 1 - Math.floor((event.clientY - rect.top) * mapCanvas.height /
                                           rect.height / h);
   if (i < 0 || i >= Ks.length || j < 0 || j >= Rss.length) return;
-  const De = state.params.De || 1.0;
-  send({ cmd: "set", name: "K", value: Ks[i] });
-  send({ cmd: "set", name: "Dv", value: Math.min(6, Rss[j] * De) });
-  state.sent.K = state.sent.Dv = 0;
+  // every parameter the map was measured with, its time step included
+  const m = state.mapMeasuredWith || {};
+  const De = m.De || state.params.De || 1.0;
+  const settings = { dt: m.dt, K: Ks[i], De, Dv: Math.min(6, Rss[j] * De) };
+  for (const name of ["Z", "ambient", "gravity"]) if (name in m) settings[name] = m[name];
+  for (const [name, value] of Object.entries(settings)) {
+    if (value === undefined) continue;
+    send({ cmd: "set", name, value });
+    state.sent[name] = 0;
+  }
 });
