@@ -115,6 +115,15 @@ FixMesoGround::FixMesoGround(LAMMPS *lmp, int narg, char **arg) :
       ground_velocity[0] = number(iarg + 1, "velocity VA");
       ground_velocity[1] = number(iarg + 2, "velocity VB");
       iarg += 3;
+    } else if (word == "image") {
+      if (iarg + 1 >= narg || !utils::is_integer(arg[iarg + 1]))
+        error->all(FLERR, "{}: 'image' needs an atom type, got '{}'", STYLE,
+                   iarg + 1 < narg ? arg[iarg + 1] : "nothing");
+      image_type = std::atoi(arg[iarg + 1]);
+      if (image_type < 1 || image_type > atom->ntypes)
+        error->all(FLERR, "{}: 'image' needs an atom type from 1 to {}, got {}", STYLE,
+                   atom->ntypes, arg[iarg + 1]);
+      iarg += 2;
     } else if (word == "region") {
       if (iarg + 1 >= narg) error->all(FLERR, "{}: 'region' needs a region ID", STYLE);
       region_id = arg[iarg + 1];
@@ -562,6 +571,89 @@ void FixMesoGround::set_arrays(int i)
 {
   ground_force[i][0] = ground_force[i][1] = ground_force[i][2] = 0.0;
   home_side[i] = 0.0;
+}
+
+// The in-plane point (a, b) of the plane is ground where the region (if any) holds it.
+bool FixMesoGround::ground_at(double a, double b) const
+{
+  if (!region) return true;
+  double point[3] = {0.0, 0.0, 0.0};
+  point[axis] = plane;
+  point[dir_a] = a;
+  if (dir_b >= 0) point[dir_b] = b;
+  return region->match(point[0], point[1], point[2]) != 0;
+}
+
+// The plane across the box, cut into cells (one cell without a region; with one, cells no
+// coarser than SPACING, at most IMAGE_CELLS a side) of which those whose centre is ground are
+// drawn: two triangles each in 3d, a line piece in 2d.  Rank 0 gives them all: dump image
+// merges the ranks' pictures.
+static const int IMAGE_CELLS = 200;
+static const int LINE = 1, TRI = 2;    // dump_image.cpp's codes, in both versions
+
+int FixMesoGround::image(int *&kinds, double **&rows)
+{
+  image_kinds.clear();
+  image_values.clear();
+  image_rows.clear();
+  if (comm->me == 0) {
+    const double lo_a = domain->boxlo[dir_a], hi_a = domain->boxhi[dir_a];
+    const double lo_b = dir_b >= 0 ? domain->boxlo[dir_b] : 0.0;
+    const double hi_b = dir_b >= 0 ? domain->boxhi[dir_b] : 0.0;
+    auto cells = [&](double length) {
+      return region ? std::max(1, std::min(IMAGE_CELLS, int(std::ceil(length / spacing)))) : 1;
+    };
+    const int na = cells(hi_a - lo_a), nb = dir_b >= 0 ? cells(hi_b - lo_b) : 1;
+    const double da = (hi_a - lo_a) / na, db = (hi_b - lo_b) / nb;
+    auto corner = [&](double a, double b, double *out) {
+      out[axis] = plane;
+      out[dir_a] = a;
+      if (dir_b >= 0)
+        out[dir_b] = b;
+      else
+        out[3 - axis - dir_a] = 0.0;
+    };
+    // each row's runs of ground cells are one piece: few triangles, no seams along a row
+    for (int j = 0; j < nb; j++)
+      for (int i = 0; i < na;) {
+        const double b0 = lo_b + j * db;
+        if (!ground_at(lo_a + (i + 0.5) * da, b0 + 0.5 * db)) {
+          i++;
+          continue;
+        }
+        int end = i + 1;
+        while (end < na && ground_at(lo_a + (end + 0.5) * da, b0 + 0.5 * db)) end++;
+        const double a0 = lo_a + i * da, a1 = lo_a + end * da;
+        i = end;
+        if (dir_b < 0) {
+          double row[7] = {double(image_type)};
+          corner(a0, 0.0, row + 1);
+          corner(a1, 0.0, row + 4);
+          image_kinds.push_back(LINE);
+          image_values.insert(image_values.end(), row, row + 7);
+          continue;
+        }
+        // a piece overlaps the next row by a fifth: the rasteriser leaves shared edges open
+        const double b1 = std::min(hi_b, b0 + 1.2 * db);
+        for (int half = 0; half < 2; half++) {
+          double row[10] = {double(image_type)};
+          corner(a0, b0, row + 1);
+          corner(half ? a1 : a0, half ? b0 : b1, row + 4);
+          corner(a1, b1, row + 7);
+          image_kinds.push_back(TRI);
+          image_values.insert(image_values.end(), row, row + 10);
+        }
+      }
+  }
+  // rows point into the values: a line's 7 numbers, a triangle's 10
+  size_t at = 0;
+  for (const int kind : image_kinds) {
+    image_rows.push_back(image_values.data() + at);
+    at += kind == LINE ? 7 : 10;
+  }
+  kinds = image_kinds.data();
+  rows = image_rows.data();
+  return int(image_kinds.size());
 }
 
 int FixMesoGround::pack_exchange(int i, double *buf)

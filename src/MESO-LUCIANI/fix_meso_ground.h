@@ -22,6 +22,7 @@ FixStyle(meso/ground,FixMesoGround);
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace MesoLuciani {
 class PackedTable;
@@ -49,6 +50,7 @@ class FixMesoGround : public Fix {
   void set_arrays(int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
+  int image(int *&, double **&) override;
   double memory_usage() override;
 
   // Ground points one atom may see at most; a finer lattice is an error.
@@ -90,6 +92,14 @@ class FixMesoGround : public Fix {
   double passed_local, passed_total;
   bool passed_warned = false;
   void count_passed();
+
+  // What `dump image ... fix ID type ...` draws: the plane where the lattice has points, as
+  // triangles (3d) or line pieces (2d), in the colour of atom type image_type.
+  int image_type = 1;
+  std::vector<int> image_kinds;
+  std::vector<double> image_values;
+  std::vector<double *> image_rows;
+  bool ground_at(double a, double b) const;
   bool crossed_past_a_hole(const double *position) const;
   void warn_about_passed();
 

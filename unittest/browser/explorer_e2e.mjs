@@ -91,6 +91,11 @@ try {
   await sleep(250);
   const second = await pixels();
   check(first !== second, "the canvas changes between two frames");
+  const ground = await page.evaluate(() => {
+    const c = document.getElementById("canvas");
+    return Array.from(c.getContext("2d").getImageData(2, c.height - 1, 1, 1).data.slice(0, 3));
+  });
+  check(ground.join() === "139,90,43", `the ground is drawn under the scene (${ground})`);
   await page.screenshot({ path: path.join(out, "1-granular-column.png") });
 
   // frames per second, as the page counts them

@@ -341,12 +341,17 @@ def slow_page_server(tmp_path):
 
 @debian_only
 def test_a_flood_and_an_oversized_message_leave_the_server_serving(slow_page_server):
+    """A flood over the page's rate is refused message by message, on a connection that stays
+    open.  150 messages: within the hard limit's burst (HARD_RATE, 160), past which a page is
+    closed as an abuser; 300 crossed it whenever the server read them in under 1.75 s, and
+    the test then failed on an idle machine only."""
     url, _, _ = slow_page_server
-    flood = [json.dumps({"cmd": "colour", "value": "type"})] * 300
+    flood = [json.dumps({"cmd": "colour", "value": "type"})] * 150
+    assert len(flood) < server_module.HARD_RATE[1]
     texts, _ = asyncio.run(talk(url, flood, read_for=1.0))
     rejected = [t for t in texts if t.get("message") == "too many messages: slow down"]
     accepted = [t for t in texts if t.get("type") == "ok"]
-    assert rejected and accepted and len(accepted) < 300
+    assert rejected and accepted and len(accepted) < len(flood)
     # a message over the size limit closes that connection, and only that one
     texts, _ = asyncio.run(talk(url, ["x" * (protocol.MAX_MESSAGE_BYTES * 4)], read_for=1.0))
     steps = state(url)["status"]["steps"]

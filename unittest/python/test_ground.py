@@ -2,6 +2,7 @@
 # MESO-LUCIANI package for LAMMPS (the MESO-LUCIANI project)
 """fix meso/ground against the same floor built from real frozen atoms, and its behaviour."""
 
+import pathlib
 import re
 
 import numpy as np
@@ -465,3 +466,52 @@ def test_atoms_through_the_ground_are_counted_and_said_once_even_when_lost(tmp_p
     else:
         assert np.all(through == 0) and said == 0, (table, log[-2000:])
         assert (lost[-1] > 0) == hole, table
+
+
+def read_ppm(path):
+    """A binary PPM (P6, 8 bits) as a (height, width, 3) array."""
+    data = pathlib.Path(path).read_bytes()
+    magic, width, height, depth, pixels = data.split(maxsplit=4)
+    assert magic == b"P6" and depth == b"255"
+    width, height = int(width), int(height)
+    return np.frombuffer(pixels[-width * height * 3:], np.uint8).reshape(height, width, 3)
+
+
+def test_dump_image_fix_draws_the_ground_where_it_has_points(tmp_path):
+    """`dump image ... fix floor type 1 0` (Fix::image(), LAMMPS 29Sep2021 and 29Aug2024) draws
+    the 3d ground as the plane where its lattice has points: seen from above, a 10 x 10 box with
+    a hole of radius 2 in the ground's region.  Against the same picture without the keyword,
+    the pixels that change are those inside the box's outline (found from a picture with the
+    box drawn) and outside the hole: over 95% of the floor's area changes, under 2% of the
+    hole's, and nothing outside the box.  The picture without the fix keyword, or a floor
+    drawn without its hole, fails it."""
+    script = """units lj
+atom_style atomic
+boundary p p f
+region box block 0 10 0 10 -2 8
+create_box 2 box
+create_atoms 1 single 2 2 0.8 units box
+mass * 1.0
+pair_style meso/visco-elastic
+pair_coeff * * 2000 1.0 0 0
+region solid cylinder z 5 5 2 INF INF units box side out
+fix floor all meso/ground z 0.0 0.5 2000 0.75 5 0.75 region solid image 2
+run 0
+write_dump all image plain.ppm type type view 0 0 size 200 200 box no 0.0 modify backcolor white
+write_dump all image outline.ppm type type view 0 0 size 200 200 box yes 0.01 modify backcolor white
+write_dump all image floor.ppm type type view 0 0 size 200 200 box no 0.0 fix floor type 1 0 modify backcolor white
+"""
+    result = run_lmp_meso(script, tmp_path)
+    assert result.returncode == 0, (tmp_path / "log.lammps").read_text()[-2000:]
+    plain, outline, floor = (read_ppm(tmp_path / f"{name}.ppm")
+                             for name in ("plain", "outline", "floor"))
+    ys, xs = np.nonzero(np.any(outline != plain, axis=2))
+    x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()     # the box, in pixels
+    per_unit = (x1 - x0) / 10.0
+    changed = np.any(floor != plain, axis=2)
+    yy, xx = np.mgrid[0:200, 0:200]
+    inside = (xx > x0 + 1) & (xx < x1 - 1) & (yy > y0 + 1) & (yy < y1 - 1)
+    r = np.hypot(xx - 0.5 * (x0 + x1), yy - 0.5 * (y0 + y1)) / per_unit
+    assert changed[inside & (r > 2.2)].mean() > 0.95, changed[inside & (r > 2.2)].mean()
+    assert changed[r < 1.8].mean() < 0.02, changed[r < 1.8].mean()
+    assert not changed[~((xx >= x0 - 1) & (xx <= x1 + 1) & (yy >= y0 - 1) & (yy <= y1 + 1))].any()

@@ -83,6 +83,16 @@ timestep 0.001
 """
 
 ERROR_CASES = [
+    # the ground's colour in dump image: an atom type of the box
+    ("ground image with no type",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 image\nrun 1"),
+     "'image' needs an atom type, got 'nothing'"),
+    ("ground image with a word for a type",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 image grey\nrun 1"),
+     "'image' needs an atom type, got 'grey'"),
+    ("ground image with a type the box lacks",
+     ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 image 2\nrun 1"),
+     "'image' needs an atom type from 1 to 1, got 2"),
     # lattice indices: a far origin or a ground that has travelled far must not hang a loop
     ("ground origin far away",
      ground_case("fix floor all meso/ground UP 0.0 0.5 2000 0.75 0 0 origin 1e16 0\nrun 10"),

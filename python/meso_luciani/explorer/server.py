@@ -716,8 +716,8 @@ class QuietAboutDescriptors:
 
 
 def scene_list():
-    return [{"name": s.name, "title": s.title, "example": s.example, "params": s.params}
-            for s in SCENES.values()]
+    return [{"name": s.name, "title": s.title, "example": s.example, "params": s.params,
+             "ground": not s.periodic_y} for s in SCENES.values()]
 
 
 def read_map(path=MAP_CSV, script=MAP_INPUT):

@@ -259,8 +259,10 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
             if record:
                 folder, left, index = record
                 path = os.path.join(folder, f"frame.{index:05d}.png")
+                floor = "" if sim.scene.periodic_y else "fix ground type 0.5 0 "
                 sim.lmp.command(f"write_dump all image {path} type type "
-                                "zoom 2.0 size 800 400 modify backcolor white boxcolor gray")
+                                f"zoom 2.0 size 800 400 {floor}modify backcolor white "
+                                "boxcolor gray")
                 recorded_bytes += os.path.getsize(path) if os.path.exists(path) else 0
                 record = [folder, left - 1, index + 1] if left > 1 else None
                 if quota and recorded_bytes >= quota and record:

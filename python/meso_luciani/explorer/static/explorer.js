@@ -95,6 +95,13 @@ function draw(buffer) {
   const kind = document.getElementById("colour").value;
   let top = kind === "speed" ? 1e-9 : 6;
   if (kind === "speed") for (let i = 0; i < n; i++) top = Math.max(top, c[i]);
+  // the ground (fix meso/ground at y = 0), under the particles
+  const scene = (state.scenes || {})[document.getElementById("scene").value];
+  if (scene && scene.ground) {
+    ctx.fillStyle = "#8b5a2b";
+    ctx.fillRect(0, canvas.height - Math.max(2, 0.25 * scale), Lx * scale,
+                 Math.max(2, 0.25 * scale));
+  }
   // discs of the particles' size, De (the distance of contact), as dump image draws them
   const radius = Math.max(1, 0.5 * (state.params.De || 1.0) * scale);
   for (let i = 0; i < n; i++) {
@@ -115,6 +122,7 @@ ws.addEventListener("message", (event) => {
   if (message.type === "hello") {
     const select = document.getElementById("scene");
     select.innerHTML = "";
+    state.scenes = Object.fromEntries(message.scenes.map((s) => [s.name, s]));
     for (const s of message.scenes) {
       const option = document.createElement("option");
       option.value = s.name;
