@@ -148,19 +148,18 @@ def refit(growth_rows):
     return [with_fit_thickness(row) for row in growth_rows]
 
 
-def growth_run(law, seed, command, env, time_=GROWTH_TIME, delta=DELTA, folder=MODES,
-               k_delta=None, shear=1, kick=KICK, **extra):
+def growth_run(law, seed, command, env, time_=GROWTH_TIME, delta=DELTA, folder=MODES, shear=1,
+               **extra):
     """Rows (one per layer) of one antithetic pair of growth runs: the same seed, so the same
     thermal start, kicked at +KICK and -KICK.  Half the difference of their displacement modes
     is the kick's response alone: the long waves of the thermal motion, which live for
     1 / (nu k^2), about 2000 time units, and which the instability amplifies like the kick,
     are common to both and cancel (to linear order, until the two runs' molecular chaos
     decorrelates their new fluctuations).  The mode series and thickness history go to
-    `folder` (the study's MODES; a test's scratch folder), `delta` sizes the layer and the box,
-    `k_delta` replaces the fastest wavenumber and `kick` the kick's KICK.  With shear 0 the fluid is at rest and gets
-    the same kick: the control, in which the tanh layer's instability cannot grow."""
+    `folder` (the study's MODES; a test's scratch folder), and `delta` sizes the layer and the
+    box.  With shear 0 the fluid is at rest and gets the same kick: the control, in which the
+    tanh layer's instability cannot grow."""
     nu, reynolds, k = plan(law, delta)
-    k = k if k_delta is None else k_delta
     variables = {"law": law, "U": U, "delta": delta, "T": GROWTH_T[law], "k": k, "nu": nu,
                  "seed": seed, "time": time_, "dt": GROWTH_DT, "shear": shear, **extra}
     start = time.time()
@@ -171,7 +170,7 @@ def growth_run(law, seed, command, env, time_=GROWTH_TIME, delta=DELTA, folder=M
         history = thickness_history(scratch / "kelvin-helmholtz-linear.profile", GROWTH_DT, delta)
         return np.loadtxt(scratch / "kelvin-helmholtz-linear.modes"), temperature, k_run, history
 
-    plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * kick),
+    plus, minus = (run_scene("in.kelvin-helmholtz-linear", dict(variables, amplitude=sign * KICK),
                              command, env, keep) for sign in (1, -1))
     folder.mkdir(exist_ok=True)
     series = np.column_stack([plus[0][:, 0], (plus[0][:, 1:] - minus[0][:, 1:]) / 2])
