@@ -635,11 +635,15 @@ int FixMesoGround::image(int *&kinds, double **&rows)
         }
         // a piece overlaps the next row by a fifth: the rasteriser leaves shared edges open
         const double b1 = std::min(hi_b, b0 + 1.2 * db);
+        // dump image lights a triangle on one side, (p2 - p0) x (p1 - p0): both halves are
+        // wound so that it is +AXIS (B x A, or A x B for AXIS y), else each cell showed in two
+        // shades, and a floor seen from above was dark
+        const int second = axis == 1 ? 7 : 4, third = axis == 1 ? 4 : 7;
         for (int half = 0; half < 2; half++) {
           double row[10] = {double(image_type)};
           corner(a0, b0, row + 1);
-          corner(half ? a1 : a0, half ? b0 : b1, row + 4);
-          corner(a1, b1, row + 7);
+          corner(half ? a1 : a0, b1, row + second);
+          corner(a1, half ? b0 : b1, row + third);
           image_kinds.push_back(TRI);
           image_values.insert(image_values.end(), row, row + 10);
         }

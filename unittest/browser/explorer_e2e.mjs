@@ -5,7 +5,8 @@
 // checks that the menu and the frames agree on the colouring and that the canvas moves,
 // lowers K with the slider and sees the heap flatten (from the server's /api/state), provokes
 // a blow-up with a huge K and a big time step, sees the explanation and the scene running
-// again, and saves screenshots into $OUT (default: ./explorer-e2e).
+// again, checks the sliders' words, the map's labels and click, and that a preset from the
+// material menu loads, and saves screenshots into $OUT (default: ./explorer-e2e).
 // Exit codes: 0 passed, 1 failed, 77 skipped (no chromium).
 
 import { spawn } from "node:child_process";
@@ -176,6 +177,27 @@ try {
         `De ${clicked.De}, Dv ${clicked.Dv}, ambient ${clicked.ambient}, gravity ${clicked.gravity}, ` +
         `dt ${clicked.dt}`);
 
+  // the material menu offers the seven presets; choosing one loads its file's law into the
+  // running scene and says what it does
+  const offered = await page.evaluate(() =>
+    [...document.getElementById("preset").options].map((o) => o.value).filter((v) => v));
+  check(offered.join() === "gas,runny_fluid,honey,dry_sand,moist_sand,toothpaste,dough",
+        `the material menu offers the presets (${offered.join(", ")})`);
+  await page.selectOption("#preset", "honey");
+  let honey = (await state()).status.params || {};
+  for (let k = 0; k < 30 && honey.Z !== 15; k++) {
+    await sleep(200);
+    honey = (await state()).status.params || {};
+  }
+  const said = await page.evaluate(() => document.getElementById("preset-explain").textContent);
+  check(honey.K === 30 && honey.Z === 15 && honey.De === 1 && honey.Dv === 1 && honey.ambient === 0.1,
+        `the honey preset sets K ${honey.K}, Z ${honey.Z}, De ${honey.De}, Dv ${honey.Dv}, ` +
+        `ambient ${honey.ambient}`);
+  check(/^honey: /.test(said), `the page says what honey does ("${said.slice(0, 60)}...")`);
+  await sleep(1000);
+  const kSlider = await page.evaluate(() => document.getElementById("K-value").textContent);
+  check(kSlider === "30.0", `the K slider follows the preset (${kSlider})`);
+  await page.screenshot({ path: path.join(out, "5-honey.png") });
 
   // a page of another origin, even one that knows the token, cannot connect or read
   const foreign = await browser.newPage();

@@ -20,6 +20,8 @@ import numpy as np
 import pytest
 
 from conftest import BUILD, ROOT, TARGET
+from meso_luciani import presets
+from meso_luciani.timestep import safe_timestep
 from meso_luciani.explorer import protocol
 from meso_luciani.explorer import server as server_module
 from meso_luciani.explorer.scenes import PARAMETERS, SCENES
@@ -43,6 +45,10 @@ GOOD = [
     ({"cmd": "colour", "value": "speed"}, {"cmd": "colour", "value": "speed"}),
     ({"cmd": "record", "frames": 10, "folder": "run-1"},
      {"cmd": "record", "frames": 10, "folder": "run-1"}),
+    # the numbers come from the preset's file (examples/drop-a-blob/presets/honey.in)
+    ({"cmd": "preset", "name": "honey"},
+     {"cmd": "preset", "name": "honey",
+      "params": {"K": 30.0, "De": 1.0, "Z": 15.0, "Dv": 1.0, "ambient": 0.1}}),
 ]
 
 BAD = [
@@ -62,6 +68,8 @@ BAD = [
     ({"cmd": "colour", "value": "red"}, "colour by one of"),
     ({"cmd": "record", "frames": 10, "folder": "../x"}, "recording folder name"),
     ({"cmd": "record", "frames": 10 ** 6}, "record takes"),
+    ({"cmd": "preset", "name": "../presets/honey"}, "unknown preset"),
+    ({"cmd": "preset", "name": ["honey"]}, "the preset name must be a string"),
     ({"cmd": "shell", "line": "rm -rf /"}, "unknown command 'shell'"),
     ({}, "unknown command None"),
 ]
@@ -77,6 +85,13 @@ def test_bad_messages_are_rejected_with_a_reason(message, words):
     with pytest.raises(protocol.Rejected) as error:
         protocol.check(message)
     assert words in str(error.value)
+
+
+def test_a_preset_takes_its_numbers_from_its_file_never_from_the_page():
+    """A page that sends numbers with a preset's name gets the file's: K 1e30 would pass no
+    slider's range."""
+    checked = protocol.check({"cmd": "preset", "name": "honey", "params": {"K": 1e30}})
+    assert checked["params"]["K"] == presets.load("honey")["K"] == 30.0
 
 
 def test_every_range_is_enforced_at_both_ends():
@@ -541,13 +556,17 @@ def test_blowups_name_their_cause():
 
 @debian_only
 def test_safe_dt_stays_within_what_set_allows(server):
-    """A soft law has a dt_c far above the largest dt the slider allows: safe_dt stops there."""
+    """A soft law has a dt_c far above the largest dt the slider allows: safe_dt stops there.
+    In the periodic Kelvin-Helmholtz scene: no ground, whose contact would set the step."""
     url, _, _ = server
+    asyncio.run(talk(url, [json.dumps({"cmd": "scene", "name": "kelvin-helmholtz"})],
+                     read_for=0.5))
+    wait_for(lambda: state(url)["status"].get("scene") == "kelvin-helmholtz")
     low_K = 2.0                    # Z = 0: dt_c = 2 sqrt(mu / K) = 1, and 0.2 dt_c > 0.1
     asyncio.run(talk(url, [json.dumps({"cmd": "set", "name": "K", "value": low_K}),
                            json.dumps({"cmd": "set", "name": "Z", "value": 0.0}),
                            json.dumps({"cmd": "safe_dt"})], read_for=1.5))
-    # the column may then blow up under gravity at that dt; its message names the dt too
+    # the layer may then blow up at that dt; its message names the dt too
     top = PARAMETERS["dt"][1]
 
     def capped():
@@ -556,6 +575,27 @@ def test_safe_dt_stays_within_what_set_allows(server):
         return (params.get("K") == low_K and params.get("dt") == top) or \
             f"(dt = {top:g}, dt_c = 1)" in message
     wait_for(capped)
+
+
+@debian_only
+def test_a_preset_loads_into_a_running_scene_with_its_floor_and_time_step(server):
+    """Toothpaste loaded into the granular column: the law from its file, a floor of the same
+    matter (presets.floor_law) and the step its 58 viscous links a grain need, which is below
+    the two-body one (safe_timestep; computed here from the file, not by the worker).  Fails
+    when a preset leaves the column's dt (0.002, above toothpaste's 0.0017) or its law."""
+    url, _, _ = server
+    paste = presets.load("toothpaste")
+    K_floor, _, Z_floor, _ = presets.floor_law(paste)
+    expected_dt = safe_timestep(paste["K"], paste["Z"], paste["De"], paste["Dv"],
+                                ground=(K_floor, Z_floor))
+    asyncio.run(talk(url, [json.dumps({"cmd": "preset", "name": "toothpaste"})], read_for=1.0))
+
+    def loaded():
+        params = state(url)["status"].get("params", {})
+        return all(params.get(k) == paste[k] for k in presets.LAW) and \
+            params.get("dt") == pytest.approx(expected_dt, rel=1e-9)
+    wait_for(loaded)
+    assert expected_dt < SCENES["granular-column"].params["dt"]
 
 
 def client_frame(opcode, payload, fin=True, masked=True):

@@ -710,14 +710,18 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
     ("repose", "floor", "wall", "in.repose: floor is ground or grains, not wall"),
     ("segregation", "style", "granular", "in.segregation: style is meso or gran, not granular"),
     ("silo-3d", "style", "hooke", "in.silo-3d: style is meso, gran or gran_normal, not hooke"),
-    ("silo-3d", "plate_kind", "wall", "in.silo-3d: plate_kind is ground or grains, not wall")])
+    ("silo-3d", "plate_kind", "wall", "in.silo-3d: plate_kind is ground or grains, not wall"),
+    ("drop-a-blob", "preset", "jelly", "in.drop-a-blob: no preset jelly (no file "),
+    ("drop-a-blob", "preset", "../in", "in.drop-a-blob: no preset ../in (no file "),
+    ("drop-a-blob", "dim", "1", "in.drop-a-blob: dim is 2 or 3, not 1")])
 def test_a_scene_refuses_a_setting_it_does_not_have(tmp_path, scene, variable, value, expected):
     """examples/<scene>/in.<scene> -var NAME X for an X the scene has not: a clear message, not
     a run of another setting."""
-    script = pathlib.Path(__file__).resolve().parents[2] / f"examples/{scene}/in.{scene}"
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples"
+    script = examples / scene / f"in.{scene}"
     result = run_lmp_meso(script.read_text(), tmp_path,
                           args=["-var", variable, value, "-var", "short", "1", "-var", "image",
-                                "no"])
+                                "no", "-var", "scenes", str(examples)])
     out = result.stdout + (tmp_path / "log.lammps").read_text()
     assert result.returncode != 0 and expected in out
     assert "Loop time" not in out

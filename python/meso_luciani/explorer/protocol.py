@@ -9,6 +9,7 @@ takes, or raises Rejected with a sentence for the user.
 import math
 import re
 
+from .. import presets
 from .scenes import PARAMETERS, SCENES
 from .worker import COLOURS
 
@@ -63,6 +64,12 @@ def check(message):
         if not low <= value <= high:
             raise Rejected(f"{name} = {value:g} is out of range [{low:g}, {high:g}]")
         return {"cmd": "set", "name": name, "value": value}
+    if cmd == "preset":
+        name = text(message.get("name"), "the preset name")
+        if name not in presets.NAMES:
+            raise Rejected(f"unknown preset {name!r}; the presets are {', '.join(presets.NAMES)}")
+        law = presets.load(name)
+        return {"cmd": "preset", "name": name, "params": {key: law[key] for key in presets.LAW}}
     if cmd in ("pause",):
         value = message.get("value")
         if not isinstance(value, bool):

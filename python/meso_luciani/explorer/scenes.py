@@ -8,6 +8,9 @@ sliders then move K, Z, De, Dv, the ambient viscosity and gravity of the running
 
 from dataclasses import dataclass, field
 
+from .. import presets
+from ..timestep import safe_timestep
+
 # What the page may set, with its range: (low, high).  Anything else is rejected.
 PARAMETERS = {
     "K": (0.1, 1.0e7),        # elasticity
@@ -32,17 +35,22 @@ class Scene:
     feed: str = ""                     # commands that keep feeding matter (deposit), if any
     extra: dict = field(default_factory=dict)
 
+    def ground_law(self, params):
+        """(K, De, Z, Dv) of its ground: the scene's own, or the preset floor of
+        meso_luciani.presets.floor_law under `params` (extra floor: 'preset')."""
+        if self.extra.get("floor") == "preset":
+            return presets.floor_law(params)
+        return (self.extra.get("ground_K", 2000), 1.0, self.extra.get("ground_Z", 20), 1.0)
+
     def setup(self, params, log_every=0):
         """The commands that build the scene with `params` (K Z De Dv ambient gravity dt)."""
         p = dict(self.params, **params)
         Lx, Ly = self.box
-        ground = "" if self.periodic_y else (
-            f"fix ground all meso/ground y 0.0 0.5 {self.extra.get('ground_K', 2000)} 1.0 "
-            f"{self.extra.get('ground_Z', 20)} 1.0 dtcheck no")
+        ground = "" if self.periodic_y else ground_fix(*self.ground_law(p))
         lines = [
             "units lj", "dimension 2", "atom_style atomic", "atom_modify map array",
             f"boundary p {'p' if self.periodic_y else 'f'} p", "comm_modify vel yes",
-            f"region box block 0 {Lx} 0 {Ly} -0.5 0.5", "create_box 1 box", "mass 1 1.0",
+            f"region box block 0 {Lx} 0 {Ly} -0.5 0.5", "create_box 2 box", "mass * 1.0",
             self.matter,
             "pair_style meso/visco-elastic dtcheck no",
             pair_coeff(p),
@@ -61,6 +69,11 @@ class Scene:
             "run 0 post no",
         ]
         return "\n".join(line for line in lines if line)
+
+
+def ground_fix(K, De, Z, Dv):
+    # the type 2 no atom has gives the ground its own colour in a recording's dump image
+    return f"fix ground all meso/ground y 0.0 0.5 {K!r} {De!r} {Z!r} {Dv!r} image 2 dtcheck no"
 
 
 def pair_coeff(p):
@@ -90,6 +103,24 @@ def nozzle(Lx, Ly, every, total, speed, seed=11):
             f"vx 0 0 vy -{speed} -{speed}")
 
 
+def blob(Lx, radius, drop=4.0, seed=4242):
+    """A close-packed disk of spacing 1 (hex), `drop` above the ground: drop-a-blob's."""
+    return (f"lattice hex {2 / 3 ** 0.5!r}\n"
+            f"region blob sphere {0.5 * Lx} {drop + radius} 0 {radius} units box\n"
+            "create_atoms 1 region blob\n"
+            f"displace_atoms all random 0.05 0.05 0 {seed} units box")
+
+
+def preset_params(name, gravity=1.0, floor="preset"):
+    """A scene's starting parameters from a named preset, at the time step it takes."""
+    p = presets.load(name)
+    law = {key: p[key] for key in presets.LAW}
+    ground = presets.floor_law(p) if floor == "preset" else None
+    dt = safe_timestep(p["K"], p["Z"], p["De"], p["Dv"],
+                       ground=(ground[0], ground[2]) if ground else None)
+    return dict(law, gravity=gravity, dt=dt)
+
+
 def make_scenes(particles=None):
     """The scene table.  `particles` sizes the granular column (width x height ~ particles)."""
     if particles:
@@ -116,6 +147,9 @@ def make_scenes(particles=None):
               {"K": 1000.0, "Z": 10.0, "De": 1.0, "Dv": 3.0, "ambient": 0.5, "gravity": 1.0,
                "dt": 0.002},
               (80.0, 40.0), feed=nozzle(80.0, 40.0, 60, 100000, 2.0, seed=13)),
+        Scene("drop-a-blob", "Drop a blob (a preset: toothpaste to start)", "drop-a-blob",
+              preset_params("toothpaste"), (128.0, 32.0), matter=blob(128.0, 8.0),
+              extra={"floor": "preset"}),
         Scene("kelvin-helmholtz", "Kelvin-Helmholtz shear layer (IP4, periodic)",
               "kelvin-helmholtz",
               {"K": 5.0, "Z": 0.3, "De": 1.2, "Dv": 0.8, "ambient": 0.0, "gravity": 0.0,

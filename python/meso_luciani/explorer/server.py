@@ -39,7 +39,7 @@ import aiohttp
 from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
-from .. import examples_dir, scene_defaults
+from .. import examples_dir, presets, scene_defaults
 from ..granular import ZONE_MEANINGS
 from ..timestep import critical_timestep
 from . import protocol, worker
@@ -464,6 +464,7 @@ class Explorer:
         limit = protocol.RateLimit(self.page_rate, max(1, int(2 * self.page_rate)))
         hard = protocol.RateLimit(*HARD_RATE)
         await ws.send_str(json.dumps({"type": "hello", "scenes": scene_list(),
+                                      "presets": preset_list(),
                                       "parameters": protocol.PARAMETERS,
                                       "scene": self.scene, "message": self.message}))
         try:
@@ -718,6 +719,11 @@ class QuietAboutDescriptors:
 def scene_list():
     return [{"name": s.name, "title": s.title, "example": s.example, "params": s.params,
              "ground": not s.periodic_y} for s in SCENES.values()]
+
+
+def preset_list():
+    """The named materials, each with its file's words for what it does."""
+    return [{"name": name, "what": presets.load(name)["what"]} for name in presets.NAMES]
 
 
 def read_map(path=MAP_CSV, script=MAP_INPUT):

@@ -19,7 +19,10 @@ import time
 
 import numpy as np
 
-from .scenes import PARAMETERS, SCENES, ambient_fix, gravity_fix, make_scenes, pair_coeff
+from .. import presets
+from ..timestep import safe_timestep
+from .scenes import (PARAMETERS, SCENES, ambient_fix, gravity_fix, ground_fix, make_scenes,
+                     pair_coeff)
 
 FRAME_MAGIC = b"MESO"
 # a frame: magic, count N, then N float32 x, N float32 y, N float32 colour values,
@@ -59,6 +62,8 @@ class Simulation:
         scenes = make_scenes(particles) if particles else SCENES
         self.scene = scenes[scene_name]
         self.params = dict(self.scene.params, **(params or {}))
+        # (K, De, Z, Dv) of the ground, None without one; a preset lays its own floor
+        self.ground = None if self.scene.periodic_y else self.scene.ground_law(self.params)
         self.log_path = str(log_path)
         self.runs = 0
         self.lmp = lammps(cmdargs=["-log", self.log_path, "-screen", "none", "-nocite"])
@@ -83,11 +88,29 @@ class Simulation:
         elif name == "dt":
             self.lmp.command(f"timestep {value!r}")
 
+    def load_preset(self, law):
+        """A named material's law and ambient damping (protocol.check read them from its
+        file), the preset floor under it where the scene has a ground, and the time step
+        they take together (within what "set" allows)."""
+        for name, value in law.items():
+            self.set(name, value)
+        if self.ground:
+            self.ground = presets.floor_law(self.params)
+            self.lmp.command(ground_fix(*self.ground))
+        low, high = PARAMETERS["dt"]
+        self.set("dt", min(high, max(low, self.advice()["suggested"])))
+        self.dirty = True
+
     def advice(self):
-        """The two-body critical step for the current K and Z (unit masses: mu = 1/2)."""
+        """The two-body critical step for the current K and Z (unit masses: mu = 1/2), and the
+        step advised: a fifth of it, or of a grain's on the ground, or half of what its viscous
+        links allow together (meso_luciani.timestep.safe_timestep), whichever is smallest."""
         dt_c = critical_timestep(self.params["K"], self.params["Z"], 0.5)
-        return {"dt_c": dt_c, "dt": self.params["dt"], "fraction": self.params["dt"] / dt_c
-                if math.isfinite(dt_c) else 0.0, "suggested": 0.2 * dt_c}
+        p = self.params
+        ground = (self.ground[0], self.ground[2]) if self.ground else None
+        suggested = safe_timestep(p["K"], p["Z"], p["De"], p["Dv"], ground=ground)
+        return {"dt_c": dt_c, "dt": p["dt"], "fraction": p["dt"] / dt_c
+                if math.isfinite(dt_c) else 0.0, "suggested": suggested}
 
     # -- stepping ------------------------------------------------------------------------
     def run(self, steps):
@@ -208,6 +231,8 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
                 pending_steps += int(message.get("steps", 10))
             elif kind == "colour":
                 sim.colour = message["value"]
+            elif kind == "preset":
+                sim.load_preset(message["params"])
             elif kind == "safe_dt":
                 low, high = PARAMETERS["dt"]    # within what "set" allows
                 sim.set("dt", min(high, max(low, sim.advice()["suggested"])))

@@ -68,6 +68,8 @@ REGISTRY = {
     "melting": scene("melting", "matter state changes",
                      "a bonded block melts to a fluid, then a paste"),
     "evaporation": scene("evaporation", "the gas-fluid boundary", "a heated puddle boils"),
+    "drop-a-blob": scene("drop_a_blob", "the animator's template",
+                         "a blob of a named material (meso_luciani.presets) falls on the floor"),
     # the scenes without a section of their own (a study's section, or none)
     "avalanches": scene(None, "section 4.3", "a slowly fed heap (the avalanches study)",
                         short=None),

@@ -56,8 +56,20 @@ for (const name of PARAMS) {
   });
 }
 
-document.getElementById("scene").addEventListener("change", (e) =>
-  send({ cmd: "scene", name: e.target.value }));
+document.getElementById("scene").addEventListener("change", (e) => {
+  send({ cmd: "scene", name: e.target.value });
+  document.getElementById("preset").value = "";      // a scene starts with its own parameters
+  document.getElementById("preset-explain").textContent = "";
+});
+// A preset sets K, De, Z, Dv and the ambient damping from its file, lays a floor of the same
+// matter under it (where the scene has a ground) and takes the time step they need.
+document.getElementById("preset").addEventListener("change", (e) => {
+  if (!e.target.value) return;
+  for (const name of ["K", "De", "Z", "Dv", "ambient", "dt"]) state.sent[name] = 0;
+  send({ cmd: "preset", name: e.target.value });
+  const chosen = (state.presets || []).find((p) => p.name === e.target.value);
+  document.getElementById("preset-explain").textContent = chosen ? chosen.what : "";
+});
 document.getElementById("colour").addEventListener("change", (e) => {
   state.sent.colour = performance.now();
   send({ cmd: "colour", value: e.target.value });
@@ -130,6 +142,16 @@ ws.addEventListener("message", (event) => {
       select.appendChild(option);
     }
     select.value = message.scene;
+    state.presets = message.presets || [];
+    const presets = document.getElementById("preset");
+    presets.replaceChildren(presets.options[0]);
+    for (const p of state.presets) {
+      const option = document.createElement("option");
+      option.value = p.name;
+      option.textContent = p.name.replace("_", " ");
+      option.title = p.what;
+      presets.appendChild(option);
+    }
     if (message.message) showMessage(message.message.text);
   } else if (message.type === "status") {
     onStatus(message);
