@@ -16,7 +16,7 @@ LAMMPS_SRC_FILE := $(BUILD)/lammps-source-dir
 .PHONY: all setup configure build install check-install demo test figures gallery clean format plugin-lammps intree-lammps \
         kokkos-lammps \
         lammps-2024 \
-        browser-deps explorer-bench
+        browser-deps explorer-bench render-demo
 
 all: build
 
@@ -50,6 +50,22 @@ demo: build
 	cd $(BUILD)/demo && $(abspath $(BUILD))/lmp-meso -in $(CURDIR)/examples/demo/in.demo -log log.lammps -screen none
 	@grep -B1 'Loop time' $(BUILD)/demo/log.lammps | head -n 1
 	@echo "demo: wrote $(BUILD)/demo/pile.png and $(BUILD)/demo/log.lammps"
+
+# A ball of toothpaste dropped in 3d, its surfaces (meso_luciani.surface) and the last one
+# rendered by Blender, headless (python/meso_luciani/blender/render.py): about a minute on 2
+# cores.  doc/animation.md goes from here to a movie.
+RENDER_DEMO := $(BUILD)/render-demo
+render-demo: build
+	@mkdir -p $(RENDER_DEMO)
+	cd $(RENDER_DEMO) && $(abspath $(BUILD))/lmp-meso -in $(CURDIR)/examples/drop-a-blob/in.drop-a-blob \
+	  -var scenes $(CURDIR)/examples -var preset toothpaste -var dim 3 -var radius 4 -var time 16 \
+	  -var dump_count 4 -log log.lammps -screen none
+	PYTHONPATH=python /usr/bin/python3 -m meso_luciani.surface $(RENDER_DEMO)/drop-a-blob.dump \
+	  $(RENDER_DEMO)/surfaces
+	blender -b --factory-startup --python python/meso_luciani/blender/render.py -- \
+	  --mesh '$(RENDER_DEMO)/surfaces/surface.*.obj' --floor $(RENDER_DEMO)/surfaces/floor.obj \
+	  --colour 0.5 0.9 0.8 --out $(abspath $(RENDER_DEMO))/blob.png > $(RENDER_DEMO)/blender.log
+	@echo "render-demo: wrote $(RENDER_DEMO)/blob.png"
 
 # The figures the docs show; each is made by the code it documents.
 figures: build demo

@@ -11,7 +11,8 @@ cache=${MESO_CACHE:-/var/cache/meso-luciani}
 packages=(lammps liblammps-dev python3-lammps python3-numpy python3-scipy python3-pytest python3-matplotlib
           openmpi-bin libopenmpi-dev cmake g++ make libgtest-dev googletest dpkg-dev valgrind
           libyaml-dev python3-yaml libpng-dev libjpeg-dev zlib1g-dev
-          python3-aiohttp chromium clang-format ccache)
+          python3-aiohttp chromium clang-format ccache
+          ffmpeg python3-skimage blender)         # movies, surfaces, renders (doc/animation.md)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -5,12 +5,13 @@
 // checks that the menu and the frames agree on the colouring and that the canvas moves,
 // lowers K with the slider and sees the heap flatten (from the server's /api/state), provokes
 // a blow-up with a huge K and a big time step, sees the explanation and the scene running
-// again, checks the sliders' words, the map's labels and click, and that a preset from the
-// material menu loads, and saves screenshots into $OUT (default: ./explorer-e2e).
+// again, checks the sliders' words, the map's labels and click, that a preset from the
+// material menu loads and that a recording's frames and movies look like the canvas, and
+// saves screenshots into $OUT (default: ./explorer-e2e).
 // Exit codes: 0 passed, 1 failed, 77 skipped (no chromium).
 
-import { spawn } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync } from "node:fs";
+import { execFileSync, spawn } from "node:child_process";
+import { existsSync, mkdirSync, mkdtempSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
@@ -198,6 +199,33 @@ try {
   const kSlider = await page.evaluate(() => document.getElementById("K-value").textContent);
   check(kSlider === "30.0", `the K slider follows the preset (${kSlider})`);
   await page.screenshot({ path: path.join(out, "5-honey.png") });
+
+  // a recording looks like the page: paused, the canvas as a PNG, then 100 recorded frames;
+  // its first PNG, GIF and MP4 frames against the canvas (compare_recording.py)
+  await page.click("#pause");
+  await sleep(1500);
+  const canvasPng = await page.evaluate(() => document.getElementById("canvas").toDataURL("image/png"));
+  writeFileSync(path.join(out, "6-canvas.png"), Buffer.from(canvasPng.split(",")[1], "base64"));
+  await page.click("#record");
+  let told = "";
+  for (let k = 0; k < 150 && !/movie\.mp4/.test(told); k++) {
+    await sleep(200);
+    told = ((await state()).message || {}).text || "";
+  }
+  check(/movie\.gif .* and movie\.mp4 .* written/.test(told), `the recording's movies are written: "${told}"`);
+  const folder = path.join(workdir, told.split(":")[0]);
+  const compared = JSON.parse(execFileSync("/usr/bin/python3",
+    [path.join(here, "compare_recording.py"), path.join(out, "6-canvas.png"), folder]).toString());
+  // within 2 (measured 0.4-0.5), where the canvas upside down is 16 away and in swapped
+  // colours (red for blue) 5.5: a recording framed or coloured otherwise fails
+  check(compared.png < 2 && compared.gif < 2 && compared.mp4 < 2 &&
+        compared.upside_down > 2 && compared.other_colours > 2,
+        `the recording looks like the page (mean RGB distance: PNG ${compared.png.toFixed(2)}, ` +
+        `GIF ${compared.gif.toFixed(2)}, MP4 ${compared.mp4.toFixed(2)}; the canvas upside down ` +
+        `${compared.upside_down.toFixed(2)}, in swapped colours ${compared.other_colours.toFixed(2)})`);
+  check(compared.sizes.gif.join("x") === "1728x720" && compared.sizes.mp4.join("x") === "1728x720",
+        `the movies are 720p (${compared.sizes.gif.join("x")}, ${compared.sizes.mp4.join("x")})`);
+  await page.click("#pause");
 
   // a page of another origin, even one that knows the token, cannot connect or read
   const foreign = await browser.newPage();

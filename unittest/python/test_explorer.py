@@ -392,6 +392,30 @@ def test_colouring_and_recording_do_what_the_page_asks(server, tmp_path):
     assert "recordings/three" in reply["message"] and str(tmp_path) not in reply["message"]
     wait_for(lambda: len(list(folder.glob("frame.*.png"))) == 3)
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in folder.glob("*.png"))
+    # when it ends, the server makes its movies and says so
+    wait_for(lambda: "movie.mp4" in ((state(url)["message"] or {}).get("text") or ""))
+    from PIL import Image
+    with Image.open(folder / "movie.gif") as gif:
+        assert gif.n_frames == 3 and gif.size == (1728, 720)
+    assert (folder / "movie.mp4").read_bytes()[4:8] == b"ftyp"
+
+
+@debian_only
+def test_a_recording_of_100_frames_at_720p_makes_a_small_gif(server, tmp_path):
+    """The issue's bound: 100 frames of the granular column at 720p give a GIF under about
+    2 MB (a palette of 64 made for the sequence, only changed rectangles stored; measured
+    1.3 MB) and an MP4 of the same 100 frames.  Fails for Pillow's plain GIF of the same
+    frames (2.4 MB); 256 dithered colours (1.8 MB) come near it."""
+    url, _, _ = server
+    asyncio.run(talk(url, [json.dumps({"cmd": "record", "frames": 100, "folder": "hundred"})],
+                     read_for=1.0))
+    folder = tmp_path / "recordings" / "hundred"
+    wait_for(lambda: (folder / "movie.mp4").is_file() and "hundred: movie.gif" in
+             ((state(url)["message"] or {}).get("text") or ""), timeout=60)
+    from PIL import Image
+    with Image.open(folder / "movie.gif") as gif:
+        assert gif.n_frames == 100 and gif.size == (1728, 720)
+    assert (folder / "movie.gif").stat().st_size < 2e6
 
 
 def test_the_error_line_of_a_dead_worker_is_read_from_its_log(tmp_path):

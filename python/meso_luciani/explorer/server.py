@@ -32,6 +32,7 @@ import re
 import resource
 import secrets
 import socket
+import subprocess
 import sys
 import time
 
@@ -40,6 +41,7 @@ from aiohttp import WSCloseCode, WSMsgType, web
 from aiohttp.http_websocket import WebSocketError
 
 from .. import examples_dir, presets, scene_defaults
+from ..movie import make_movie
 from ..granular import ZONE_MEANINGS
 from ..timestep import critical_timestep
 from . import protocol, worker
@@ -60,6 +62,7 @@ RESTART_INTERVAL = 1.0              # seconds between two worker restarts, at le
 KEPT_LOGS = 5                       # worker logs kept (older ones are removed)
 RECORDING_QUOTA = 200 * 1024 * 1024 # bytes under workdir/recordings, all recordings together
 MAX_RECORDINGS = 100                # folders under workdir/recordings
+RECORDING_FPS = 30                  # the page's frame rate: a movie plays at the page's pace
 PUBLIC = re.compile(r"/static/[a-z]+\.(js|css)")   # the page's own scripts need no token
 HEADER_TIMEOUT = 10.0               # seconds a new connection has to finish its first request
 KEEPALIVE_TIMEOUT = 15.0            # seconds an HTTP connection may idle between requests
@@ -242,6 +245,7 @@ class Explorer:
         self.heartbeat = heartbeat
         self.connections = ConnectionGuard(*descriptor_budget(), header_timeout)
         self.recording_check = None          # the recording quota being counted, if any
+        self.movie_lock = asyncio.Lock()     # one recording's movies made at a time
         self.dropped_pages = 0               # pages cut off for taking no frame or no ping
         self.closed_abusers = 0              # websockets closed for overdrawing their budget
         self.scene = scene
@@ -362,6 +366,8 @@ class Explorer:
             self.status.update(payload)
             self.broadcast({"type": "status", **payload, "message": self.message,
                             "restarts": self.restarts})
+            if payload.get("recorded"):
+                self.loop.create_task(self.make_movies(payload["recorded"]))
         elif kind == "blowup":
             self.expected_exit = True
             self.tell(payload["message"])
@@ -583,7 +589,27 @@ class Explorer:
         self.send(dict(command, folder=f"recordings/{name}", quota=RECORDING_QUOTA - used))
         return {"type": "ok", "cmd": "record",
                 "message": f"recording {command['frames']} frames as PNG files in "
-                           f"recordings/{name}"}
+                           f"recordings/{name}; a GIF and an MP4 follow when they are done"}
+
+    async def make_movies(self, folder):
+        """movie.gif and movie.mp4 of a finished recording, by ffmpeg in a thread (the pages
+        go on being served meanwhile), one recording at a time; the pages are told."""
+        path = self.workdir / folder
+        if not re.fullmatch(r"recordings/[A-Za-z0-9_-]{1,40}", folder) or path.is_symlink() \
+                or not path.is_dir():
+            return
+        async with self.movie_lock:
+            made = []
+            for name in ("movie.gif", "movie.mp4"):
+                try:
+                    await self.loop.run_in_executor(None, make_movie, str(path / "frame.*.png"),
+                                                    str(path / name), RECORDING_FPS)
+                except (OSError, RuntimeError, ValueError,
+                        subprocess.SubprocessError) as error:
+                    self.tell(f"recordings/{path.name}/{name} was not made: {error}")
+                    return
+                made.append(f"{name} ({(path / name).stat().st_size / 1e6:.2f} MB)")
+            self.tell(f"{folder}: {' and '.join(made)} written")
 
     # -- HTTP ------------------------------------------------------------------------
     @web.middleware

@@ -21,6 +21,7 @@ import numpy as np
 
 from .. import presets
 from ..timestep import safe_timestep
+from . import picture
 from .scenes import (PARAMETERS, SCENES, ambient_fix, gravity_fix, ground_fix, make_scenes,
                      pair_coeff)
 
@@ -139,7 +140,12 @@ class Simulation:
         else:
             colour = self.lmp.numpy.extract_atom("type", nelem=n).astype(float)
         box = (float(self.scene.box[0]), float(self.scene.box[1]))
-        return pack_frame(x[:, 0], x[:, 1], colour, box), x
+        return pack_frame(x[:, 0], x[:, 1], colour, box), x, colour
+
+    def picture(self, x, colour):
+        """The frame as the page draws it, at 720 rows (picture.draw)."""
+        return picture.draw(x[:, 0], x[:, 1], colour, self.colour, self.scene.box,
+                            self.params["De"], bool(self.ground))
 
     def health(self, x):
         """None, or what went wrong in words."""
@@ -269,7 +275,7 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
         if now >= next_frame:
             # frames on a fixed schedule, so that the loop's granularity does not lower the rate
             next_frame = max(next_frame + frame_interval, now - frame_interval)
-            frame, x = sim.frame()
+            frame, x, colour = sim.frame()
             problem = sim.health(x)
             if problem:
                 conn.send(("blowup", {"message": blowup_message(problem, sim.params,
@@ -284,10 +290,7 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
             if record:
                 folder, left, index = record
                 path = os.path.join(folder, f"frame.{index:05d}.png")
-                floor = "" if sim.scene.periodic_y else "fix ground type 0.5 0 "
-                sim.lmp.command(f"write_dump all image {path} type type "
-                                f"zoom 2.0 size 800 400 {floor}modify backcolor white "
-                                "boxcolor gray")
+                sim.picture(x, colour).save(path)
                 recorded_bytes += os.path.getsize(path) if os.path.exists(path) else 0
                 record = [folder, left - 1, index + 1] if left > 1 else None
                 if quota and recorded_bytes >= quota and record:
