@@ -20,8 +20,10 @@
 #include "error.h"
 #include "group.h"
 #include "memory.h"
+#include "output.h"
 #include "region.h"
 #include "respa.h"
+#include "thermo.h"
 #include "update.h"
 #include "utils.h"
 
@@ -226,6 +228,25 @@ void FixMesoGround::setup(int vflag)
 void FixMesoGround::warn_about_fixed_faces()
 {
   if (comm->me != 0) return;
+  // An atom pressed through the ground is counted once it is through_depth beyond the plane;
+  // a fixed face of the box nearer the plane than that drops it from the box first, unseen
+  // under thermo_modify lost ignore (else LAMMPS itself says so, or stops)
+  const bool lost_ignored =
+      output->thermo && output->thermo->lostflag == MesoCompat::thermo_lost_ignore;
+  if (lost_ignored && !domain->periodicity[axis])
+    for (int side = 0; side < 2; side++) {
+      const double face = side == 0 ? domain->boxlo[axis] : domain->boxhi[axis];
+      const double beyond = side == 0 ? plane - face : face - plane;
+      if (domain->boundary[axis][side] == 1 && beyond >= 0.0 && beyond < through_depth)
+        error->warning(FLERR,
+                       "{}: the {} {} face of the box is fixed (boundary f) and {:.3g} beyond "
+                       "the ground's plane, less than its reach {:.3g}: an atom pressed "
+                       "through the ground leaves the box there before it can be counted.  "
+                       "Move the face beyond the plane by more than {:.3g}, or make it "
+                       "shrink-wrapped",
+                       label, side == 0 ? "lower" : "upper", "xyz"[axis], beyond, through_depth,
+                       through_depth);
+    }
   const int dir[2] = {dir_a, dir_b};
   const char *const side_name[2] = {"lower", "upper"};
   const char *const axis_name = "xyz";

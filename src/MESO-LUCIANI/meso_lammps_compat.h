@@ -186,6 +186,10 @@ namespace MesoCompat {
     }
   }
 
+  // Thermo::lostflag's value for `thermo_modify lost ignore`: thermo.cpp's unnamed
+  // enum {IGNORE, WARN, ERROR}, the same in 29Sep2021 and 29Aug2024, which no header exports.
+  constexpr int thermo_lost_ignore = 0;
+
 }    // namespace MesoCompat
 }    // namespace LAMMPS_NS
 

@@ -238,6 +238,12 @@ WARNING_CASES = [
      ground_case("fix floor all meso/ground UP 0.0 0.5 viscous 5 0 0.75\nfix g all gravity 50 "
                  "vector 0 0 -1\nfix move all nve\nthermo_modify lost ignore\nrun 2000"),
      "went through the ground (more than 0.75 beyond its plane"),
+    # ... and says when it cannot count them: the box's fixed face is nearer than its reach
+    ("a ground within its reach of a fixed face, under lost ignore",
+     ground_case("fix floor all meso/ground UP -1.5 0.5 2000 0.75 0 0\n"
+                 "thermo_modify lost ignore\nrun 1"),
+     "the lower z face of the box is fixed (boundary f) and 0.5 beyond the ground's plane, "
+     "less than its reach 0.75: an atom pressed through the ground leaves the box there"),
     ("a stiffness beyond double precision's time steps",
      ground_case("pair_coeff * * 1e308 1.0 5 1.0\ntimestep 1e-160\nfix move all nve\nrun 1"),
      "dt_c = 1.41421e-154"),    # 2 sqrt(mu / K) with mu = 1/2: tiny, not 0
