@@ -68,10 +68,11 @@ render-demo: build
 	@echo "render-demo: wrote $(RENDER_DEMO)/blob.png"
 
 # The figures the docs show; each is made by the code it documents.
-figures: build demo
+figures: build demo render-demo
 	PYTHONPATH=python /usr/bin/python3 doc/figures/force_law.py doc/figures/force_law.png
 	PYTHONPATH=python /usr/bin/python3 doc/figures/ground_dimple.py doc/figures/ground_dimple.png
 	cp $(BUILD)/demo/pile.png doc/figures/demo_pile.png
+	cp $(RENDER_DEMO)/blob.png doc/figures/render-demo.png
 
 # Every scene in full, measured: doc/gallery.md and the scenes' pictures (about 10 minutes on 2 cores).
 gallery: build

@@ -719,7 +719,10 @@ def test_run_scene_refuses_what_the_scene_does_not_take(name, scene, variables, 
     ("silo-3d", "plate_kind", "wall", "in.silo-3d: plate_kind is ground or grains, not wall"),
     ("drop-a-blob", "preset", "jelly", "in.drop-a-blob: no preset jelly (no file "),
     ("drop-a-blob", "preset", "../in", "in.drop-a-blob: no preset ../in (no file "),
-    ("drop-a-blob", "dim", "1", "in.drop-a-blob: dim is 2 or 3, not 1")])
+    ("drop-a-blob", "dim", "1", "in.drop-a-blob: dim is 2 or 3, not 1"),
+    ("paste-on-ground", "jet_push", "maybe", "in.lanes: jet_push is yes or no, not maybe"),
+    ("paste-on-ground", "ground_stiffness", "0",
+     "in.lanes: ground_stiffness is a factor above 0, not 0")])
 def test_a_scene_refuses_a_setting_it_does_not_have(tmp_path, scene, variable, value, expected):
     """examples/<scene>/in.<scene> -var NAME X for an X the scene has not: a clear message, not
     a run of another setting."""

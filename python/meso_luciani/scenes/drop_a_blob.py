@@ -90,5 +90,7 @@ def gallery_section(tmp, figures):
                    f"{end['ke']:.2g} |")
     out += ["", "What each preset is held to, on the short run (radius 5, 40 time units), is "
                 "in `unittest/python/test_presets.py`.  A runny fluid's puddle reaches across "
-                "the periodic box (16 radii), so its width there is the box's.", ""]
+                "the periodic box (16 radii), so its width there is the box's.  From here to "
+                "surfaces, a Blender render and a movie, with what each step costs: "
+                "[doc/animation.md](animation.md).", ""]
     return out

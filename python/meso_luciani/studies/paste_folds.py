@@ -8,8 +8,8 @@ examples/paste-on-ground (IP5, K 3000, Z 30, Rs = Dv/De 4) in 2d: 300 grains ext
 one from a nozzle 30 above fix meso/ground fall as a thread that folds back and forth where it
 lands.  Each seed (of the nozzle's insertion positions) runs 1400 time units, a frame every
 10000 steps; time 0 is the first frame with the most grains the run has (the feed's end; it takes
-200 to 500).  A few grains at the bottom of the heap are pressed through the ground and lost
-(the scene ignores lost atoms, as lanes scenes do); the section counts them.
+200 to 500).  The section counts the grains lost, if any: the ground is three times as stiff
+as the paste, and at the paste's own K a few were pressed through it.
 
 Measured per frame: the folds' span, the median horizontal distance between consecutive
 turning points of the thread (its particles in extrusion order; a turn counts once the thread
@@ -106,6 +106,16 @@ def draw(rows, out=HERE):
     plt.close(fig)
 
 
+def lost_words(lost):
+    """What the runs lost, in words: the scene's ground is three times as stiff as the paste
+    (ground_stiffness 3), and at the paste's own K a few grains went through it."""
+    if max(lost) == 0:
+        return ("no grain is lost (the ground is three times as stiff as the paste; at the "
+                "paste's own K, 1 to 6 grains a run were pressed through it)")
+    return (f"{min(lost)} to {max(lost)} grains a run, at the bottom of the heap, are pressed "
+            "through the ground and lost (LAMMPS warns: the lanes run `lost warn`)")
+
+
 def gallery_lines(rows, elapsed=None):
     seeds = sorted({r["seed"] for r in rows})
     table = [f"| measure | {EARLY[0]:g} - {EARLY[1]:g} after the feed (mean of seeds) | change "
@@ -133,9 +143,7 @@ def gallery_lines(rows, elapsed=None):
         "`examples/paste-on-ground` (IP5: K 3000, Z 30, Rs 4), 300 grains extruded one by one "
         f"fall as a thread that folds where it lands; the feed lasts {min(feeds):.0f} to "
         f"{max(feeds):.0f} time units, and the run goes on for {RUN_TIME - max(feeds):.0f} or "
-        f"more after it; {min(lost)} to {max(lost)} grains a run, at the bottom of the heap, "
-        "are pressed through the ground after the feed and lost (the scene ignores lost atoms, "
-        "as the lanes scenes do).  The folds' span is the median "
+        f"more after it; {lost_words(lost)}.  The folds' span is the median "
         "horizontal distance between consecutive turning points of the thread in extrusion "
         "order (`meso_luciani.granular.fold_span`, a turn counted once the thread has come "
         f"back by 2).  Per seed: the mean {LATE[0]:g} - {LATE[1]:g} time units after the "
