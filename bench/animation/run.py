@@ -16,6 +16,7 @@ times, so compare them only within one run (the machine's other load moves them 
 import argparse
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -38,8 +39,8 @@ def lmp(workdir, *variables):
                     "none", "-nocite", *variables], cwd=workdir, check=True,
                    env=dict(os.environ, OMP_NUM_THREADS="1"))
     elapsed = time.perf_counter() - started
-    steps = int(next(line.split()[-4] for line in (pathlib.Path(workdir) / "log.lammps")
-                     .read_text().splitlines() if line.startswith("Loop time")))
+    log = (pathlib.Path(workdir) / "log.lammps").read_text()
+    steps = int(re.search(r"^Loop time of \S+ on \d+ procs for (\d+) steps", log, re.M).group(1))
     return elapsed, steps
 
 

@@ -11,7 +11,7 @@ CANVAS = (960, 400)                # the page's canvas (static/index.html)
 RECORDING_HEIGHT = 720             # 720p: the canvas scaled by 1.8
 TYPE_COLOURS = ["#888888", "#4169e1", "#ffa500", "#2e8b57", "#c71585"]
 GROUND = "#8b5a2b"
-SUPERSAMPLE = 2                    # drawn larger, then shrunk: edges smoothed as a canvas's
+SUPERSAMPLE = 2                    # drawn larger, then averaged down: edges smoothed as a canvas's
 
 
 def colours(kind, values):
@@ -45,4 +45,4 @@ def draw(x, y, values, kind, box, De, ground, height=RECORDING_HEIGHT):
                                                  H - np.asarray(y) * scale]),
                                 colours(kind, values)):
         pen.ellipse([cx - radius, cy - radius, cx + radius, cy + radius], fill=tuple(colour))
-    return image.resize((W // SUPERSAMPLE, H // SUPERSAMPLE), Image.LANCZOS)
+    return image.reduce(SUPERSAMPLE)       # the mean of each SUPERSAMPLE square: fast

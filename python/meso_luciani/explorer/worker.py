@@ -290,7 +290,8 @@ def loop(conn, scene_name, params, log_path, particles, frame_rate, time_scale):
             if record:
                 folder, left, index = record
                 path = os.path.join(folder, f"frame.{index:05d}.png")
-                sim.picture(x, colour).save(path)
+                # the fastest compression: the page's frame rate holds while it records
+                sim.picture(x, colour).save(path, compress_level=1)
                 recorded_bytes += os.path.getsize(path) if os.path.exists(path) else 0
                 record = [folder, left - 1, index + 1] if left > 1 else None
                 if quota and recorded_bytes >= quota and record:

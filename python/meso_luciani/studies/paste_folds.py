@@ -106,13 +106,18 @@ def draw(rows, out=HERE):
     plt.close(fig)
 
 
+def span_words(values):
+    low, high = round(min(values)), round(max(values))
+    return f"{low}" if low == high else f"{low} to {high}"
+
+
 def lost_words(lost):
     """What the runs lost, in words: the scene's ground is three times as stiff as the paste
     (ground_stiffness 3), and at the paste's own K a few grains went through it."""
     if max(lost) == 0:
         return ("no grain is lost (the ground is three times as stiff as the paste; at the "
                 "paste's own K, 1 to 6 grains a run were pressed through it)")
-    return (f"{min(lost)} to {max(lost)} grains a run, at the bottom of the heap, are pressed "
+    return (f"{span_words(lost)} grains a run, at the bottom of the heap, are pressed "
             "through the ground and lost (LAMMPS warns: the lanes run `lost warn`)")
 
 
@@ -141,8 +146,8 @@ def gallery_lines(rows, elapsed=None):
     return section("paste-folds", "python/meso_luciani/studies/paste_folds.py", [
         "## paste-folds: do the folds of an extruded paste regress?", "",
         "`examples/paste-on-ground` (IP5: K 3000, Z 30, Rs 4), 300 grains extruded one by one "
-        f"fall as a thread that folds where it lands; the feed lasts {min(feeds):.0f} to "
-        f"{max(feeds):.0f} time units, and the run goes on for {RUN_TIME - max(feeds):.0f} or "
+        f"fall as a thread that folds where it lands; the feed lasts {span_words(feeds)} "
+        f"time units, and the run goes on for {RUN_TIME - max(feeds):.0f} or "
         f"more after it; {lost_words(lost)}.  The folds' span is the median "
         "horizontal distance between consecutive turning points of the thread in extrusion "
         "order (`meso_luciani.granular.fold_span`, a turn counted once the thread has come "
