@@ -778,6 +778,36 @@ def test_a_bad_scenes_command_line_stops_with_a_clear_message(argv, expected):
     assert expected in result.stderr and "Traceback" not in result.stderr, result.stderr
 
 
+NOT_A_DUMP = "this is no dump\n"
+ONE_LAYER = ("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n0 10\n"
+             "0 10\n-0.5 0.5\nITEM: ATOMS id type x y z\n1 1 5 5 0\n")
+
+
+@pytest.mark.parametrize("name,content,options,status,expected", [
+    ("a file that is no dump", NOT_A_DUMP, [], 1, "no frames"),
+    ("no such file", None, [], 1, "No such file"),
+    ("a 2d dump", ONE_LAYER, [], 1, "a 2d dump (one layer in z)"),
+    ("every 0th frame", ONE_LAYER, ["--every", "0"], 2, "--every takes a whole number from 1"),
+    ("an unknown format", ONE_LAYER, ["--format", "stl"], 2, "invalid choice: 'stl'")])
+def test_a_bad_surface_command_line_stops_with_a_clear_message(tmp_path, name, content, options,
+                                                               status, expected):
+    """python -m meso_luciani.surface on what it cannot mesh: an exit status (1: the input, 2:
+    the options), a message naming the problem, no traceback and no mesh written."""
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    dump = tmp_path / "in.dump"
+    if content is not None:
+        dump.write_text(content)
+    result = subprocess.run([sys.executable, "-m", "meso_luciani.surface", str(dump),
+                             str(tmp_path / "out"), *options],
+                            env=dict(os.environ, PYTHONPATH=str(ROOT / "python")),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == status and expected in result.stderr, result
+    assert "Traceback" not in result.stderr and not list(tmp_path.glob("out/*.obj")), name
+
+
 @pytest.mark.parametrize("content,exception,expected", [
     (None, FileNotFoundError, "no plugin at"),
     (b"#!/bin/sh\necho not a plugin\n", RuntimeError, "is not a LAMMPS plugin"),

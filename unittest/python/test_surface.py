@@ -145,3 +145,19 @@ def test_blender_draws_the_surface_around_the_particles(drop, tmp_path):
     box = render(tmp_path / "surface.png", "--mesh", str(path))
     expected = projected(last[step]["x"], last[step]["y"], 0.5)
     assert np.allclose(box, expected, atol=16), (box, expected)
+
+
+@pytest.mark.parametrize("what,expected", [
+    (("--mesh", "/nonexistent/surface.*.obj"), "render.py: no mesh matches"),
+    (("--particles", "NOT_A_DUMP"), "not a LAMMPS text dump"),
+    (("--particles", "NOT_A_DUMP", "--size", "0", "10"), "--size takes two whole numbers from 1")])
+def test_blender_refuses_what_it_cannot_draw_with_a_message(tmp_path, what, expected):
+    """render.py on no mesh, a file that is not a dump, or a picture of no size: Blender exits
+    with status 1 and the script's message, and writes no picture."""
+    (tmp_path / "NOT_A_DUMP").write_text("hello\n")
+    what = [str(tmp_path / w) if w == "NOT_A_DUMP" else w for w in what]
+    done = subprocess.run(["blender", "-b", "--factory-startup", "--python",
+                           str(blender_script()), "--", *what, "--out",
+                           str(tmp_path / "x.png")], capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0 and expected in done.stdout + done.stderr, done.stdout[-1500:]
+    assert not (tmp_path / "x.png").exists()

@@ -48,7 +48,10 @@ def options(argv):
     parser.add_argument("--ortho-scale", type=float)
     parser.add_argument("--transparent", action="store_true", help="no world behind (alpha)")
     parser.add_argument("--animation", action="store_true")
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    if min(args.size) < 1 or args.samples < 1:
+        parser.error("--size takes two whole numbers from 1, --samples one")
+    return args
 
 
 def to_blender(x, y, z):
