@@ -112,7 +112,7 @@ def gallery_lines(rows, elapsed=None):
             arches = [r["arch"] for r in mine if r["clogged"]]
             table.append(f"| {model} | {orifice:g} | {k} of {n} | {low:.2f} - {high:.2f} | "
                          f"{np.mean([r['drained'] for r in mine]):.2f} | "
-                         f"{', '.join(str(a) for a in arches) or '-'} |")
+                         f"{', '.join(f'{a:g}' for a in arches) or '-'} |")
             if k:
                 largest_clogged[model] = orifice
     findings = [f"* {model}: " + (f"arches clog orifices up to {largest_clogged[model]:g} d"
