@@ -39,6 +39,9 @@ def load(name):
                        f"{', '.join(NAMES)}")
     path = folder() / f"{name}.in"
     values = scene_defaults(str(path))
+    missing = [key for key in (*LAW, "colour") if key not in values]
+    if missing:
+        raise ValueError(f"meso_luciani.presets: {path} sets no {', '.join(missing)}")
     preset = {key: float(values[key]) for key in LAW}
     preset["colour"] = values["colour"]
     comment = [line[1:].strip() for line in path.read_text().splitlines()

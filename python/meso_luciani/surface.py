@@ -29,7 +29,7 @@ from .readers import read_dump
 CLOSE_PACKED = np.sqrt(2.0)      # fcc number density at spacing 1 (De = 1)
 
 
-def density_grid(points, voxel, smoothing, De=1.0):
+def density_grid(points, voxel, smoothing):
     """(field, origin): the smoothed number density of `points` (N x 3) on a grid of `voxel`
     anchored at multiples of `voxel`, in particles per unit volume."""
     from scipy.ndimage import gaussian_filter
@@ -49,7 +49,7 @@ def mesh(points, De=1.0, voxel=None, smoothing=None, level=None):
     voxel = voxel or 0.25 * De
     smoothing = smoothing or 0.6 * De
     level = level or 0.5 * CLOSE_PACKED / De ** 3
-    field, origin = density_grid(np.asarray(points, float), voxel, smoothing, De)
+    field, origin = density_grid(np.asarray(points, float), voxel, smoothing)
     if field.max() <= level:
         raise ValueError(f"meso_luciani.surface: no density reaches the level {level:g} "
                          f"(the densest voxel has {field.max():.3g}): too few particles, or "

@@ -89,10 +89,17 @@ FixMesoGroundKokkos<DeviceType>::FixMesoGroundKokkos(LAMMPS *lmp, int narg, char
 
 template <class DeviceType> FixMesoGroundKokkos<DeviceType>::~FixMesoGroundKokkos() = default;
 
-// The count of atoms gone through the ground reads their positions on the host, as the
-// per-atom ground force already comes back there every step.
+// The count of atoms gone through the ground reads their positions on the host: before an
+// exchange (a reneighbouring step) and on the steps that sum it, not every step.
+template <class DeviceType> void FixMesoGroundKokkos<DeviceType>::pre_exchange()
+{
+  atomKK->sync(Host, X_MASK | MASK_MASK);
+  FixMesoGround::pre_exchange();
+}
+
 template <class DeviceType> void FixMesoGroundKokkos<DeviceType>::end_of_step()
 {
+  if (!summing_step()) return;
   atomKK->sync(Host, X_MASK | MASK_MASK);
   FixMesoGround::end_of_step();
 }

@@ -34,6 +34,7 @@ template <class DeviceType> class FixMesoGroundKokkos : public FixMesoGround {
   FixMesoGroundKokkos(class LAMMPS *, int, char **);
   ~FixMesoGroundKokkos() override;
   void post_force(int) override;
+  void pre_exchange() override;
   void end_of_step() override;
 
  protected:

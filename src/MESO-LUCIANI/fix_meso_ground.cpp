@@ -191,7 +191,7 @@ FixMesoGround::~FixMesoGround()
 
 int FixMesoGround::setmask()
 {
-  return POST_FORCE | POST_FORCE_RESPA | MIN_POST_FORCE | END_OF_STEP;
+  return POST_FORCE | POST_FORCE_RESPA | MIN_POST_FORCE | PRE_EXCHANGE | END_OF_STEP;
 }
 
 void FixMesoGround::init()
@@ -332,16 +332,28 @@ void FixMesoGround::post_force(int vflag)
   add_sums(sums);
 }
 
-// Counted every step on each rank, before an atom that has gone through can leave the box; the
-// ranks' counts are summed every PASSED_CHECK steps and at a run's last step, and the first
-// passage is said once.
+// Counted on each rank before atoms are exchanged, which is where LAMMPS drops the atoms that
+// have left the box, so an atom that has gone through is seen first; between two exchanges an
+// atom moves less than half the skin (neigh_modify check yes), far less than through_depth.
+// The ranks' counts are summed every PASSED_CHECK steps and at a run's last step (counted then
+// too), and the first passage is said once.
 static const bigint PASSED_CHECK = 100;
+
+void FixMesoGround::pre_exchange()
+{
+  count_passed();
+}
+
+bool FixMesoGround::summing_step() const
+{
+  return !passed_warned &&
+      (update->ntimestep % PASSED_CHECK == 0 || update->ntimestep == update->laststep);
+}
 
 void FixMesoGround::end_of_step()
 {
+  if (!summing_step()) return;
   count_passed();
-  if (passed_warned) return;
-  if (update->ntimestep % PASSED_CHECK != 0 && update->ntimestep != update->laststep) return;
   MPI_Allreduce(&passed_local, &passed_total, 1, MPI_DOUBLE, MPI_SUM, world);
   if (passed_total > 0.0) warn_about_passed();
 }

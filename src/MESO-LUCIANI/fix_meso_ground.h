@@ -42,6 +42,7 @@ class FixMesoGround : public Fix {
   void post_force(int) override;
   void post_force_respa(int, int, int) override;
   void min_post_force(int) override;
+  void pre_exchange() override;
   void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
@@ -92,6 +93,7 @@ class FixMesoGround : public Fix {
   double passed_local, passed_total;
   bool passed_warned = false;
   void count_passed();
+  bool summing_step() const;    // end_of_step() counts and sums the ranks' counts now
 
   // What `dump image ... fix ID type ...` draws: the plane where the lattice has points, as
   // triangles (3d) or line pieces (2d), in the colour of atom type image_type.

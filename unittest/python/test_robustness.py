@@ -736,6 +736,28 @@ def test_a_scene_refuses_a_setting_it_does_not_have(tmp_path, scene, variable, v
     assert "Loop time" not in out
 
 
+def test_a_preset_file_without_a_value_is_named(tmp_path, monkeypatch):
+    """A preset file (examples/drop-a-blob/presets) that sets no Dv: the scene stops and says
+    what a preset must set (LAMMPS 29Aug2024 would stop on the missing variable without a
+    word in its log), and meso_luciani.presets, which the explorer reads, names the file and
+    what it lacks, instead of a KeyError."""
+    from meso_luciani import presets
+    folder = tmp_path / "drop-a-blob" / "presets"
+    folder.mkdir(parents=True)
+    (folder / "honey.in").write_text("variable K index 30\nvariable De index 1.0\n"
+                                     "variable Z index 15\nvariable ambient index 0.1\n"
+                                     "variable colour index goldenrod\n")
+    script = pathlib.Path(__file__).resolve().parents[2] / "examples/drop-a-blob/in.drop-a-blob"
+    result = run_lmp_meso(script.read_text(), tmp_path, args=[
+        "-var", "scenes", str(tmp_path), "-var", "preset", "honey", "-var", "short", "1"])
+    out = result.stdout + result.stderr + (tmp_path / "log.lammps").read_text()
+    assert result.returncode != 0 and "must set K, De, Z, Dv, ambient and colour" in out, \
+        out[-1500:]
+    monkeypatch.setattr(presets, "folder", lambda: folder)
+    with pytest.raises(ValueError, match=r"honey\.in sets no Dv"):
+        presets.load("honey")
+
+
 @pytest.mark.parametrize("argv", [["no-such-study"], ["repose", "--jobs", "many"],
                                   ["repose", "--no-such-option"]])
 def test_a_bad_study_command_line_stops_with_a_clear_message(argv):

@@ -50,7 +50,7 @@ class Scene:
         lines = [
             "units lj", "dimension 2", "atom_style atomic", "atom_modify map array",
             f"boundary p {'p' if self.periodic_y else 'f'} p", "comm_modify vel yes",
-            f"region box block 0 {Lx} 0 {Ly} -0.5 0.5", "create_box 2 box", "mass * 1.0",
+            f"region box block 0 {Lx} 0 {Ly} -0.5 0.5", "create_box 1 box", "mass 1 1.0",
             self.matter,
             "pair_style meso/visco-elastic dtcheck no",
             pair_coeff(p),
@@ -72,8 +72,7 @@ class Scene:
 
 
 def ground_fix(K, De, Z, Dv):
-    # the type 2 no atom has gives the ground its own colour in a recording's dump image
-    return f"fix ground all meso/ground y 0.0 0.5 {K!r} {De!r} {Z!r} {Dv!r} image 2 dtcheck no"
+    return f"fix ground all meso/ground y 0.0 0.5 {K!r} {De!r} {Z!r} {Dv!r} dtcheck no"
 
 
 def pair_coeff(p):
@@ -111,13 +110,13 @@ def blob(Lx, radius, drop=4.0, seed=4242):
             f"displace_atoms all random 0.05 0.05 0 {seed} units box")
 
 
-def preset_params(name, gravity=1.0, floor="preset"):
-    """A scene's starting parameters from a named preset, at the time step it takes."""
+def preset_params(name, gravity=1.0):
+    """A scene's starting parameters from a named preset, at the time step it takes on the
+    preset's floor."""
     p = presets.load(name)
     law = {key: p[key] for key in presets.LAW}
-    ground = presets.floor_law(p) if floor == "preset" else None
-    dt = safe_timestep(p["K"], p["Z"], p["De"], p["Dv"],
-                       ground=(ground[0], ground[2]) if ground else None)
+    K_floor, _, Z_floor, _ = presets.floor_law(p)
+    dt = safe_timestep(p["K"], p["Z"], p["De"], p["Dv"], ground=(K_floor, Z_floor))
     return dict(law, gravity=gravity, dt=dt)
 
 
